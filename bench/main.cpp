@@ -426,7 +426,8 @@ void report(std::ostream& o, const std::vector<Record>& rs, const Plan& p, const
   me.print(o);
   for (auto& r : rs)
     if (r.case_name == "mesh" && r.impl == "nurbsub" && !r.note.empty()) {
-      o << "\nOur mesh path: " << r.note << ". Its phases, timed alone:";
+      o << "\nOur mesh path: " << r.note
+        << ". The general path (mesh_to_surface + subdivide + surface_to_mesh), each step timed alone:";
       break;
     }
   for (Index n : p.mesh_grids) {

@@ -51,8 +51,7 @@ void job_cgal(Runner& r, Index n) {
       [&] {
         work = SM();
         work = base;
-      },
-      0);
+      });
   if (!r.checking()) return;
   CcMesh c;
   for (auto vd : work.vertices()) {

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <iterator>
+#include <limits>
+
+#include "kernel/memory.hpp"
 #include <sstream>
 
 namespace nurbsub {
@@ -11,6 +14,7 @@ namespace {
 using VH = Mesh::VertexHandle;
 using FH = Mesh::FaceHandle;
 using HH = Mesh::HalfedgeHandle;
+using EH = Mesh::EdgeHandle;
 
 template <class... T>
 std::string cat(const T&... parts) {
@@ -43,58 +47,65 @@ struct Counts {
   std::vector<int> valence;   // outgoing halfedges of each vertex
   std::vector<int> gaps;      // of them, boundary halfedges (more than one: non-manifold)
   std::vector<int> face_size;
+  std::vector<HH> boundary;   // every boundary halfedge, by index
 };
 
 // OpenMesh trusts the connectivity it reads from .om files; a damaged file can hold handles out
-// of range or links that do not close up, and every circulator would then misbehave.
+// of range or links that do not close up, and every circulator would then misbehave. One pass
+// over the halfedges checks and counts, one over the vertices and one over the faces check.
 Counts check_connectivity(const Mesh& m) {
   const int nv = int(m.n_vertices()), nf = int(m.n_faces()), nh = int(m.n_halfedges());
   auto corrupt = [](const std::string& what) {
     throw InputError("the mesh's connectivity is inconsistent (a damaged file?): " + what);
   };
   auto in = [](int idx, int n) { return idx >= 0 && idx < n; };
-  for (int k = 0; k < nh; ++k) {
-    const HH h(k);
-    if (!in(m.to_vertex_handle(h).idx(), nv) || !in(m.next_halfedge_handle(h).idx(), nh) ||
-        !in(m.prev_halfedge_handle(h).idx(), nh) ||
-        (m.face_handle(h).is_valid() && !in(m.face_handle(h).idx(), nf)))
-      corrupt(cat("halfedge ", k, " links to an element that does not exist"));
-  }
-  for (int k = 0; k < nv; ++k) {
-    const HH h = m.halfedge_handle(VH(k));
-    if (h.is_valid() && (!in(h.idx(), nh) || m.from_vertex_handle(h) != VH(k)))
-      corrupt(cat("vertex ", k, " has a halfedge that does not start at it"));
-  }
-  for (int k = 0; k < nf; ++k) {
-    const HH h = m.halfedge_handle(FH(k));
-    if (!in(h.idx(), nh) || m.face_handle(h) != FH(k))
-      corrupt(cat("face ", k, " has a halfedge that is not in it"));
-  }
   Counts c;
   c.valence.assign(std::size_t(nv), 0);
   c.gaps.assign(std::size_t(nv), 0);
   c.face_size.assign(std::size_t(nf), 0);
+  auto out_of_range = [&](int k) {
+    const HH h(k);
+    const FH f = m.face_handle(h);
+    return !in(m.to_vertex_handle(h).idx(), nv) || !in(m.next_halfedge_handle(h).idx(), nh) ||
+           !in(m.prev_halfedge_handle(h).idx(), nh) || (f.is_valid() && !in(f.idx(), nf));
+  };
+  auto range_error = [&](int k) {
+    corrupt(cat("halfedge ", k, " links to an element that does not exist"));
+  };
   for (int k = 0; k < nh; ++k) {
     const HH h(k), next = m.next_halfedge_handle(h);
-    if (m.prev_halfedge_handle(next) != h || m.from_vertex_handle(next) != m.to_vertex_handle(h) ||
-        m.face_handle(next) != m.face_handle(h))
+    const VH to = m.to_vertex_handle(h), from = m.from_vertex_handle(h);
+    const FH f = m.face_handle(h);
+    if (out_of_range(k) || !in(from.idx(), nv)) range_error(out_of_range(k) ? k : k ^ 1);
+    // (Only indices checked above are followed: next's own links are read, not followed.)
+    if (m.prev_halfedge_handle(next) != h || m.from_vertex_handle(next) != to ||
+        m.face_handle(next) != f) {
+      // A dangling link further on is the better diagnosis.
+      for (int later = k + 1; later < nh; ++later)
+        if (out_of_range(later)) range_error(later);
       corrupt(cat("halfedge ", k, " and its successor do not fit together"));
-    const VH from = m.from_vertex_handle(h);
-    if (!m.halfedge_handle(from).is_valid())
-      corrupt(cat("vertex ", from.idx(), " has edges but no halfedge"));
-    // OpenMesh keeps a boundary halfedge as a boundary vertex's own.
-    if (!m.face_handle(h).is_valid() && m.face_handle(m.halfedge_handle(from)).is_valid())
-      corrupt(cat("boundary vertex ", from.idx(), " does not start at its boundary halfedge"));
+    }
     ++c.valence[std::size_t(from.idx())];
-    if (m.face_handle(h).is_valid())
-      ++c.face_size[std::size_t(m.face_handle(h).idx())];
-    else
+    if (f.is_valid()) {
+      ++c.face_size[std::size_t(f.idx())];
+    } else {
       ++c.gaps[std::size_t(from.idx())];
+      c.boundary.push_back(h);
+    }
   }
-  // Around each vertex one cycle must reach all of its outgoing halfedges.
   for (int k = 0; k < nv; ++k) {
     const HH first = m.halfedge_handle(VH(k));
-    if (!first.is_valid()) continue;
+    if (!first.is_valid()) {
+      if (c.valence[std::size_t(k)] > 0)
+        corrupt(cat("vertex ", k, " has edges but no halfedge"));
+      continue;
+    }
+    if (!in(first.idx(), nh) || m.from_vertex_handle(first) != VH(k))
+      corrupt(cat("vertex ", k, " has a halfedge that does not start at it"));
+    // OpenMesh keeps a boundary halfedge as a boundary vertex's own.
+    if (c.gaps[std::size_t(k)] > 0 && m.face_handle(first).is_valid())
+      corrupt(cat("boundary vertex ", k, " does not start at its boundary halfedge"));
+    // Around each vertex one cycle must reach all of its outgoing halfedges.
     int count = 0;
     HH h = first;
     do {
@@ -103,6 +114,11 @@ Counts check_connectivity(const Mesh& m) {
     } while (h != first && count <= c.valence[std::size_t(k)]);
     if (count != c.valence[std::size_t(k)])
       corrupt(cat("the edges around vertex ", k, " do not form one cycle"));
+  }
+  for (int k = 0; k < nf; ++k) {
+    const HH h = m.halfedge_handle(FH(k));
+    if (!in(h.idx(), nh) || m.face_handle(h) != FH(k))
+      corrupt(cat("face ", k, " has a halfedge that is not in it"));
   }
   return c;
 }
@@ -163,8 +179,8 @@ void check_interior_valence(const Counts& c) {
 std::vector<BoundaryLoop> boundary_loops(const Mesh& m, const Counts& c) {
   std::vector<BoundaryLoop> loops;
   std::vector<char> done(m.n_halfedges(), 0);
-  for (HH start : m.halfedges()) {
-    if (!m.is_boundary(start) || done[std::size_t(start.idx())]) continue;
+  for (HH start : c.boundary) {
+    if (done[std::size_t(start.idx())]) continue;
     BoundaryLoop loop;
     HH h = start;
     do {
@@ -292,21 +308,160 @@ Start hinted_start(const Mesh& m, Shape shape, const GridOrientation& hint) {
   return s;
 }
 
-// The vertex after b on the grid line a -> b, or none where the line ends at the boundary.
-VH straight_on(const Mesh& m, VH a, VH b) {
-  HH h = m.find_halfedge(a, b);
+// The halfedge b -> c that continues the grid line a -> b (given as halfedge h), or none where
+// the line ends at the boundary.
+HH straight_on(const Mesh& m, HH h) {
+  const VH a = m.from_vertex_handle(h), b = m.to_vertex_handle(h);
   if (!m.is_boundary(b)) {
-    // Four faces around b: across the face of a -> b and the next face lies the opposite edge.
-    HH across = m.next_halfedge_handle(m.opposite_halfedge_handle(m.next_halfedge_handle(h)));
-    return m.to_vertex_handle(across);
+    // Four faces around b and none of its halfedges on a boundary: across the face of h and
+    // the next face around b lies the opposite edge.
+    return m.next_halfedge_handle(m.opposite_halfedge_handle(m.next_halfedge_handle(h)));
   }
-  if (!m.is_boundary(m.edge_handle(h)) || m.valence(b) == 2) return VH();
-  for (VH c : m.vv_range(b))
-    if (c != a && m.is_boundary(m.edge_handle(m.find_halfedge(b, c)))) return c;
-  return VH();
+  if (!m.is_boundary(m.edge_handle(h)) || m.valence(b) == 2) return HH();
+  for (HH out : m.voh_range(b))
+    if (m.to_vertex_handle(out) != a && m.is_boundary(m.edge_handle(out))) return out;
+  return HH();
 }
 
 }  // namespace
+
+namespace {
+
+// Huge-page advice for the reserved storage of the mesh's double and point properties.
+template <class It>
+void advise_property_arrays(It begin, It end) {
+  for (It it = begin; it != end; ++it) {
+    if (auto* d = dynamic_cast<OpenMesh::PropertyT<double>*>(*it))
+      advise_huge_pages(d->data_vector().data(), d->data_vector().capacity() * sizeof(double));
+    else if (auto* p = dynamic_cast<OpenMesh::PropertyT<Mesh::Point>*>(*it))
+      advise_huge_pages(p->data_vector().data(),
+                        p->data_vector().capacity() * sizeof(Mesh::Point));
+  }
+}
+
+}  // namespace
+
+Mesh build_grid_mesh(const Grid& g, bool periodic_u, bool periodic_v, GridTopology* topology,
+                     const std::function<void(Mesh&)>& add_properties) {
+  if (g.dim > 3)
+    throw InputError(cat("a mesh holds 3D points, the grid has ", g.dim, " coordinates"));
+  auto copy_points = [&](GridView out) {
+    if (g.dim == 3) {
+      std::copy(g.coords.begin(), g.coords.end(), out.data);
+      return;
+    }
+    for (Index p = 0; p < g.nu * g.nv; ++p)
+      for (int c = 0; c < 3; ++c) out.data[3 * p + c] = c < g.dim ? g.coords[std::size_t(p * g.dim + c)] : 0.0;
+  };
+  return build_grid_mesh(g.nu, g.nv, periodic_u, periodic_v, copy_points, topology,
+                         add_properties);
+}
+
+Mesh build_grid_mesh(Index nu_, Index nv_, bool periodic_u, bool periodic_v,
+                     const std::function<void(GridView)>& write_points, GridTopology* topology,
+                     const std::function<void(Mesh&)>& add_properties) {
+  for (int axis = 0; axis < 2; ++axis) {
+    const Index n = axis == 0 ? nu_ : nv_;
+    const bool periodic = axis == 0 ? periodic_u : periodic_v;
+    if (n < (periodic ? 3 : 2))
+      throw InputError(cat("a grid mesh needs at least ", periodic ? 3 : 2, " points along ",
+                           axis == 0 ? "u" : "v", " (", periodic ? "periodic" : "open", "), got ",
+                           n));
+    if (n > (Index(1) << 28))
+      throw InputError(cat("a grid mesh of ", n, " points along ", axis == 0 ? "u" : "v",
+                           " is too large for OpenMesh's 32-bit handles"));
+  }
+  GridTopology t;
+  t.nu = nu_;
+  t.nv = nv_;
+  t.periodic_u = periodic_u;
+  t.periodic_v = periodic_v;
+  const Index nu = nu_, nv = nv_, cu = t.cells_u(), cv = t.cells_v();
+  const Index n_edges = cu * nv + cv * nu, n_faces = cu * cv;
+  if (nu * nv + 2 * n_edges + n_faces > Index(std::numeric_limits<int>::max()))
+    throw InputError(cat("a grid mesh of ", nu, " x ", nv,
+                         " points is too large for OpenMesh's 32-bit handles"));
+
+  // One resize, then every link written in place: add_face's searches and per-element property
+  // resizing cost far more than the mesh itself. The arrays are reserved and advised to use
+  // huge pages before they are first touched: first touch is most of the cost of a big mesh.
+  Mesh m;
+  if (add_properties) add_properties(m);
+  m.reserve(std::size_t(nu * nv), std::size_t(n_edges), std::size_t(n_faces));
+  m.resize(1, 1, 1);
+  advise_huge_pages(&m.vertex(VH(0)), std::size_t(nu * nv) * sizeof(Mesh::Vertex));
+  advise_huge_pages(&m.edge(EH(0)), std::size_t(n_edges) * sizeof(Mesh::Edge));
+  advise_huge_pages(&m.face(FH(0)), std::size_t(n_faces) * sizeof(Mesh::Face));
+  advise_property_arrays(m.vprops_begin(), m.vprops_end());
+  advise_property_arrays(m.eprops_begin(), m.eprops_end());
+  advise_property_arrays(m.fprops_begin(), m.fprops_end());
+  m.resize(std::size_t(nu * nv), std::size_t(n_edges), std::size_t(n_faces));
+  // OpenMesh's points are 3 contiguous doubles each (checked at compile time below).
+  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+  write_points(GridView{nu, nv, 3, m.property(m.points_pph()).data_vector().data()->data()});
+  auto vh = [&](Index i, Index j) { return VH(int(i * nv + j)); };
+  // Halfedge 0 of an edge runs from node (i, j) to (i + 1, j) or (i, j + 1), halfedge 1 back.
+  auto uh = [&](Index i, Index j, int side) { return HH(int(2 * t.u_edge(i, j).idx() + side)); };
+  auto vhh = [&](Index i, Index j, int side) { return HH(int(2 * t.v_edge(i, j).idx() + side)); };
+  // One pass over the faces sets every link of their halfedges (the boundary's come after).
+  for (Index i = 0; i < cu; ++i) {
+    const Index i1 = i + 1 == nu ? 0 : i + 1;
+    for (Index j = 0; j < cv; ++j) {
+      const Index j1 = j + 1 == nv ? 0 : j + 1;
+      const FH f(int(i * cv + j));
+      const HH h[4] = {uh(i, j, 0), vhh(i1, j, 0), uh(i, j1, 1), vhh(i, j, 1)};
+      const VH to[4] = {vh(i1, j), vh(i1, j1), vh(i, j1), vh(i, j)};
+      for (int k = 0; k < 4; ++k) {
+        m.set_vertex_handle(h[k], to[k]);
+        m.set_face_handle(h[k], f);
+        m.set_next_halfedge_handle(h[k], h[(k + 1) & 3]);  // sets the prev link too
+      }
+      // As add_face does: the face's halfedge ends at its first corner, where fv_range starts.
+      m.set_halfedge_handle(f, h[3]);
+      m.set_halfedge_handle(vh(i, j), h[0]);
+    }
+  }
+  // Boundary loops run against the faces' winding; a boundary vertex keeps its outgoing
+  // boundary halfedge (OpenMesh's is_boundary(vertex) relies on it).
+  struct Link {
+    HH h;
+    VH to;
+  };
+  std::vector<Link> loop;
+  auto close_loop = [&] {
+    for (const Link& l : loop) m.set_vertex_handle(l.h, l.to);
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      m.set_next_halfedge_handle(loop[k].h, loop[(k + 1) % loop.size()].h);
+      m.set_halfedge_handle(m.from_vertex_handle(loop[k].h), loop[k].h);
+    }
+    loop.clear();
+  };
+  // Along v = 0 towards lower i, along i = 0 towards higher j, along v = nv - 1 towards higher
+  // i, along i = nu - 1 towards lower j.
+  auto bottom = [&](Index i) { loop.push_back({uh(i, 0, 1), vh(i, 0)}); };
+  auto left = [&](Index j) { loop.push_back({vhh(0, j, 0), vh(0, j + 1 == nv ? 0 : j + 1)}); };
+  auto top = [&](Index i) { loop.push_back({uh(i, nv - 1, 0), vh(i + 1 == nu ? 0 : i + 1, nv - 1)}); };
+  auto right = [&](Index j) { loop.push_back({vhh(nu - 1, j, 1), vh(nu - 1, j)}); };
+  if (!periodic_u && !periodic_v) {
+    for (Index i = cu - 1; i >= 0; --i) bottom(i);
+    for (Index j = 0; j < cv; ++j) left(j);
+    for (Index i = 0; i < cu; ++i) top(i);
+    for (Index j = cv - 1; j >= 0; --j) right(j);
+    close_loop();
+  } else if (!periodic_v) {
+    for (Index i = nu - 1; i >= 0; --i) bottom(i);
+    close_loop();
+    for (Index i = 0; i < nu; ++i) top(i);
+    close_loop();
+  } else if (!periodic_u) {
+    for (Index j = 0; j < nv; ++j) left(j);
+    close_loop();
+    for (Index j = nv - 1; j >= 0; --j) right(j);
+    close_loop();
+  }
+  if (topology) *topology = std::move(t);
+  return m;
+}
 
 Mesh::FaceHandle face_with(const Mesh& mesh, Mesh::VertexHandle a, Mesh::VertexHandle b,
                            Mesh::VertexHandle c) {
@@ -321,63 +476,94 @@ Mesh::FaceHandle face_with(const Mesh& mesh, Mesh::VertexHandle a, Mesh::VertexH
   return FH();
 }
 
-GridTopology recover_grid(const Mesh& m, std::optional<GridOrientation> hint) {
-  const Counts counts = check_elements(m);
-  check_connected(m);
+namespace {
+
+// The grid walk. It runs along v first, so that for meshes stored row-major with j fastest
+// (as this library and most grid exporters write them) it reads memory in order: line 0 from
+// node (0, 0) through node (0, 1), then one strip of faces at a time towards growing i on the
+// side of cell (0, 0), following halfedges only (no searches). Every vertex and face is checked
+// to be reached exactly once. Nodes and edges come out row-major (j fastest) directly.
+GridTopology walk_grid(const Mesh& m, const Counts& counts, std::optional<GridOrientation> hint) {
   check_interior_valence(counts);
   const Shape shape = classify(m, counts);
   const Start start = hint ? hinted_start(m, shape, *hint) : canonical_start(m, shape);
   const std::size_t n = m.n_vertices();
 
-  // Row 0: the grid line from node (0, 0) through node (1, 0).
-  std::vector<VH> nodes{start.origin, start.u_next};
-  bool periodic_u = false;
+  // Node (0, 1) from the face of cell (0, 0): (0,0), (1,0), (1,1), (0,1) in the faces' winding
+  // when they follow u x v, else (1,0), (0,0), (0,1), (1,1).
+  const HH u0 = m.find_halfedge(start.origin, start.u_next);
+  const HH cell0 = start.sense ? u0 : m.opposite_halfedge_handle(u0);
+  if (!m.face_handle(cell0).is_valid())
+    vertex_error(start.origin, cat("the edge from vertex ", start.origin.idx(), " to vertex ",
+                                   start.u_next.idx(), " has no face: not a grid"));
+  const VH v_next =
+      m.to_vertex_handle(start.sense ? m.next_halfedge_handle(m.next_halfedge_handle(cell0))
+                                     : m.next_halfedge_handle(cell0));
+  // Along the line (0, j) -> (0, j + 1) the face of cell (0, j) lies on the other side than it
+  // does along (i, 0) -> (i + 1, 0).
+  const bool line_sense = !start.sense;
+
+  // Line 0 (i = 0), with its halfedges node (0, j) -> node (0, j + 1).
+  const HH first = m.find_halfedge(start.origin, v_next);
+  std::vector<VH> nodes;
+  nodes.reserve(n);
+  nodes.push_back(start.origin);
+  nodes.push_back(v_next);
+  std::vector<HH> line{first};
+  bool periodic_v = false;
   for (;;) {
-    VH next = straight_on(m, nodes[nodes.size() - 2], nodes.back());
+    const HH next = straight_on(m, line.back());
     if (!next.is_valid()) break;
-    if (next == start.origin) {
-      if (straight_on(m, nodes.back(), start.origin) != start.u_next)
+    const VH w = m.to_vertex_handle(next);
+    if (w == start.origin) {
+      const HH again = straight_on(m, next);
+      if (!again.is_valid() || m.to_vertex_handle(again) != v_next)
         vertex_error(start.origin, cat("the grid line through vertex ", start.origin.idx(),
                                        " does not close up smoothly"));
-      periodic_u = true;
+      line.push_back(next);
+      periodic_v = true;
       break;
     }
     if (nodes.size() >= n)
-      vertex_error(next, cat("the grid line through vertex ", next.idx(), " does not close up"));
-    nodes.push_back(next);
+      vertex_error(w, cat("the grid line through vertex ", w.idx(), " does not close up"));
+    nodes.push_back(w);
+    line.push_back(next);
   }
-  const Index nu = Index(nodes.size());
+  const Index nv = Index(nodes.size());
+  const Index cells_v = periodic_v ? nv : nv - 1;
 
-  // Further rows, one strip of faces at a time, on the side of cell (0, 0).
+  // Further lines i = 1, 2, ...; edge arrays are indexed like the nodes (i * nv + j).
   std::vector<Index> slot(n, -1);  // grid position of each vertex, -1 until reached
-  for (Index i = 0; i < nu; ++i) slot[std::size_t(nodes[std::size_t(i)].idx())] = i;
+  for (Index j = 0; j < nv; ++j) slot[std::size_t(nodes[std::size_t(j)].idx())] = j;
   std::vector<char> face_seen(m.n_faces(), 0);
   std::size_t faces_seen = 0;
-  const Index cells_u = periodic_u ? nu : nu - 1;
-  bool periodic_v = false;
-  for (Index j = 0;; ++j) {
-    std::vector<VH> up(static_cast<std::size_t>(nu));
-    auto place = [&](Index i, VH v) {
-      VH& s = up[std::size_t(i)];
+  std::vector<EH> u_edges, v_edges;
+  u_edges.reserve(n);
+  v_edges.reserve(n);
+  std::vector<VH> up(static_cast<std::size_t>(nv));
+  std::vector<HH> up_line(static_cast<std::size_t>(cells_v));
+  std::vector<EH> across(static_cast<std::size_t>(nv));
+  bool periodic_u = false;
+  for (Index i = 0;; ++i) {
+    for (Index j = 0; j < nv; ++j)
+      v_edges.push_back(j < cells_v ? m.edge_handle(line[std::size_t(j)]) : EH());
+    std::fill(up.begin(), up.end(), VH());
+    auto place = [&](Index j, VH v) {
+      VH& s = up[std::size_t(j)];
       if (s.is_valid() && s != v)
         vertex_error(v, cat("vertex ", v.idx(), " and vertex ", s.idx(),
-                            " both claim grid node (", i, ",", j + 1,
+                            " both claim grid node (", i + 1, ",", j,
                             "): the mesh is not a single structured grid"));
       s = v;
     };
     Index found = 0;
     VH missing;
-    for (Index i = 0; i < cells_u; ++i) {
-      VH a = nodes[std::size_t(j * nu + i)], b = nodes[std::size_t(j * nu + (i + 1) % nu)];
-      HH h = m.find_halfedge(a, b);
-      if (!h.is_valid())
-        vertex_error(a, cat("vertices ", a.idx(), " and ", b.idx(),
-                            " should be neighbours on the grid: the mesh is not a single "
-                            "structured grid"));
-      HH side = start.sense ? h : m.opposite_halfedge_handle(h);
-      FH f = m.face_handle(side);
+    for (Index j = 0; j < cells_v; ++j) {
+      const HH h = line[std::size_t(j)];  // node (i, j) -> node (i, j + 1)
+      const HH side = line_sense ? h : m.opposite_halfedge_handle(h);
+      const FH f = m.face_handle(side);
       if (!f.is_valid()) {
-        if (!missing.is_valid()) missing = a;
+        if (!missing.is_valid()) missing = m.from_vertex_handle(h);
         continue;
       }
       ++found;
@@ -387,44 +573,48 @@ GridTopology recover_grid(const Mesh& m, std::optional<GridOrientation> hint) {
                           "structured grid (a twisted seam?)"));
       face_seen[std::size_t(f.idx())] = 1;
       ++faces_seen;
-      HH n1 = m.next_halfedge_handle(side), n2 = m.next_halfedge_handle(n1);
-      VH c1 = m.to_vertex_handle(n1), c2 = m.to_vertex_handle(n2);
-      // Same winding: side = a->b, c1 = (i+1, j+1), c2 = (i, j+1). Reversed: side = b->a.
-      place(i, start.sense ? c2 : c1);
-      place((i + 1) % nu, start.sense ? c1 : c2);
+      const HH n1 = m.next_halfedge_handle(side), n2 = m.next_halfedge_handle(n1),
+               n3 = m.next_halfedge_handle(n2);
+      const VH c1 = m.to_vertex_handle(n1), c2 = m.to_vertex_handle(n2);
+      // side = a->b (a = (i, j), b = (i, j+1)): c1 = (i+1, j+1), c2 = (i+1, j), n2 the far edge
+      // backwards; side = b->a: c1 = (i+1, j), c2 = (i+1, j+1), n2 the far edge forwards.
+      place(j, line_sense ? c2 : c1);
+      place((j + 1) % nv, line_sense ? c1 : c2);
+      up_line[std::size_t(j)] = line_sense ? m.opposite_halfedge_handle(n2) : n2;
+      across[std::size_t(j)] = m.edge_handle(line_sense ? n3 : n1);
+      across[std::size_t((j + 1) % nv)] = m.edge_handle(line_sense ? n1 : n3);
     }
-    if (found == 0) break;
-    if (found < cells_u)
-      vertex_error(missing, cat("the grid's row through vertex ", missing.idx(),
-                                " has faces on one side only in part: the mesh is not a single "
-                                "structured grid"));
-    if (up[0] == nodes[0]) {
-      for (Index i = 0; i < nu; ++i)
-        if (up[std::size_t(i)] != nodes[std::size_t(i)])
-          vertex_error(up[std::size_t(i)],
-                       cat("the grid closes up along v with a shift at vertex ",
-                           up[std::size_t(i)].idx(), ": a twisted seam is not a tensor-product grid"));
-      periodic_v = true;
+    if (found == 0) {
+      u_edges.resize(v_edges.size());  // the last line has no u edges
       break;
     }
-    for (Index i = 0; i < nu; ++i) {
-      VH v = up[std::size_t(i)];
+    if (found < cells_v)
+      vertex_error(missing, cat("the grid's line through vertex ", missing.idx(),
+                                " has faces on one side only in part: the mesh is not a single "
+                                "structured grid"));
+    u_edges.insert(u_edges.end(), across.begin(), across.end());
+    if (up[0] == nodes[0]) {
+      for (Index j = 0; j < nv; ++j)
+        if (up[std::size_t(j)] != nodes[std::size_t(j)])
+          vertex_error(up[std::size_t(j)],
+                       cat("the grid closes up along u with a shift at vertex ",
+                           up[std::size_t(j)].idx(), ": a twisted seam is not a tensor-product grid"));
+      periodic_u = true;
+      break;
+    }
+    for (Index j = 0; j < nv; ++j) {
+      VH v = up[std::size_t(j)];
       Index& s = slot[std::size_t(v.idx())];
       if (s >= 0)
         vertex_error(v, cat("vertex ", v.idx(), " is reached twice while walking the grid, as node (",
-                            s % nu, ",", s / nu, ") and as node (", i, ",", j + 1,
+                            s / nv, ",", s % nv, ") and as node (", i + 1, ",", j,
                             "): the mesh is not a single structured grid (a twisted seam?)"));
       s = Index(nodes.size());
       nodes.push_back(v);
     }
+    line.assign(up_line.begin(), up_line.end());
   }
 
-  GridTopology g;
-  g.nu = nu;
-  g.nv = Index(nodes.size()) / nu;
-  g.periodic_u = periodic_u;
-  g.periodic_v = periodic_v;
-  g.faces_follow_uv = start.sense;
   if (nodes.size() != n)
     for (VH v : m.vertices())
       if (slot[std::size_t(v.idx())] < 0)
@@ -439,12 +629,30 @@ GridTopology recover_grid(const Mesh& m, std::optional<GridOrientation> hint) {
   if ((shape == Shape::rectangle && periodic != 0) || (shape == Shape::tube && periodic != 1) ||
       (shape == Shape::torus && periodic != 2))
     throw InputError("the mesh's grid lines do not match its boundary: not a single structured grid");
-  // The walk stored lines of constant j one after another; the grid is row-major with j fastest.
-  g.nodes.resize(nodes.size());
-  for (Index j = 0; j < g.nv; ++j)
-    for (Index i = 0; i < nu; ++i)
-      g.nodes[std::size_t(i * g.nv + j)] = nodes[std::size_t(j * nu + i)];
+  GridTopology g;
+  g.nu = Index(nodes.size()) / nv;
+  g.nv = nv;
+  g.periodic_u = periodic_u;
+  g.periodic_v = periodic_v;
+  g.faces_follow_uv = start.sense;
+  g.nodes = std::move(nodes);
+  g.u_edges = std::move(u_edges);
+  g.v_edges = std::move(v_edges);
   return g;
+}
+
+}  // namespace
+
+GridTopology recover_grid(const Mesh& m, std::optional<GridOrientation> hint) {
+  const Counts counts = check_elements(m);
+  try {
+    return walk_grid(m, counts, hint);
+  } catch (const InputError&) {
+    // A mesh of several pieces fails somewhere in the walk; the pieces are the cause to name.
+    // (A walk that succeeds reaches every vertex, so the mesh is connected.)
+    check_connected(m);
+    throw;
+  }
 }
 
 }  // namespace nurbsub

@@ -54,7 +54,36 @@ struct Axis {
   Index lines() const { return along_u ? g.nv : g.nu; }
   bool periodic() const { return along_u ? g.periodic_u : g.periodic_v; }
   VH node(Index e, Index k) const { return along_u ? g.node(e, k) : g.node(k, e); }
+  // The edge from point e to e + 1 of line k.
+  Mesh::EdgeHandle edge(Index e, Index k) const {
+    return along_u ? g.u_edge(e, k) : g.v_edge(k, e);
+  }
+  Index cells() const { return along_u ? g.cells_u() : g.cells_v(); }
+  // Calls f(e, k) for e < count and every line k in the grid's row-major order, so that large
+  // property arrays are walked through rather than jumped across.
+  template <class F>
+  void for_each(Index count, F f) const {
+    if (along_u) {
+      for (Index e = 0; e < count; ++e)
+        for (Index k = 0; k < lines(); ++k) f(e, k);
+    } else {
+      for (Index k = 0; k < lines(); ++k)
+        for (Index e = 0; e < count; ++e) f(e, k);
+    }
+  }
 };
+
+// The value of line 0 for each e < count, once every line has been found to carry the same
+// bits; `explain` (a slow scan that throws naming the element) is called if one does not.
+template <class Value, class Explain>
+std::vector<double> constant_strips(const Axis& ax, Index count, Value value, Explain explain) {
+  std::vector<double> out(static_cast<std::size_t>(count));
+  for (Index e = 0; e < count; ++e) out[std::size_t(e)] = value(e, 0);
+  bool same = true;
+  ax.for_each(count, [&](Index e, Index k) { same &= same_bits(value(e, k), out[std::size_t(e)]); });
+  if (!same) explain();
+  return out;
+}
 
 std::string grid_words(Index nu, Index nv, bool pu, bool pv) {
   return cat(nu, " x ", nv, " (", pu ? "periodic" : "open", " x ", pv ? "periodic" : "open", ")");
@@ -184,62 +213,46 @@ void check_grid_matches(const GridTopology& g, const KnotJson& k, const std::str
 // The intervals carried by one direction's edges or vertices, each strip checked to be constant.
 std::vector<double> strip_intervals(const Mesh& mesh, const Axis& ax, int degree) {
   const Index n = ax.points(), lines = ax.lines();
-  const bool odd = degree % 2 == 1;
-  std::vector<double> out;
-  if (odd) {
+  if (degree % 2 == 1) {
     OpenMesh::EPropHandleT<double> h;
     if (!find_property(mesh, h, kEdgeIntervalProperty))
       throw InputError(cat("the mesh has knot data (", kKnotsProperty, ") but no edge property ",
                            kEdgeIntervalProperty, " for the odd degree along ", ax.name()));
-    auto edge_value = [&](Index e, Index k) {
-      return mesh.property(h, mesh.edge_handle(mesh.find_halfedge(ax.node(e, k),
-                                                                  ax.node((e + 1) % n, k))));
-    };
-    const Index cells = ax.periodic() ? n : n - 1;
-    for (Index e = 0; e < cells; ++e) {
-      const double first = edge_value(e, 0);
-      double prev = first;
-      for (Index k = 1; k < lines; ++k) {
-        const double cur = edge_value(e, k);
-        if (!same_bits(cur, prev)) {
-          auto f = face_with(mesh, ax.node(e, k), ax.node((e + 1) % n, k), ax.node(e, k - 1));
-          throw MeshElementError(
-              MeshElementError::Element::face, f.idx(),
-              cat("face ", f.idx(), ": its two ", ax.name(), " edges carry different knot intervals (",
-                  shortest(prev), " and ", shortest(cur), " in ", kEdgeIntervalProperty,
-                  "); every edge of a strip must carry the same interval"));
-        }
-        prev = cur;
-      }
-      out.push_back(first);
-    }
-    return out;
+    auto value = [&](Index e, Index k) { return mesh.property(h, ax.edge(e, k)); };
+    return constant_strips(ax, ax.cells(), value, [&] {
+      for (Index e = 0; e < ax.cells(); ++e)
+        for (Index k = 1; k < lines; ++k)
+          if (!same_bits(value(e, k), value(e, k - 1))) {
+            auto f = face_with(mesh, ax.node(e, k), ax.node((e + 1) % n, k), ax.node(e, k - 1));
+            throw MeshElementError(
+                MeshElementError::Element::face, f.idx(),
+                cat("face ", f.idx(), ": its two ", ax.name(),
+                    " edges carry different knot intervals (", shortest(value(e, k - 1)), " and ",
+                    shortest(value(e, k)), " in ", kEdgeIntervalProperty,
+                    "); every edge of a strip must carry the same interval"));
+          }
+    });
   }
   const char* name = ax.along_u ? kUIntervalProperty : kVIntervalProperty;
   OpenMesh::VPropHandleT<double> h;
   if (!find_property(mesh, h, name))
     throw InputError(cat("the mesh has knot data (", kKnotsProperty, ") but no vertex property ",
                          name, " for the even degree along ", ax.name()));
-  for (Index e = 0; e < n; ++e) {
-    const double first = mesh.property(h, ax.node(e, 0));
-    double prev = first;
-    for (Index k = 1; k < lines; ++k) {
-      const double cur = mesh.property(h, ax.node(e, k));
-      if (!same_bits(cur, prev)) {
-        const Index side = e + 1 < n || ax.periodic() ? (e + 1) % n : e - 1;
-        auto f = face_with(mesh, ax.node(e, k - 1), ax.node(e, k), ax.node(side, k));
-        throw MeshElementError(
-            MeshElementError::Element::face, f.idx(),
-            cat("face ", f.idx(), ": vertices ", ax.node(e, k - 1).idx(), " and ",
-                ax.node(e, k).idx(), " carry different ", ax.name(), " knot intervals (",
-                shortest(prev), " and ", shortest(cur), " in ", name,
-                "); every vertex of a strip must carry the same interval"));
-      }
-      prev = cur;
-    }
-    out.push_back(first);
-  }
-  return out;
+  auto value = [&](Index e, Index k) { return mesh.property(h, ax.node(e, k)); };
+  return constant_strips(ax, n, value, [&] {
+    for (Index e = 0; e < n; ++e)
+      for (Index k = 1; k < lines; ++k)
+        if (!same_bits(value(e, k), value(e, k - 1))) {
+          const Index side = e + 1 < n || ax.periodic() ? (e + 1) % n : e - 1;
+          auto f = face_with(mesh, ax.node(e, k - 1), ax.node(e, k), ax.node(side, k));
+          throw MeshElementError(
+              MeshElementError::Element::face, f.idx(),
+              cat("face ", f.idx(), ": vertices ", ax.node(e, k - 1).idx(), " and ",
+                  ax.node(e, k).idx(), " carry different ", ax.name(), " knot intervals (",
+                  shortest(value(e, k - 1)), " and ", shortest(value(e, k)), " in ", name,
+                  "); every vertex of a strip must carry the same interval"));
+        }
+  });
 }
 
 Direction direction_from_mesh(const Mesh& mesh, const Axis& ax, const DirectionJson& dj) {
@@ -262,7 +275,20 @@ Direction direction_from_mesh(const Mesh& mesh, const Axis& ax, const DirectionJ
 struct GridSurface {
   GridTopology grid;
   Surface surface;
+  bool in_place = false;  // surface.points left empty: the mesh's points are the grid
 };
+
+// Whether grid node (i, j) is vertex i * nv + j throughout.
+bool nodes_in_order(const GridTopology& g) {
+  for (std::size_t p = 0; p < g.nodes.size(); ++p)
+    if (g.nodes[p].idx() != int(p)) return false;
+  return true;
+}
+
+// The mesh's points array as a grid (3 doubles per point: checked by build_grid_mesh).
+ConstGridView points_view(const Mesh& mesh, const GridTopology& g) {
+  return {g.nu, g.nv, 3, mesh.points()->data()};
+}
 
 Grid grid_points(const Mesh& mesh, const GridTopology& g) {
   Grid points(g.nu, g.nv, 3);
@@ -308,12 +334,15 @@ CommentData read_comment(const Mesh& mesh, const std::string& text) {
                            " vertices"));
     c.weights.resize(std::size_t(g.nu * g.nv));
     for (Index p = 0; p < g.nu * g.nv; ++p)
-      c.weights[std::size_t(p)] = k.weights[std::size_t(g.nodes[std::size_t(p)].idx())];
+      c.weights[std::size_t(p)] = k.weights[std::size_t(g.node(p / g.nv, p % g.nv).idx())];
   }
   return c;
 }
 
-GridSurface read_grid_surface(const Mesh& mesh, const MeshDefaults& defaults) {
+// With `in_place`, points are left in the mesh when its vertices are the grid's nodes in
+// order and there are no weights (GridSurface::in_place tells); they are checked there.
+GridSurface read_grid_surface(const Mesh& mesh, const MeshDefaults& defaults,
+                              bool in_place = false) {
   const std::optional<std::string> text = knot_text(mesh);
   const std::string where = cat("knot data (mesh property ", kKnotsProperty, ")");
   std::optional<KnotJson> k;
@@ -336,8 +365,13 @@ GridSurface read_grid_surface(const Mesh& mesh, const MeshDefaults& defaults) {
     s.u = Direction::uniform(defaults.degree_u, g.nu, g.periodic_u, true);
     s.v = Direction::uniform(defaults.degree_v, g.nv, g.periodic_v, true);
   }
-  s.points = grid_points(mesh, g);
   OpenMesh::VPropHandleT<double> w;
+  if (in_place && !find_property(mesh, w, kWeightProperty) && nodes_in_order(g)) {
+    validate(s.u, s.v, points_view(mesh, g), {}, "mesh", false);
+    r.in_place = true;
+    return r;
+  }
+  s.points = grid_points(mesh, g);
   if (find_property(mesh, w, kWeightProperty)) {
     s.weights.resize(std::size_t(g.nu * g.nv));
     for (Index i = 0; i < g.nu; ++i)
@@ -382,51 +416,64 @@ void make_knot_data_persistent(Mesh& mesh) {
   if (mesh.get_property_handle(m, kKnotsProperty)) mesh.mproperty(m).set_persistent(true);
 }
 
-void set_knot_data(Mesh& mesh, const GridTopology& g, const Direction& u, const Direction& v,
-                   const std::vector<double>& weights) {
-  for (const Axis& ax : {Axis{g, true}, Axis{g, false}}) {
-    const Direction& d = ax.along_u ? u : v;
-    if (d.point_count() != ax.points() || d.periodic != ax.periodic())
-      throw InputError(cat(ax.name(), " knots describe ", d.point_count(), " ",
-                           d.periodic ? "periodic" : "open", " points, the mesh grid has ",
-                           ax.points(), " ", ax.periodic() ? "periodic" : "open"));
-  }
-  if (!weights.empty() && Index(weights.size()) != g.nu * g.nv)
-    throw InputError(cat(weights.size(), " weights for a grid of ", g.nu * g.nv, " points"));
-  remove_knot_data(mesh);
+namespace {
 
-  if (u.degree % 2 == 1 || v.degree % 2 == 1) {
-    OpenMesh::EPropHandleT<double> e;
-    mesh.add_property(e, kEdgeIntervalProperty);
-    mesh.property(e).set_persistent(true);
-    for (auto eh : mesh.edges()) mesh.property(e, eh) = std::numeric_limits<double>::quiet_NaN();
+template <class Handle>
+Handle add_persistent(Mesh& mesh, const char* name) {
+  Handle h;
+  mesh.add_property(h, name);
+  mesh.property(h).set_persistent(true);
+  return h;
+}
+
+// The (empty, persistent) properties that knot data of these degrees needs.
+void add_knot_properties(Mesh& mesh, int degree_u, int degree_v, bool rational) {
+  if (degree_u % 2 == 1 || degree_v % 2 == 1)
+    add_persistent<OpenMesh::EPropHandleT<double>>(mesh, kEdgeIntervalProperty);
+  if (degree_u % 2 == 0) add_persistent<OpenMesh::VPropHandleT<double>>(mesh, kUIntervalProperty);
+  if (degree_v % 2 == 0) add_persistent<OpenMesh::VPropHandleT<double>>(mesh, kVIntervalProperty);
+  if (rational) add_persistent<OpenMesh::VPropHandleT<double>>(mesh, kWeightProperty);
+  OpenMesh::MPropHandleT<std::string> m;
+  mesh.add_property(m, kKnotsProperty);
+  mesh.mproperty(m).set_persistent(true);
+}
+
+// Writes the knot data into the properties add_knot_properties made, in memory order.
+void fill_knot_properties(Mesh& mesh, const GridTopology& g, const Direction& u,
+                          const Direction& v, const std::vector<double>& weights) {
+  OpenMesh::EPropHandleT<double> e;
+  if (find_property(mesh, e, kEdgeIntervalProperty)) {
+    // Each edge is written once, node by node: its interval, or NaN along an even-degree
+    // direction.
+    std::vector<double> along[2];
     for (const Axis& ax : {Axis{g, true}, Axis{g, false}}) {
       const Direction& d = ax.along_u ? u : v;
-      if (d.degree % 2 == 0) continue;
-      const Index n = ax.points(), cells = ax.periodic() ? n : n - 1;
-      const Layout lay = layout(d.degree, d.periodic, n);
-      for (Index i = 0; i < cells; ++i)
-        for (Index k = 0; k < ax.lines(); ++k)
-          mesh.property(e, mesh.edge_handle(mesh.find_halfedge(ax.node(i, k),
-                                                               ax.node((i + 1) % n, k)))) =
-              d.intervals[std::size_t(lay.lo + i)];
+      const Layout lay = layout(d.degree, d.periodic, ax.points());
+      for (Index i = 0; i < ax.cells(); ++i)
+        along[ax.along_u ? 0 : 1].push_back(d.degree % 2 == 1
+                                                 ? d.intervals[std::size_t(lay.lo + i)]
+                                                 : std::numeric_limits<double>::quiet_NaN());
     }
+    const Index cu = g.cells_u(), cv = g.cells_v();
+    for (Index i = 0; i < g.nu; ++i)
+      for (Index j = 0; j < g.nv; ++j) {
+        if (i < cu) mesh.property(e, g.u_edge(i, j)) = along[0][std::size_t(i)];
+        if (j < cv) mesh.property(e, g.v_edge(i, j)) = along[1][std::size_t(j)];
+      }
   }
   for (const Axis& ax : {Axis{g, true}, Axis{g, false}}) {
     const Direction& d = ax.along_u ? u : v;
     if (d.degree % 2 == 1) continue;
     OpenMesh::VPropHandleT<double> p;
-    mesh.add_property(p, ax.along_u ? kUIntervalProperty : kVIntervalProperty);
-    mesh.property(p).set_persistent(true);
+    find_property(mesh, p, ax.along_u ? kUIntervalProperty : kVIntervalProperty);
     const Layout lay = layout(d.degree, d.periodic, ax.points());
-    for (Index i = 0; i < ax.points(); ++i)
-      for (Index k = 0; k < ax.lines(); ++k)
-        mesh.property(p, ax.node(i, k)) = d.intervals[std::size_t(lay.lo + i)];
+    ax.for_each(ax.points(), [&](Index i, Index k) {
+      mesh.property(p, ax.node(i, k)) = d.intervals[std::size_t(lay.lo + i)];
+    });
   }
   if (!weights.empty()) {
     OpenMesh::VPropHandleT<double> w;
-    mesh.add_property(w, kWeightProperty);
-    mesh.property(w).set_persistent(true);
+    find_property(mesh, w, kWeightProperty);
     for (Index i = 0; i < g.nu; ++i)
       for (Index j = 0; j < g.nv; ++j)
         mesh.property(w, g.node(i, j)) = weights[std::size_t(i * g.nv + j)];
@@ -445,29 +492,80 @@ void set_knot_data(Mesh& mesh, const GridTopology& g, const Direction& u, const 
     j[ax.name()] = dj;
   }
   OpenMesh::MPropHandleT<std::string> m;
-  mesh.add_property(m, kKnotsProperty);
-  mesh.mproperty(m).set_persistent(true);
+  find_property(mesh, m, kKnotsProperty);
   mesh.property(m) = j.dump();
+}
+
+void check_knots_fit(const GridTopology& g, const Direction& u, const Direction& v,
+                     const std::vector<double>& weights) {
+  for (const Axis& ax : {Axis{g, true}, Axis{g, false}}) {
+    const Direction& d = ax.along_u ? u : v;
+    if (d.point_count() != ax.points() || d.periodic != ax.periodic())
+      throw InputError(cat(ax.name(), " knots describe ", d.point_count(), " ",
+                           d.periodic ? "periodic" : "open", " points, the mesh grid has ",
+                           ax.points(), " ", ax.periodic() ? "periodic" : "open"));
+  }
+  if (!weights.empty() && Index(weights.size()) != g.nu * g.nv)
+    throw InputError(cat(weights.size(), " weights for a grid of ", g.nu * g.nv, " points"));
+}
+
+}  // namespace
+
+void set_knot_data(Mesh& mesh, const GridTopology& g, const Direction& u, const Direction& v,
+                   const std::vector<double>& weights) {
+  check_knots_fit(g, u, v, weights);
+  remove_knot_data(mesh);
+  add_knot_properties(mesh, u.degree, v.degree, !weights.empty());
+  fill_knot_properties(mesh, g, u, v, weights);
 }
 
 Mesh surface_to_mesh(const Surface& s) {
   validate(s, "surface", false);
   if (s.points.dim > 3)
     throw InputError(cat("a mesh holds 3D points, the surface has ", s.points.dim, " coordinates"));
-  Mesh mesh = grid_to_plain_mesh(s.points, s.u.periodic, s.v.periodic);
   GridTopology g;
-  g.nu = s.points.nu;
-  g.nv = s.points.nv;
-  g.periodic_u = s.u.periodic;
-  g.periodic_v = s.v.periodic;
-  g.nodes.reserve(std::size_t(g.nu * g.nv));
-  for (Index p = 0; p < g.nu * g.nv; ++p) g.nodes.push_back(mesh.vertex_handle(unsigned(p)));
-  set_knot_data(mesh, g, s.u, s.v, s.weights);
+  Mesh mesh = build_grid_mesh(s.points, s.u.periodic, s.v.periodic, &g, [&](Mesh& m) {
+    add_knot_properties(m, s.u.degree, s.v.degree, s.rational());
+  });
+  check_knots_fit(g, s.u, s.v, s.weights);
+  fill_knot_properties(mesh, g, s.u, s.v, s.weights);
   return mesh;
 }
 
 Surface mesh_to_surface(const Mesh& mesh, const MeshDefaults& defaults) {
   return read_grid_surface(mesh, defaults).surface;
+}
+
+namespace {
+
+// One level straight from the mesh's points into the new mesh's: the same steps and checks as
+// subdivide() and surface_to_mesh(), without the two grids in between. (One named result, so
+// that it is constructed in place: OpenMesh meshes have no move constructor.)
+Mesh subdivide_in_place(const Mesh& mesh, const GridSurface& gs, const SubdivideOptions& opt) {
+  const Surface& s = gs.surface;
+  const ConstGridView in = points_view(mesh, gs.grid);
+  validate(s.u, s.v, in, {}, "surface", opt.level.multiplicity != Multiplicity::grow);
+  LevelOptions lo = opt.level;
+  lo.ratios.clear();  // as subdivide(): per-interval ratios are a curve option
+  const LevelPlan pu = plan_level(s.u, lo), pv = plan_level(s.v, lo);
+  const Stencil su = compile_stencil(pu), sv = compile_stencil(pv);
+  const Direction &u = pu.output, &v = pv.output;
+  GridTopology g;
+  Mesh out = build_grid_mesh(
+      su.output_size, sv.output_size, u.periodic, v.periodic,
+      [&](GridView points) { apply_tensor_into(su, sv, in, points); }, &g,
+      [&](Mesh& m) { add_knot_properties(m, u.degree, v.degree, false); });
+  check_knots_fit(g, u, v, {});
+  fill_knot_properties(out, g, u, v, {});
+  return out;
+}
+
+}  // namespace
+
+Mesh subdivide_mesh(const Mesh& mesh, const SubdivideOptions& opt, const MeshDefaults& defaults) {
+  const GridSurface gs = read_grid_surface(mesh, defaults, opt.levels == 1);
+  if (!gs.in_place) return surface_to_mesh(subdivide(gs.surface, opt));
+  return subdivide_in_place(mesh, gs, opt);
 }
 
 std::optional<std::string> knot_comment_json(const Mesh& mesh) {
@@ -487,7 +585,7 @@ std::optional<std::string> knot_comment_json(const Mesh& mesh) {
   if (s.rational()) {
     std::vector<double> by_vertex(mesh.n_vertices());
     for (Index p = 0; p < g.nu * g.nv; ++p)
-      by_vertex[std::size_t(g.nodes[std::size_t(p)].idx())] = s.weights[std::size_t(p)];
+      by_vertex[std::size_t(g.node(p / g.nv, p % g.nv).idx())] = s.weights[std::size_t(p)];
     j["weights"] = by_vertex;
   }
   return j.dump();

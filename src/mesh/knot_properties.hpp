@@ -45,6 +45,13 @@ Mesh surface_to_mesh(const Surface& s);
 // Throws MeshElementError / InputError naming the element or property at fault.
 Surface mesh_to_surface(const Mesh& mesh, const MeshDefaults& defaults = {});
 
+// surface_to_mesh(subdivide(mesh_to_surface(mesh, defaults), opt)), the same mesh bit for bit,
+// faster for one level of a polynomial grid whose vertices are its nodes in order (as
+// surface_to_mesh and most grid exporters number them): the input points are read in place and
+// the new points computed straight into the new mesh, with no grid in between.
+Mesh subdivide_mesh(const Mesh& mesh, const SubdivideOptions& opt = {},
+                    const MeshDefaults& defaults = {});
+
 // Whether the mesh carries the "nurbsub:knots" mesh property.
 bool has_knot_data(const Mesh& mesh);
 

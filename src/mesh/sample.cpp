@@ -1,5 +1,7 @@
 #include "mesh/sample.hpp"
 
+#include "mesh/grid_mesh.hpp"
+
 #include <sstream>
 
 #include "kernel/errors.hpp"
@@ -93,38 +95,7 @@ Grid sample_surface(const Surface& s, Index su, Index sv) {
 }
 
 Mesh grid_to_plain_mesh(const Grid& g, bool periodic_u, bool periodic_v) {
-  if (g.dim > 3) {
-    std::ostringstream m;
-    m << "a mesh holds 3D points, the grid has " << g.dim << " coordinates";
-    throw InputError(m.str());
-  }
-  for (int axis = 0; axis < 2; ++axis) {
-    const Index n = axis == 0 ? g.nu : g.nv;
-    const bool periodic = axis == 0 ? periodic_u : periodic_v;
-    if (n < (periodic ? 3 : 2)) {
-      std::ostringstream m;
-      m << "a grid mesh needs at least " << (periodic ? 3 : 2) << " points along "
-        << (axis == 0 ? "u" : "v") << " (" << (periodic ? "periodic" : "open") << "), got " << n;
-      throw InputError(m.str());
-    }
-  }
-  const Index cu = periodic_u ? g.nu : g.nu - 1, cv = periodic_v ? g.nv : g.nv - 1;
-  Mesh mesh;
-  mesh.reserve(std::size_t(g.nu * g.nv), std::size_t(cu * g.nv + cv * g.nu),
-               std::size_t(cu * cv));
-  for (Index i = 0; i < g.nu; ++i)
-    for (Index j = 0; j < g.nv; ++j) {
-      Mesh::Point p(0.0, 0.0, 0.0);
-      for (int c = 0; c < g.dim; ++c) p[c] = g.point(i, j)[c];
-      mesh.add_vertex(p);
-    }
-  auto vertex = [&](Index i, Index j) {
-    return mesh.vertex_handle(unsigned((i % g.nu) * g.nv + j % g.nv));
-  };
-  for (Index i = 0; i < cu; ++i)
-    for (Index j = 0; j < cv; ++j)
-      mesh.add_face(vertex(i, j), vertex(i + 1, j), vertex(i + 1, j + 1), vertex(i, j + 1));
-  return mesh;
+  return build_grid_mesh(g, periodic_u, periodic_v);
 }
 
 }  // namespace nurbsub

@@ -1,5 +1,6 @@
 #include "surface/surface.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -7,42 +8,65 @@
 
 namespace nurbsub {
 
-void validate(const Surface& s, const std::string& what, bool check_multiplicity) {
-  validate(s.u, what + " (u)", check_multiplicity);
-  validate(s.v, what + " (v)", check_multiplicity);
-  const Index nu = s.u.point_count(), nv = s.v.point_count();
-  if (s.points.nu != nu || s.points.nv != nv) {
+namespace {
+
+// `stored`: how many coordinates the points' storage holds.
+void validate_surface(const Direction& u, const Direction& v, ConstGridView points,
+                      std::size_t stored, const std::vector<double>& weights,
+                      const std::string& what, bool check_multiplicity) {
+  validate(u, what + " (u)", check_multiplicity);
+  validate(v, what + " (v)", check_multiplicity);
+  const Index nu = u.point_count(), nv = v.point_count();
+  if (points.nu != nu || points.nv != nv) {
     std::ostringstream m;
-    m << what << ": grid of " << s.points.nu << " x " << s.points.nv
+    m << what << ": grid of " << points.nu << " x " << points.nv
       << " points, but the knots describe " << nu << " x " << nv;
     throw InputError(m.str());
   }
-  if (s.points.dim < 1) throw InputError(what + ": points have no coordinates");
-  if (s.points.coords.size() != std::size_t(nu * nv * s.points.dim))
-    throw InputError(what + ": the grid holds " + std::to_string(s.points.coords.size()) +
+  if (points.dim < 1) throw InputError(what + ": points have no coordinates");
+  if (stored != std::size_t(nu * nv * points.dim))
+    throw InputError(what + ": the grid holds " + std::to_string(stored) +
                      " coordinates, not nu * nv * dim");
-  for (Index i = 0; i < nu; ++i)
-    for (Index j = 0; j < nv; ++j)
-      for (int k = 0; k < s.points.dim; ++k)
-        if (!std::isfinite(s.points.point(i, j)[k])) {
-          std::ostringstream m;
-          m << what << ": point [" << i << "][" << j << "] has a non-finite coordinate";
-          throw InputError(m.str());
-        }
-  if (!s.weights.empty()) {
-    if (Index(s.weights.size()) != nu * nv) {
+  // One flat pass (it vectorizes); the point at fault is located only when there is one.
+  const std::size_t count = std::size_t(nu * nv * points.dim);
+  bool finite = true;
+  for (std::size_t k = 0; k < count; ++k) finite &= std::isfinite(points.data[k]);
+  if (!finite)
+    for (std::size_t k = 0; k < count; ++k)
+      if (!std::isfinite(points.data[k])) {
+        const Index p = Index(k) / points.dim;
+        std::ostringstream m;
+        m << what << ": point [" << p / nv << "][" << p % nv << "] has a non-finite coordinate";
+        throw InputError(m.str());
+      }
+  if (!weights.empty()) {
+    if (Index(weights.size()) != nu * nv) {
       std::ostringstream m;
-      m << what << ": " << s.weights.size() << " weights for " << nu * nv << " points";
+      m << what << ": " << weights.size() << " weights for " << nu * nv << " points";
       throw InputError(m.str());
     }
-    for (std::size_t i = 0; i < s.weights.size(); ++i)
-      if (!(s.weights[i] > 0) || !std::isfinite(s.weights[i])) {
+    for (std::size_t i = 0; i < weights.size(); ++i)
+      if (!(weights[i] > 0) || !std::isfinite(weights[i])) {
         std::ostringstream m;
         m << what << ": weight [" << Index(i) / nv << "][" << Index(i) % nv << "] ("
-          << s.weights[i] << ") is not a positive number";
+          << weights[i] << ") is not a positive number";
         throw InputError(m.str());
       }
   }
+}
+
+}  // namespace
+
+void validate(const Surface& s, const std::string& what, bool check_multiplicity) {
+  validate_surface(s.u, s.v, view(s.points), s.points.coords.size(), s.weights, what,
+                   check_multiplicity);
+}
+
+void validate(const Direction& u, const Direction& v, ConstGridView points,
+              const std::vector<double>& weights, const std::string& what,
+              bool check_multiplicity) {
+  validate_surface(u, v, points, std::size_t(points.nu * points.nv * std::max(points.dim, 0)),
+                   weights, what, check_multiplicity);
 }
 
 Grid to_homogeneous(const Grid& g, const std::vector<double>& w) {
@@ -61,13 +85,20 @@ Grid from_homogeneous(const Grid& h, std::vector<double>& w_out) {
 Surface subdivide(const Surface& s, const SubdivideOptions& opt) {
   validate(s, "surface", opt.level.multiplicity != Multiplicity::grow);
   if (opt.levels < 0) throw InputError("the number of levels is negative");
-  Surface cur = s;
-  Grid g = s.rational() ? to_homogeneous(s.points, s.weights) : s.points;
+  if (opt.levels == 0) return s;
+  Surface cur;
+  cur.u = s.u;
+  cur.v = s.v;
+  // The first level reads the caller's grid in place (or its homogeneous form): no copy of the
+  // input, which would cost as much as the level itself.
+  Grid g = s.rational() ? to_homogeneous(s.points, s.weights) : Grid();
+  const Grid* in = s.rational() ? &g : &s.points;
   LevelOptions lo = opt.level;
   lo.ratios.clear();  // per-interval ratios are a curve option; surfaces use one ratio
   for (int l = 0; l < opt.levels; ++l) {
     LevelPlan pu = plan_level(cur.u, lo), pv = plan_level(cur.v, lo);
-    g = apply_tensor(compile_stencil(pu), compile_stencil(pv), g);
+    g = apply_tensor(compile_stencil(pu), compile_stencil(pv), *in);
+    in = &g;
     cur.u = pu.output;
     cur.v = pv.output;
   }

@@ -21,6 +21,23 @@ struct Grid {
   const double* point(Index i, Index j) const { return coords.data() + (i * nv + j) * dim; }
 };
 
+// A grid stored elsewhere, row-major with `dim` doubles per point (an OpenMesh points array is
+// one with dim 3). The views do not own their data.
+struct ConstGridView {
+  Index nu = 0, nv = 0;
+  int dim = 0;
+  const double* data = nullptr;
+  const double* point(Index i, Index j) const { return data + (i * nv + j) * dim; }
+};
+struct GridView {
+  Index nu = 0, nv = 0;
+  int dim = 0;
+  double* data = nullptr;
+  double* point(Index i, Index j) const { return data + (i * nv + j) * dim; }
+};
+inline ConstGridView view(const Grid& g) { return {g.nu, g.nv, g.dim, g.coords.data()}; }
+inline GridView view(Grid& g) { return {g.nu, g.nv, g.dim, g.coords.data()}; }
+
 struct Surface {
   Direction u, v;
   Grid points;
@@ -30,6 +47,10 @@ struct Surface {
 
 void validate(const Surface& s, const std::string& what = "surface",
               bool check_multiplicity = true);
+// The same checks on a surface whose points are stored elsewhere.
+void validate(const Direction& u, const Direction& v, ConstGridView points,
+              const std::vector<double>& weights, const std::string& what,
+              bool check_multiplicity);
 
 Grid to_homogeneous(const Grid& g, const std::vector<double>& w);
 Grid from_homogeneous(const Grid& h, std::vector<double>& w_out);
@@ -48,6 +69,10 @@ Grid apply_tensor(const Stencil& su, const Stencil& sv, const Grid& in, int thre
 // be `in`.
 void apply_tensor(const Stencil& su, const Stencil& sv, const Grid& in, Grid& out,
                   int threads = 1);
+
+// The same between views: `out` must have the output's shape and must not overlap `in`.
+void apply_tensor_into(const Stencil& su, const Stencil& sv, ConstGridView in, GridView out,
+                       int threads = 1);
 
 Surface subdivide(const Surface& s, const SubdivideOptions& opt = {});
 

@@ -13,10 +13,7 @@
 #include <thread>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
+#include "kernel/memory.hpp"
 #include "kernel/stencil_kernels.hpp"
 #include "surface/surface.hpp"
 
@@ -29,22 +26,6 @@ namespace {
 // (docs/performance.md): 25 MB outputs are 25% faster with ordinary stores, 37 MB ones 25%
 // faster streamed, 100 MB ones 40%.
 constexpr double kStreamBytes = 32e6;
-
-// Large outputs are new memory that is about to be written in full: ask for transparent huge
-// pages (where the system has them on request), so that touching it costs one page fault per
-// 2 MB instead of one per 4 KB.
-void advise_huge_pages(void* p, std::size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t page = 4096;
-  if (bytes < (std::size_t(8) << 20)) return;
-  const std::uintptr_t b = (reinterpret_cast<std::uintptr_t>(p) + page - 1) / page * page;
-  const std::uintptr_t e = (reinterpret_cast<std::uintptr_t>(p) + bytes) / page * page;
-  if (e > b) madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
-#else
-  (void)p;
-  (void)bytes;
-#endif
-}
 
 // The nonzero terms of each output row along u, in table order.
 struct RowTerms {
@@ -72,7 +53,7 @@ RowTerms row_terms(const Stencil& su) {
 
 class MidCache {
  public:
-  MidCache(const Stencil& sv, const Grid& in, Index slots)
+  MidCache(const Stencil& sv, ConstGridView in, Index slots)
       : sv_(sv), in_(in), len_(sv.output_size * in.dim),
         // Rows padded to a multiple of 8 doubles (64 bytes) so that rows start on cache lines
         // relative to each other.
@@ -115,7 +96,7 @@ class MidCache {
   double* slot(Index s) { return base_ + s * pitch_; }
 
   const Stencil& sv_;
-  const Grid& in_;
+  ConstGridView in_;
   Index len_, pitch_;
   std::vector<double> buf_;
   double* base_ = nullptr;
@@ -124,8 +105,8 @@ class MidCache {
   std::uint64_t clock_ = 1;
 };
 
-void tensor_rows(const Stencil& sv, const RowTerms& terms, const Grid& in, Grid& out, Index first,
-                 Index last, bool streaming) {
+void tensor_rows(const Stencil& sv, const RowTerms& terms, ConstGridView in, GridView out,
+                 Index first, Index last, bool streaming) {
   if (first >= last) return;
   MidCache cache(sv, in, terms.max_terms + 1);
   const Index nv = out.nv, dim = out.dim;
@@ -165,6 +146,16 @@ void apply_tensor(const Stencil& su, const Stencil& sv, const Grid& in, Grid& ou
       out.coords.resize(count);
     }
   }
+  apply_tensor_into(su, sv, view(in), view(out), threads);
+}
+
+void apply_tensor_into(const Stencil& su, const Stencil& sv, ConstGridView in, GridView out,
+                       int threads) {
+  if (su.input_size != in.nu || sv.input_size != in.nv)
+    throw std::invalid_argument("apply_tensor: the stencils do not fit the grid");
+  const Index nu = su.output_size, nv = sv.output_size;
+  if (out.nu != nu || out.nv != nv || out.dim != in.dim)
+    throw std::invalid_argument("apply_tensor: the output view does not fit the stencils");
   if (nu == 0 || nv == 0) return;
   const RowTerms terms = row_terms(su);
   const bool streaming = double(nu * nv * in.dim) * sizeof(double) > kStreamBytes;

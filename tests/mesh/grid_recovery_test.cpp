@@ -317,3 +317,99 @@ TEST(GridRecoveryErrors, BadHints_AreInputErrors) {
 
 }  // namespace
 }  // namespace nurbsub::test
+
+namespace nurbsub::test {
+namespace {
+
+// The cyclic order of a vertex's neighbours, rotated to start at the lowest index.
+std::vector<int> ring(const Mesh& m, Mesh::VertexHandle v) {
+  std::vector<int> r;
+  for (auto w : m.vv_range(v)) r.push_back(w.idx());
+  if (!r.empty()) std::rotate(r.begin(), std::min_element(r.begin(), r.end()), r.end());
+  return r;
+}
+
+// build_grid_mesh writes OpenMesh's connectivity directly; add_face (OpenMesh's own
+// incremental construction) is the oracle: the same faces in the same order and corners, the
+// same boundary, neighbour rings in the same cyclic order, and every link consistent.
+TEST(BuildGridMesh, SameMeshAsAddFace) {
+  for (bool pu : {false, true})
+    for (bool pv : {false, true})
+      for (int nu : {2, 3, 4, 7})
+        for (int nv : {2, 3, 5}) {
+          if ((pu && nu < 3) || (pv && nv < 3)) continue;
+          SCOPED_TRACE(testing::Message() << nu << " x " << nv << " pu " << pu << " pv " << pv);
+          Grid g(nu, nv, 3);
+          for (Index p = 0; p < Index(nu) * nv; ++p) g.coords[std::size_t(3 * p)] = double(p);
+          GridTopology t;
+          const Mesh fast = build_grid_mesh(g, pu, pv, &t);
+          const Mesh slow = mesh_from_faces(nu * nv, grid_faces(nu, nv, pu, pv));
+          ASSERT_EQ(fast.n_vertices(), slow.n_vertices());
+          ASSERT_EQ(fast.n_edges(), slow.n_edges());
+          ASSERT_EQ(fast.n_faces(), slow.n_faces());
+          for (auto f : slow.faces()) {
+            std::vector<int> a, b;
+            for (auto v : slow.fv_range(f)) a.push_back(v.idx());
+            for (auto v : fast.fv_range(fast.face_handle(unsigned(f.idx())))) b.push_back(v.idx());
+            EXPECT_EQ(a, b) << "face " << f.idx();
+          }
+          for (auto v : slow.vertices()) {
+            const auto w = fast.vertex_handle(unsigned(v.idx()));
+            EXPECT_EQ(fast.point(w)[0], double(v.idx()));
+            EXPECT_EQ(fast.is_boundary(w), slow.is_boundary(v)) << "vertex " << v.idx();
+            EXPECT_EQ(fast.valence(w), slow.valence(v)) << "vertex " << v.idx();
+            EXPECT_EQ(ring(fast, w), ring(slow, v)) << "vertex " << v.idx();
+          }
+          for (auto h : fast.halfedges()) {
+            EXPECT_EQ(fast.prev_halfedge_handle(fast.next_halfedge_handle(h)), h);
+            EXPECT_EQ(fast.from_vertex_handle(fast.next_halfedge_handle(h)), fast.to_vertex_handle(h));
+            EXPECT_EQ(fast.face_handle(fast.next_halfedge_handle(h)), fast.face_handle(h));
+          }
+          for (auto v : fast.vertices()) EXPECT_EQ(fast.from_vertex_handle(fast.halfedge_handle(v)), v);
+          // The topology's edges join the nodes they name; recovery finds the same grid (up to
+          // its canonical choice: a tube's periodic direction is u).
+          const GridTopology r = recover_grid(fast);
+          const bool same = pu || !pv;
+          const std::vector<const GridTopology*> both = {&t, &r};
+          for (const GridTopology* x : both)
+            for (Index i = 0; i < x->nu; ++i)
+              for (Index j = 0; j < x->nv; ++j) {
+                if (same) {
+                  EXPECT_EQ(r.node(i, j), t.node(i, j));
+                }
+                if (i < x->cells_u()) {
+                  const auto e = fast.find_halfedge(x->node(i, j), x->node((i + 1) % x->nu, j));
+                  EXPECT_EQ(fast.edge_handle(e), x->u_edge(i, j));
+                }
+                if (j < x->cells_v()) {
+                  const auto e = fast.find_halfedge(x->node(i, j), x->node(i, (j + 1) % x->nv));
+                  EXPECT_EQ(fast.edge_handle(e), x->v_edge(i, j));
+                }
+              }
+        }
+}
+
+// Recovery on an add_face mesh whose vertices are not in grid order still reports edges that
+// join the nodes it names.
+TEST(BuildGridMesh, RecoveredEdgesJoinTheirNodes) {
+  const std::vector<int> perm = {5, 0, 7, 2, 9, 11, 1, 3, 10, 4, 6, 8};
+  std::vector<std::vector<int>> faces = grid_faces(4, 3, true, false);
+  for (auto& f : faces)
+    for (int& v : f) v = perm[std::size_t(v)];
+  const Mesh m = mesh_from_faces(12, faces);
+  const GridTopology g = recover_grid(m);
+  for (Index i = 0; i < g.nu; ++i)
+    for (Index j = 0; j < g.nv; ++j) {
+      if (i < g.cells_u()) {
+        EXPECT_EQ(m.edge_handle(m.find_halfedge(g.node(i, j), g.node((i + 1) % g.nu, j))),
+                  g.u_edge(i, j));
+      }
+      if (j < g.cells_v()) {
+        EXPECT_EQ(m.edge_handle(m.find_halfedge(g.node(i, j), g.node(i, (j + 1) % g.nv))),
+                  g.v_edge(i, j));
+      }
+    }
+}
+
+}  // namespace
+}  // namespace nurbsub::test

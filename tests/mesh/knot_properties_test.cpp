@@ -1,6 +1,8 @@
 // Knot data as OpenMesh properties: the layout of ALGORITHM.md, surface -> mesh -> surface
 // identity, defaults for plain grids, strip consistency checks.
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <numeric>
 
@@ -323,6 +325,98 @@ TEST(KnotProperties, CommentJson_RoundTripsThroughAPlainMesh) {
   EXPECT_EQ(stored_orientation(plain), (GridOrientation{0, 5}));
   remove_knot_data(plain);
   EXPECT_FALSE(has_knot_data(plain));
+}
+
+}  // namespace
+}  // namespace nurbsub::test
+
+namespace nurbsub::test {
+namespace {
+
+// subdivide_mesh promises the mesh of the three-step path, bit for bit: points, faces and
+// every knot property (its fast path and its fallbacks alike).
+void expect_same_mesh(const Mesh& a, const Mesh& b) {
+  ASSERT_EQ(a.n_vertices(), b.n_vertices());
+  ASSERT_EQ(a.n_faces(), b.n_faces());
+  for (auto v : a.vertices())
+    for (int c = 0; c < 3; ++c)
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a.point(v)[c]),
+                std::bit_cast<std::uint64_t>(b.point(b.vertex_handle(unsigned(v.idx())))[c]))
+          << "vertex " << v.idx();
+  for (auto f : a.faces()) {
+    std::vector<int> x, y;
+    for (auto v : a.fv_range(f)) x.push_back(v.idx());
+    for (auto v : b.fv_range(b.face_handle(unsigned(f.idx())))) y.push_back(v.idx());
+    ASSERT_EQ(x, y);
+  }
+  EXPECT_EQ(knot_property(a), knot_property(b));
+  OpenMesh::EPropHandleT<double> ea, eb;
+  ASSERT_EQ(a.get_property_handle(ea, kEdgeIntervalProperty),
+            b.get_property_handle(eb, kEdgeIntervalProperty));
+  if (ea.is_valid()) {
+    for (auto e : a.edges()) {
+      const auto h = a.halfedge_handle(e, 0);
+      const auto g = b.find_halfedge(b.vertex_handle(unsigned(a.from_vertex_handle(h).idx())),
+                                     b.vertex_handle(unsigned(a.to_vertex_handle(h).idx())));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a.property(ea, e)),
+                std::bit_cast<std::uint64_t>(b.property(eb, b.edge_handle(g))));
+    }
+  }
+  for (const char* name : {kUIntervalProperty, kVIntervalProperty, kWeightProperty}) {
+    OpenMesh::VPropHandleT<double> va, vb;
+    ASSERT_EQ(a.get_property_handle(va, name), b.get_property_handle(vb, name)) << name;
+    if (!va.is_valid()) continue;
+    for (auto v : a.vertices())
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(a.property(va, v)),
+                std::bit_cast<std::uint64_t>(b.property(vb, b.vertex_handle(unsigned(v.idx())))))
+          << name;
+  }
+}
+
+TEST(SubdivideMesh, SameMeshAsTheThreeStepPath) {
+  int seed = 300;
+  for (int du : {1, 2, 3, 4})
+    for (int dv : {2, 3, 5})
+      for (bool pu : {false, true})
+        for (bool pv : {false, true})
+          for (bool rational : {false, true})
+            for (int levels : {1, 2}) {
+              SCOPED_TRACE(testing::Message() << "d " << du << "," << dv << " periodic " << pu << pv
+                                              << " rational " << rational << " levels " << levels);
+              const Surface s = random_surface(du, dv, 6, 7, pu, pv, rational, ++seed);
+              const Mesh m = surface_to_mesh(s);
+              SubdivideOptions opt;
+              opt.levels = levels;
+              expect_same_mesh(subdivide_mesh(m, opt), surface_to_mesh(subdivide(mesh_to_surface(m), opt)));
+            }
+}
+
+TEST(SubdivideMesh, PoliciesRatiosAndRenumberedVertices) {
+  Surface s = random_surface(3, 2, 7, 6, false, false, false, 400);
+  s.u.intervals[4] = 0.0;  // a double knot
+  const Mesh m = surface_to_mesh(s);
+  for (Multiplicity p : {Multiplicity::preserve, Multiplicity::grow, Multiplicity::filter}) {
+    SubdivideOptions opt;
+    opt.level.multiplicity = p;
+    opt.level.ratio = 0.3;
+    expect_same_mesh(subdivide_mesh(m, opt), surface_to_mesh(subdivide(mesh_to_surface(m), opt)));
+  }
+  // Vertices out of grid order take the general path, with the same result.
+  const Mesh plain = mesh_from_faces(20, [] {
+    std::vector<std::vector<int>> f = grid_faces(5, 4, false, false);
+    for (auto& face : f)
+      for (int& v : face) v = (v * 7) % 20;
+    return f;
+  }());
+  expect_same_mesh(subdivide_mesh(plain), surface_to_mesh(subdivide(mesh_to_surface(plain))));
+}
+
+TEST(SubdivideMesh, BadInputIsReportedAsBySubdivide) {
+  Surface s = random_surface(3, 3, 5, 5, false, false, false, 401);
+  Mesh m = surface_to_mesh(s);
+  m.point(m.vertex_handle(7))[1] = std::nan("");
+  EXPECT_THROW(subdivide_mesh(m), InputError);
+  EXPECT_THROW(subdivide(mesh_to_surface(Mesh(m))), InputError);
 }
 
 }  // namespace
