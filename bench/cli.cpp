@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "bench.hpp"
@@ -162,13 +163,14 @@ void job_io(Runner& r, Index n) {
     Record rd = w;
     rd.variant = std::string("io read ") + ext;
     rd.note = "read_mesh (with knot data)";
-    Mesh back;
-    Record& rr = r.time(rd, trials, [&] {
-      back = Mesh();
-      back = read_mesh(path);
-    });
+    // Constructed in place and freed outside the timing: assigning an OpenMesh mesh copies it
+    // (it has no move assignment).
+    std::unique_ptr<Mesh> held;
+    Record& rr = r.time(
+        rd, trials, [&] { held.reset(new Mesh(read_mesh(path))); }, [&] { held.reset(); });
     rr.io_bytes = file_bytes(path);
-    if (r.checking()) {
+    if (r.checking() && held) {
+      const Mesh& back = *held;
       const bool same = back.n_vertices() == m.n_vertices() && back.n_faces() == m.n_faces() &&
                         back.point(back.vertex_handle(12345 % unsigned(m.n_vertices()))) ==
                             m.point(m.vertex_handle(12345 % unsigned(m.n_vertices())));

@@ -163,10 +163,10 @@ int run_subdivide(const SubdivideArgs& a) {
   opt.level = a.level;
   opt.levels = 1;
   const bool progress = stderr_is_terminal() && a.levels > 1;
-  Model result = doc.model;
+  Model result = std::move(doc.model);  // the input is not needed again: no copy
   std::vector<Curve> levels;
   if (is_curve(result)) {
-    Curve c = std::get<Curve>(result);
+    Curve c = std::move(std::get<Curve>(result));
     validate(c, a.input, a.level.multiplicity != Multiplicity::grow);
     levels.push_back(c);
     for (int l = 0; l < a.levels; ++l) {
@@ -174,16 +174,16 @@ int run_subdivide(const SubdivideArgs& a) {
       opt.level.ratios.clear();
       levels.push_back(c);
     }
-    result = c;
+    result = std::move(c);
   } else {
-    Surface s = std::get<Surface>(result);
+    Surface s = std::move(std::get<Surface>(result));
     validate(s, a.input, a.level.multiplicity != Multiplicity::grow);
     for (int l = 0; l < a.levels; ++l) {
       if (progress) std::fprintf(stderr, "\rlevel %d/%d: %ld x %ld points", l + 1, a.levels, long(s.points.nu), long(s.points.nv));
       s = subdivide(s, opt);
     }
     if (progress) std::fprintf(stderr, "\r%60s\r", "");
-    result = s;
+    result = std::move(s);
   }
   ph.mark("subdivide");
   if (a.validate && is_surface(result)) {

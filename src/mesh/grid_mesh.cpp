@@ -533,8 +533,9 @@ GridTopology walk_grid(const Mesh& m, const Counts& counts, std::optional<GridOr
   const Index cells_v = periodic_v ? nv : nv - 1;
 
   // Further lines i = 1, 2, ...; edge arrays are indexed like the nodes (i * nv + j).
-  std::vector<Index> slot(n, -1);  // grid position of each vertex, -1 until reached
-  for (Index j = 0; j < nv; ++j) slot[std::size_t(nodes[std::size_t(j)].idx())] = j;
+  // Grid position of each vertex, -1 until reached (OpenMesh's handles are ints, so are these).
+  std::vector<int> slot(n, -1);
+  for (Index j = 0; j < nv; ++j) slot[std::size_t(nodes[std::size_t(j)].idx())] = int(j);
   std::vector<char> face_seen(m.n_faces(), 0);
   std::size_t faces_seen = 0;
   std::vector<EH> u_edges, v_edges;
@@ -604,12 +605,12 @@ GridTopology walk_grid(const Mesh& m, const Counts& counts, std::optional<GridOr
     }
     for (Index j = 0; j < nv; ++j) {
       VH v = up[std::size_t(j)];
-      Index& s = slot[std::size_t(v.idx())];
+      int& s = slot[std::size_t(v.idx())];
       if (s >= 0)
         vertex_error(v, cat("vertex ", v.idx(), " is reached twice while walking the grid, as node (",
                             s / nv, ",", s % nv, ") and as node (", i + 1, ",", j,
                             "): the mesh is not a single structured grid (a twisted seam?)"));
-      s = Index(nodes.size());
+      s = int(nodes.size());
       nodes.push_back(v);
     }
     line.assign(up_line.begin(), up_line.end());

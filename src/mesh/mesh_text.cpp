@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "mesh/knot_properties.hpp"
+#include "mesh/mesh_build.hpp"
 #include "mesh/text_scan.hpp"
 
 namespace nurbsub {
@@ -286,7 +287,13 @@ FH find_duplicate(const Mesh& m, const std::vector<VH>& face, std::vector<int>& 
 }  // namespace
 
 Mesh build_plain_mesh(const MeshText& t, const std::string& name) {
-  Mesh m;
+  Mesh m;  // the only mesh returned, so that it is never copied (OpenMesh meshes do not move)
+  if (t.face_starts.size() == std::size_t(t.face_count()) + 1 &&
+      t.points.size() == 3 * std::size_t(t.vertex_count()) &&
+      build_manifold_mesh(t.points.data(), t.vertex_count(), t.face_starts, t.corners, m))
+    return m;
+  // Anything else (m is still empty) face by face, which finds the fault or accepts what
+  // add_face accepts beyond (such as a vertex where two fans meet).
   m.reserve(std::size_t(t.vertex_count()), std::size_t(2 * t.corners.size() / 3 + 4),
             std::size_t(t.face_count()));
   for (Index v = 0; v < t.vertex_count(); ++v) {

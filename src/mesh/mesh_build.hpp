@@ -1,0 +1,29 @@
+#pragma once
+// The mesh of a polygon soup with its connectivity written directly (internal to the mesh
+// layer): one pass pairs the directed edges, one checks every vertex's fan, one writes
+// OpenMesh's arrays. Much faster than one add_face per face, for the soups it takes.
+#include <vector>
+
+#include "kernel/knots.hpp"
+#include "mesh/mesh_types.hpp"
+
+namespace nurbsub {
+
+// Fills `out`, a fresh mesh, with the soup's mesh: vertex k at xyz[3k .. 3k + 2], face f on
+// corners[face_starts[f] .. face_starts[f + 1]) (so face_starts has one entry more than there
+// are faces, the first 0 and the last corners.size()). The result is the very mesh that
+// adding the vertices and then the faces one by one in order with add_face gives: same vertex
+// and face handles, same edge and halfedge numbering, same halfedge of every vertex and face,
+// isolated vertices left without a halfedge.
+//
+// It only takes soups that make a manifold, consistently oriented mesh, and returns false,
+// leaving `out` untouched, for anything else: a face with fewer than 3 corners or a repeated
+// vertex, a vertex index out of range, a directed edge used twice (an edge with three or more
+// faces, or two faces whose orientations disagree), a vertex whose faces do not form one
+// single fan (a closed one, or an open one with one boundary gap), two faces on the same
+// vertices, sizes beyond OpenMesh's int handles. The caller then builds the mesh face by face,
+// which reports the fault (or accepts what add_face accepts beyond this).
+bool build_manifold_mesh(const double* xyz, Index n_vertices, const std::vector<Index>& face_starts,
+                         const std::vector<int>& corners, Mesh& out);
+
+}  // namespace nurbsub
