@@ -160,6 +160,12 @@ void job_io(Runner& r, Index n) {
       std::fclose(f);
     }, {}, 0, true);
     wr.io_bytes = file_bytes(path);
+    // The kernel is still writing the new file back to disk; let it finish (untimed), so that
+    // the reads below are not timed against our own writeback.
+    if (const int fd = ::open(path.c_str(), O_RDONLY); fd >= 0) {
+      ::fsync(fd);
+      ::close(fd);
+    }
     Record rd = w;
     rd.variant = std::string("io read ") + ext;
     rd.note = "read_mesh (with knot data)";
