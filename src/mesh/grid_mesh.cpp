@@ -53,7 +53,7 @@ struct Counts {
 // OpenMesh trusts the connectivity it reads from .om files; a damaged file can hold handles out
 // of range or links that do not close up, and every circulator would then misbehave. One pass
 // over the halfedges checks and counts, one over the vertices and one over the faces check.
-Counts check_connectivity(const Mesh& m) {
+Counts check_connectivity(const Mesh& m, LinkCheck links) {
   const int nv = int(m.n_vertices()), nf = int(m.n_faces()), nh = int(m.n_halfedges());
   auto corrupt = [](const std::string& what) {
     throw InputError("the mesh's connectivity is inconsistent (a damaged file?): " + what);
@@ -63,6 +63,20 @@ Counts check_connectivity(const Mesh& m) {
   c.valence.assign(std::size_t(nv), 0);
   c.gaps.assign(std::size_t(nv), 0);
   c.face_size.assign(std::size_t(nf), 0);
+  if (links == LinkCheck::trusted) {
+    for (int k = 0; k < nh; ++k) {
+      const HH h(k);
+      const int from = m.from_vertex_handle(h).idx();
+      ++c.valence[std::size_t(from)];
+      if (const FH f = m.face_handle(h); f.is_valid()) {
+        ++c.face_size[std::size_t(f.idx())];
+      } else {
+        ++c.gaps[std::size_t(from)];
+        c.boundary.push_back(h);
+      }
+    }
+    return c;
+  }
   auto out_of_range = [&](int k) {
     const HH h(k);
     const FH f = m.face_handle(h);
@@ -123,13 +137,13 @@ Counts check_connectivity(const Mesh& m) {
   return c;
 }
 
-Counts check_elements(const Mesh& m) {
+Counts check_elements(const Mesh& m, LinkCheck links) {
   if (m.n_faces() == 0) throw InputError("the mesh has no faces");
   // Handles are used as indices below: deleted elements would leave gaps.
   if (std::size_t(std::distance(m.vertices().begin(), m.vertices().end())) != m.n_vertices() ||
       std::size_t(std::distance(m.faces().begin(), m.faces().end())) != m.n_faces())
     throw InputError("the mesh has deleted elements; call garbage_collection() first");
-  Counts c = check_connectivity(m);
+  Counts c = check_connectivity(m, links);
   for (std::size_t f = 0; f < c.face_size.size(); ++f)
     if (c.face_size[f] != 4)
       face_error(FH(int(f)), cat("face ", f, " has ", c.face_size[f],
@@ -644,8 +658,8 @@ GridTopology walk_grid(const Mesh& m, const Counts& counts, std::optional<GridOr
 
 }  // namespace
 
-GridTopology recover_grid(const Mesh& m, std::optional<GridOrientation> hint) {
-  const Counts counts = check_elements(m);
+GridTopology recover_grid(const Mesh& m, std::optional<GridOrientation> hint, LinkCheck links) {
+  const Counts counts = check_elements(m, links);
   try {
     return walk_grid(m, counts, hint);
   } catch (const InputError&) {

@@ -99,7 +99,15 @@ Mesh build_grid_mesh(Index nu, Index nv, bool periodic_u, bool periodic_v,
 // Throws MeshElementError naming the face or vertex when the mesh is not one structured grid
 // (a non-quad face, an extraordinary vertex, a hole, several components, an isolated or
 // non-manifold vertex, grid lines that do not close up), InputError for a bad hint.
-GridTopology recover_grid(const Mesh& mesh, std::optional<GridOrientation> hint = std::nullopt);
+// How much of a mesh's halfedge links recover_grid checks before it follows them.
+enum class LinkCheck {
+  full,     // all of them: OpenMesh's .om reader trusts the file, which may hold anything
+  trusted,  // none: the mesh was just built with add_face or by this library (consistent by
+            // construction); element counts, valences and the grid itself are still checked
+};
+
+GridTopology recover_grid(const Mesh& mesh, std::optional<GridOrientation> hint = std::nullopt,
+                          LinkCheck links = LinkCheck::full);
 
 // The face whose corners include a, b (an edge) and c; invalid if there is none.
 Mesh::FaceHandle face_with(const Mesh& mesh, Mesh::VertexHandle a, Mesh::VertexHandle b,

@@ -310,11 +310,11 @@ struct CommentData {
   std::vector<double> weights;  // by grid node, empty if none
 };
 
-CommentData read_comment(const Mesh& mesh, const std::string& text) {
+CommentData read_comment(const Mesh& mesh, const std::string& text, LinkCheck links) {
   const std::string where = "knot comment";
   const KnotJson k = parse_knot_json(text, true, where);
   CommentData c;
-  c.grid = recover_grid(mesh, k.corner);
+  c.grid = recover_grid(mesh, k.corner, links);
   const GridTopology& g = c.grid;
   check_grid_matches(g, k, where);
   c.u = k.u.dir;
@@ -591,13 +591,13 @@ std::optional<std::string> knot_comment_json(const Mesh& mesh) {
   return j.dump();
 }
 
-void set_knot_data_from_comment(Mesh& mesh, const std::string& text) {
-  const CommentData c = read_comment(mesh, text);
+void set_knot_data_from_comment(Mesh& mesh, const std::string& text, LinkCheck links) {
+  const CommentData c = read_comment(mesh, text, links);
   set_knot_data(mesh, c.grid, c.u, c.v, c.weights);
 }
 
-Surface comment_to_surface(const Mesh& mesh, const std::string& text) {
-  CommentData c = read_comment(mesh, text);
+Surface comment_to_surface(const Mesh& mesh, const std::string& text, LinkCheck links) {
+  CommentData c = read_comment(mesh, text, links);
   Surface s;
   s.u = std::move(c.u);
   s.v = std::move(c.v);

@@ -76,10 +76,13 @@ std::optional<std::string> knot_comment_json(const Mesh& mesh);
 
 // Sets the knot properties from such a comment (the mesh's grid is recovered with the stored
 // orientation). Throws InputError for malformed JSON or data that does not fit the mesh.
-void set_knot_data_from_comment(Mesh& mesh, const std::string& json);
+// `links`: as for recover_grid.
+void set_knot_data_from_comment(Mesh& mesh, const std::string& json,
+                                LinkCheck links = LinkCheck::full);
 
 // The surface such a comment describes on the mesh, without setting any property (the mesh's
 // own knot properties, if any, are not looked at). Same checks as mesh_to_surface.
-Surface comment_to_surface(const Mesh& mesh, const std::string& json);
+Surface comment_to_surface(const Mesh& mesh, const std::string& json,
+                           LinkCheck links = LinkCheck::full);
 
 }  // namespace nurbsub

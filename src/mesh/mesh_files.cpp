@@ -147,7 +147,7 @@ Surface load_mesh_surface(const std::string& path, const MeshDefaults& defaults)
     const Mesh mesh = build_plain_mesh(text, path);
     try {
       return text.knot_json.empty() ? mesh_to_surface(mesh, defaults)
-                                    : comment_to_surface(mesh, text.knot_json);
+                                    : comment_to_surface(mesh, text.knot_json, LinkCheck::trusted);
     } catch (const MeshElementError& e) {
       throw locate(e, path, text);
     } catch (const InputError& e) {

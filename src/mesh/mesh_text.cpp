@@ -343,7 +343,7 @@ Mesh build_mesh(const MeshText& t, const std::string& name) {
   Mesh m = build_plain_mesh(t, name);
   if (!t.knot_json.empty()) {
     try {
-      set_knot_data_from_comment(m, t.knot_json);
+      set_knot_data_from_comment(m, t.knot_json, LinkCheck::trusted);  // just built
     } catch (const MeshElementError& e) {
       throw locate(e, name, t);
     } catch (const InputError& e) {

@@ -413,3 +413,30 @@ TEST(BuildGridMesh, RecoveredEdgesJoinTheirNodes) {
 
 }  // namespace
 }  // namespace nurbsub::test
+
+namespace nurbsub::test {
+namespace {
+
+// Skipping the link checks on a consistent mesh changes nothing else: the same grid, the same
+// errors for meshes that are not grids.
+TEST(GridRecovery, TrustedLinks_SameGridAndSameErrors) {
+  for (bool pu : {false, true})
+    for (bool pv : {false, true}) {
+      const Mesh m = mesh_from_faces(5 * 4, grid_faces(5, 4, pu, pv));
+      const GridTopology a = recover_grid(m), b = recover_grid(m, std::nullopt, LinkCheck::trusted);
+      EXPECT_EQ(a.nu, b.nu);
+      EXPECT_EQ(a.nv, b.nv);
+      EXPECT_EQ(a.nodes, b.nodes);
+      EXPECT_EQ(a.u_edges, b.u_edges);
+      EXPECT_EQ(a.v_edges, b.v_edges);
+    }
+  std::vector<std::vector<int>> faces = grid_faces(4, 4, false, false);
+  faces.pop_back();
+  faces.push_back({10, 14, 15});  // a triangle in the corner
+  const Mesh bad = mesh_from_faces(16, faces);
+  EXPECT_EQ(input_error([&] { recover_grid(bad); }),
+            input_error([&] { recover_grid(bad, std::nullopt, LinkCheck::trusted); }));
+}
+
+}  // namespace
+}  // namespace nurbsub::test
