@@ -39,17 +39,25 @@ NURBSUB_INLINE const char* ahead(const double* p) {
   return reinterpret_cast<const char*>(reinterpret_cast<std::uintptr_t>(p) + kPrefetchAhead);
 }
 
+// out[x] = sum_k c[k] * r[k][x] for x in [from, to), the terms in order: the roundings that
+// every vector path repeats, and the scalar ends of the vector paths.
+template <int T>
+NURBSUB_INLINE void combine_span(const double* const* r, const double* c, double* __restrict out,
+                                 Index from, Index to) {
+  for (Index x = from; x < to; ++x) {
+    double a = c[0] * r[0][x];
+    for (int k = 1; k < T; ++k) a += c[k] * r[k][x];
+    out[x] = a;
+  }
+}
+
 template <int T>
 NURBSUB_INLINE void combine_fixed(const double* const* rows, const double* w, double* __restrict out,
                                   Index len) {
   const double* r[T];
   double c[T];
   for (int k = 0; k < T; ++k) r[k] = rows[k], c[k] = w[k];
-  for (Index x = 0; x < len; ++x) {
-    double a = c[0] * r[0][x];
-    for (int k = 1; k < T; ++k) a += c[k] * r[k][x];
-    out[x] = a;
-  }
+  combine_span<T>(r, c, out, 0, len);
 }
 
 // Any number of terms: blocks of the output accumulate in a small local buffer.
@@ -139,26 +147,19 @@ __attribute__((target("avx2"))) void combine_stream_avx2(const double* const* ro
   double c[T];
   __m256d cv[T];
   for (int k = 0; k < T; ++k) r[k] = rows[k], c[k] = w[k], cv[k] = _mm256_set1_pd(w[k]);
-  Index x = 0;
-  auto scalar = [&](Index e) {
-    for (; x < e; ++x) {
-      double a = c[0] * r[0][x];
-      for (int k = 1; k < T; ++k) a += c[k] * r[k][x];
-      out[x] = a;
-    }
-  };
-  const Index head = std::min<Index>(len, Index((32 - reinterpret_cast<std::uintptr_t>(out) % 32) % 32 / 8));
   if (reinterpret_cast<std::uintptr_t>(out) % 8 != 0) {
-    scalar(len);
+    combine_span<T>(r, c, out, 0, len);
     return;
   }
-  scalar(head);
+  // Scalar up to the first 32-byte boundary of the output, streamed vectors, scalar tail.
+  Index x = std::min<Index>(len, Index((32 - reinterpret_cast<std::uintptr_t>(out) % 32) % 32 / 8));
+  combine_span<T>(r, c, out, 0, x);
   for (; x + 4 <= len; x += 4) {
     __m256d a = _mm256_mul_pd(cv[0], _mm256_loadu_pd(r[0] + x));
     for (int k = 1; k < T; ++k) a = _mm256_add_pd(a, _mm256_mul_pd(cv[k], _mm256_loadu_pd(r[k] + x)));
     _mm256_stream_pd(out + x, a);
   }
-  scalar(len);
+  combine_span<T>(r, c, out, x, len);
 }
 
 template <int T>
@@ -167,25 +168,19 @@ void combine_stream_sse2(const double* const* rows, const double* w, double* out
   double c[T];
   __m128d cv[T];
   for (int k = 0; k < T; ++k) r[k] = rows[k], c[k] = w[k], cv[k] = _mm_set1_pd(w[k]);
-  Index x = 0;
-  auto scalar = [&](Index e) {
-    for (; x < e; ++x) {
-      double a = c[0] * r[0][x];
-      for (int k = 1; k < T; ++k) a += c[k] * r[k][x];
-      out[x] = a;
-    }
-  };
   if (reinterpret_cast<std::uintptr_t>(out) % 8 != 0) {
-    scalar(len);
+    combine_span<T>(r, c, out, 0, len);
     return;
   }
-  scalar(std::min<Index>(len, Index(reinterpret_cast<std::uintptr_t>(out) % 16 / 8)));
+  // Scalar up to the first 16-byte boundary of the output, streamed vectors, scalar tail.
+  Index x = std::min<Index>(len, Index(reinterpret_cast<std::uintptr_t>(out) % 16 / 8));
+  combine_span<T>(r, c, out, 0, x);
   for (; x + 2 <= len; x += 2) {
     __m128d a = _mm_mul_pd(cv[0], _mm_loadu_pd(r[0] + x));
     for (int k = 1; k < T; ++k) a = _mm_add_pd(a, _mm_mul_pd(cv[k], _mm_loadu_pd(r[k] + x)));
     _mm_stream_pd(out + x, a);
   }
-  scalar(len);
+  combine_span<T>(r, c, out, x, len);
 }
 
 // Banded points of 3 or 4 coordinates, contiguous in and out, one 4-wide vector per point.

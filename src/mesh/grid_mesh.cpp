@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <iterator>
 #include <limits>
-
-#include "kernel/memory.hpp"
 #include <sstream>
+
+#include "mesh/mesh_build.hpp"
 
 namespace nurbsub {
 
@@ -63,20 +63,6 @@ Counts check_connectivity(const Mesh& m, LinkCheck links) {
   c.valence.assign(std::size_t(nv), 0);
   c.gaps.assign(std::size_t(nv), 0);
   c.face_size.assign(std::size_t(nf), 0);
-  if (links == LinkCheck::trusted) {
-    for (int k = 0; k < nh; ++k) {
-      const HH h(k);
-      const int from = m.from_vertex_handle(h).idx();
-      ++c.valence[std::size_t(from)];
-      if (const FH f = m.face_handle(h); f.is_valid()) {
-        ++c.face_size[std::size_t(f.idx())];
-      } else {
-        ++c.gaps[std::size_t(from)];
-        c.boundary.push_back(h);
-      }
-    }
-    return c;
-  }
   auto out_of_range = [&](int k) {
     const HH h(k);
     const FH f = m.face_handle(h);
@@ -86,18 +72,22 @@ Counts check_connectivity(const Mesh& m, LinkCheck links) {
   auto range_error = [&](int k) {
     corrupt(cat("halfedge ", k, " links to an element that does not exist"));
   };
+  const bool check = links == LinkCheck::full;
   for (int k = 0; k < nh; ++k) {
-    const HH h(k), next = m.next_halfedge_handle(h);
-    const VH to = m.to_vertex_handle(h), from = m.from_vertex_handle(h);
+    const HH h(k);
+    const VH from = m.from_vertex_handle(h);
     const FH f = m.face_handle(h);
-    if (out_of_range(k) || !in(from.idx(), nv)) range_error(out_of_range(k) ? k : k ^ 1);
-    // (Only indices checked above are followed: next's own links are read, not followed.)
-    if (m.prev_halfedge_handle(next) != h || m.from_vertex_handle(next) != to ||
-        m.face_handle(next) != f) {
-      // A dangling link further on is the better diagnosis.
-      for (int later = k + 1; later < nh; ++later)
-        if (out_of_range(later)) range_error(later);
-      corrupt(cat("halfedge ", k, " and its successor do not fit together"));
+    if (check) {
+      const HH next = m.next_halfedge_handle(h);
+      if (out_of_range(k) || !in(from.idx(), nv)) range_error(out_of_range(k) ? k : k ^ 1);
+      // (Only indices checked above are followed: next's own links are read, not followed.)
+      if (m.prev_halfedge_handle(next) != h ||
+          m.from_vertex_handle(next) != m.to_vertex_handle(h) || m.face_handle(next) != f) {
+        // A dangling link further on is the better diagnosis.
+        for (int later = k + 1; later < nh; ++later)
+          if (out_of_range(later)) range_error(later);
+        corrupt(cat("halfedge ", k, " and its successor do not fit together"));
+      }
     }
     ++c.valence[std::size_t(from.idx())];
     if (f.is_valid()) {
@@ -107,6 +97,7 @@ Counts check_connectivity(const Mesh& m, LinkCheck links) {
       c.boundary.push_back(h);
     }
   }
+  if (!check) return c;
   for (int k = 0; k < nv; ++k) {
     const HH first = m.halfedge_handle(VH(k));
     if (!first.is_valid()) {
@@ -339,22 +330,6 @@ HH straight_on(const Mesh& m, HH h) {
 
 }  // namespace
 
-namespace {
-
-// Huge-page advice for the reserved storage of the mesh's double and point properties.
-template <class It>
-void advise_property_arrays(It begin, It end) {
-  for (It it = begin; it != end; ++it) {
-    if (auto* d = dynamic_cast<OpenMesh::PropertyT<double>*>(*it))
-      advise_huge_pages(d->data_vector().data(), d->data_vector().capacity() * sizeof(double));
-    else if (auto* p = dynamic_cast<OpenMesh::PropertyT<Mesh::Point>*>(*it))
-      advise_huge_pages(p->data_vector().data(),
-                        p->data_vector().capacity() * sizeof(Mesh::Point));
-  }
-}
-
-}  // namespace
-
 Mesh build_grid_mesh(const Grid& g, bool periodic_u, bool periodic_v, GridTopology* topology,
                      const std::function<void(Mesh&)>& add_properties) {
   if (g.dim > 3)
@@ -397,19 +372,10 @@ Mesh build_grid_mesh(Index nu_, Index nv_, bool periodic_u, bool periodic_v,
                          " points is too large for OpenMesh's 32-bit handles"));
 
   // One resize, then every link written in place: add_face's searches and per-element property
-  // resizing cost far more than the mesh itself. The arrays are reserved and advised to use
-  // huge pages before they are first touched: first touch is most of the cost of a big mesh.
+  // resizing cost far more than the mesh itself.
   Mesh m;
   if (add_properties) add_properties(m);
-  m.reserve(std::size_t(nu * nv), std::size_t(n_edges), std::size_t(n_faces));
-  m.resize(1, 1, 1);
-  advise_huge_pages(&m.vertex(VH(0)), std::size_t(nu * nv) * sizeof(Mesh::Vertex));
-  advise_huge_pages(&m.edge(EH(0)), std::size_t(n_edges) * sizeof(Mesh::Edge));
-  advise_huge_pages(&m.face(FH(0)), std::size_t(n_faces) * sizeof(Mesh::Face));
-  advise_property_arrays(m.vprops_begin(), m.vprops_end());
-  advise_property_arrays(m.eprops_begin(), m.eprops_end());
-  advise_property_arrays(m.fprops_begin(), m.fprops_end());
-  m.resize(std::size_t(nu * nv), std::size_t(n_edges), std::size_t(n_faces));
+  size_fresh_mesh(m, std::size_t(nu * nv), std::size_t(n_edges), std::size_t(n_faces));
   // OpenMesh's points are 3 contiguous doubles each (checked at compile time below).
   static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
   write_points(GridView{nu, nv, 3, m.property(m.points_pph()).data_vector().data()->data()});
@@ -503,22 +469,22 @@ GridTopology walk_grid(const Mesh& m, const Counts& counts, std::optional<GridOr
   const Start start = hint ? hinted_start(m, shape, *hint) : canonical_start(m, shape);
   const std::size_t n = m.n_vertices();
 
-  // Node (0, 1) from the face of cell (0, 0): (0,0), (1,0), (1,1), (0,1) in the faces' winding
-  // when they follow u x v, else (1,0), (0,0), (0,1), (1,1).
+  // The face of cell (0, 0): (0,0), (1,0), (1,1), (0,1) in the faces' winding when they
+  // follow u x v, else (1,0), (0,0), (0,1), (1,1).
   const HH u0 = m.find_halfedge(start.origin, start.u_next);
   const HH cell0 = start.sense ? u0 : m.opposite_halfedge_handle(u0);
   if (!m.face_handle(cell0).is_valid())
     vertex_error(start.origin, cat("the edge from vertex ", start.origin.idx(), " to vertex ",
                                    start.u_next.idx(), " has no face: not a grid"));
-  const VH v_next =
-      m.to_vertex_handle(start.sense ? m.next_halfedge_handle(m.next_halfedge_handle(cell0))
-                                     : m.next_halfedge_handle(cell0));
+  // Line 0 (i = 0) starts with the halfedge node (0, 0) -> node (0, 1) of that quad.
+  const HH first = start.sense ? m.opposite_halfedge_handle(m.prev_halfedge_handle(cell0))
+                               : m.next_halfedge_handle(cell0);
+  const VH v_next = m.to_vertex_handle(first);
   // Along the line (0, j) -> (0, j + 1) the face of cell (0, j) lies on the other side than it
   // does along (i, 0) -> (i + 1, 0).
   const bool line_sense = !start.sense;
 
-  // Line 0 (i = 0), with its halfedges node (0, j) -> node (0, j + 1).
-  const HH first = m.find_halfedge(start.origin, v_next);
+  // Line 0, with its halfedges node (0, j) -> node (0, j + 1).
   std::vector<VH> nodes;
   nodes.reserve(n);
   nodes.push_back(start.origin);

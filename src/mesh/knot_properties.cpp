@@ -523,11 +523,11 @@ Mesh surface_to_mesh(const Surface& s) {
   validate(s, "surface", false);
   if (s.points.dim > 3)
     throw InputError(cat("a mesh holds 3D points, the surface has ", s.points.dim, " coordinates"));
+  // The grid is the surface's own (validate checked its size against the knots).
   GridTopology g;
   Mesh mesh = build_grid_mesh(s.points, s.u.periodic, s.v.periodic, &g, [&](Mesh& m) {
     add_knot_properties(m, s.u.degree, s.v.degree, s.rational());
   });
-  check_knots_fit(g, s.u, s.v, s.weights);
   fill_knot_properties(mesh, g, s.u, s.v, s.weights);
   return mesh;
 }
@@ -544,7 +544,11 @@ namespace {
 Mesh subdivide_in_place(const Mesh& mesh, const GridSurface& gs, const SubdivideOptions& opt) {
   const Surface& s = gs.surface;
   const ConstGridView in = points_view(mesh, gs.grid);
-  validate(s.u, s.v, in, {}, "surface", opt.level.multiplicity != Multiplicity::grow);
+  // The points were checked as they were read; what subdivide() adds is its policy's check of
+  // the multiplicities.
+  const bool check_multiplicity = opt.level.multiplicity != Multiplicity::grow;
+  validate(s.u, "surface (u)", check_multiplicity);
+  validate(s.v, "surface (v)", check_multiplicity);
   LevelOptions lo = opt.level;
   lo.ratios.clear();  // as subdivide(): per-interval ratios are a curve option
   const LevelPlan pu = plan_level(s.u, lo), pv = plan_level(s.v, lo);
@@ -555,8 +559,7 @@ Mesh subdivide_in_place(const Mesh& mesh, const GridSurface& gs, const Subdivide
       su.output_size, sv.output_size, u.periodic, v.periodic,
       [&](GridView points) { apply_tensor_into(su, sv, in, points); }, &g,
       [&](Mesh& m) { add_knot_properties(m, u.degree, v.degree, false); });
-  check_knots_fit(g, u, v, {});
-  fill_knot_properties(out, g, u, v, {});
+  fill_knot_properties(out, g, u, v, {});  // the stencils' sizes are the plans' point counts
   return out;
 }
 
@@ -570,7 +573,8 @@ Mesh subdivide_mesh(const Mesh& mesh, const SubdivideOptions& opt, const MeshDef
 
 std::optional<std::string> knot_comment_json(const Mesh& mesh) {
   if (!has_knot_data(mesh)) return std::nullopt;
-  const GridSurface gs = read_grid_surface(mesh, {});
+  // Knot data only: the points stay in the mesh where they can (checked there, not copied).
+  const GridSurface gs = read_grid_surface(mesh, {}, true);
   const GridTopology& g = gs.grid;
   const Surface& s = gs.surface;
   json j;

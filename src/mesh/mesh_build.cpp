@@ -163,7 +163,31 @@ class FaceLists {
   std::vector<std::size_t> starts_, order_;
 };
 
+// Huge-page advice for the reserved storage of the mesh's double and point properties.
+template <class It>
+void advise_property_arrays(It begin, It end) {
+  for (It it = begin; it != end; ++it) {
+    if (auto* d = dynamic_cast<OpenMesh::PropertyT<double>*>(*it))
+      advise_huge_pages(d->data_vector().data(), d->data_vector().capacity() * sizeof(double));
+    else if (auto* p = dynamic_cast<OpenMesh::PropertyT<Mesh::Point>*>(*it))
+      advise_huge_pages(p->data_vector().data(),
+                        p->data_vector().capacity() * sizeof(Mesh::Point));
+  }
+}
+
 }  // namespace
+
+void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::size_t n_faces) {
+  m.reserve(n_vertices, n_edges, n_faces);
+  m.resize(1, 1, 1);  // an element in each array, to reach its storage
+  advise_huge_pages(&m.vertex(Mesh::VertexHandle(0)), n_vertices * sizeof(Mesh::Vertex));
+  advise_huge_pages(&m.edge(Mesh::EdgeHandle(0)), n_edges * sizeof(Mesh::Edge));
+  advise_huge_pages(&m.face(Mesh::FaceHandle(0)), n_faces * sizeof(Mesh::Face));
+  advise_property_arrays(m.vprops_begin(), m.vprops_end());
+  advise_property_arrays(m.eprops_begin(), m.eprops_end());
+  advise_property_arrays(m.fprops_begin(), m.fprops_end());
+  m.resize(n_vertices, n_edges, n_faces);
+}
 
 bool build_manifold_mesh(const double* xyz, Index n_vertices, const std::vector<Index>& face_starts,
                          const std::vector<int>& corners, Mesh& out) {
@@ -269,15 +293,7 @@ bool build_manifold_mesh(const double* xyz, Index n_vertices, const std::vector<
   outgoing.reset();
   lists.reset();
 
-  // The mesh's arrays reserved and advised to use huge pages too, then sized.
-  out.reserve(nv, n_edges, nf);
-  out.resize(1, 1, 1);  // an element in each, to reach their storage
-  advise_huge_pages(&out.vertex(VH(0)), nv * sizeof(Mesh::Vertex));
-  advise_huge_pages(&out.edge(Mesh::EdgeHandle(0)), n_edges * sizeof(Mesh::Edge));
-  advise_huge_pages(&out.face(FH(0)), nf * sizeof(Mesh::Face));
-  advise_huge_pages(out.property(out.points_pph()).data_vector().data(),
-                    nv * sizeof(Mesh::Point));
-  out.resize(nv, n_edges, nf);
+  size_fresh_mesh(out, nv, n_edges, nf);
 
   // Face halfedges: to-vertex, face, next and prev. The face's halfedge is its last corner's
   // and a vertex's the one leaving it in the last face around it, as add_face leaves them

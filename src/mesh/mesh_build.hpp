@@ -2,6 +2,7 @@
 // The mesh of a polygon soup with its connectivity written directly (internal to the mesh
 // layer): one pass pairs the directed edges, one checks every vertex's fan, one writes
 // OpenMesh's arrays. Much faster than one add_face per face, for the soups it takes.
+#include <cstddef>
 #include <vector>
 
 #include "kernel/knots.hpp"
@@ -23,6 +24,11 @@ namespace nurbsub {
 // single fan (a closed one, or an open one with one boundary gap), two faces on the same
 // vertices, sizes beyond OpenMesh's int handles. The caller then builds the mesh face by face,
 // which reports the fault (or accepts what add_face accepts beyond this).
+// Sizes a fresh mesh's arrays, and those of the properties it already has, to these counts,
+// asking for huge pages before any of them is first touched: on a large mesh the first touch
+// of its memory is most of the cost of building it.
+void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::size_t n_faces);
+
 bool build_manifold_mesh(const double* xyz, Index n_vertices, const std::vector<Index>& face_starts,
                          const std::vector<int>& corners, Mesh& out);
 
