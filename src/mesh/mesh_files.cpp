@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "mesh/mesh_om.hpp"
 #include "mesh/mesh_text.hpp"
 
 namespace nurbsub {
@@ -60,18 +61,17 @@ MeshText parse_file(const std::string& path, MeshFormat format) {
   }
 }
 
-Mesh read_om(const std::string& path) {
-  // OpenMesh's readers only say "false": check first that the file can be opened at all.
-  if (std::FILE* f = std::fopen(path.c_str(), "rb"))
-    std::fclose(f);
-  else
-    throw IoError("cannot open '" + path + "': " + system_reason());
+// OpenMesh's own reader, for the .om files ours leaves to it (older versions, normals and
+// the like): into `m`, a fresh mesh.
+void read_om_with_openmesh(const std::string& path, Mesh& m) {
   // Debian's OpenMesh is built with assertions, and its .om reader aborts on some damaged
   // files: read the file once in a child process first, so that a damaged file becomes an
   // input error instead of killing the program.
   std::fflush(nullptr);
   const pid_t child = fork();
   if (child == 0) {
+    // The probe's complaints would only repeat the parent's; its exit status is the answer.
+    if (std::FILE* null = std::fopen("/dev/null", "w")) dup2(fileno(null), STDERR_FILENO);
     Mesh probe;
     OpenMesh::IO::Options popt;
     const bool ok = OpenMesh::IO::read_mesh(probe, path, popt);
@@ -87,12 +87,23 @@ Mesh read_om(const std::string& path) {
     if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
       throw InputError(path + ": OpenMesh cannot read it as a .om file");
   }
-  // (If fork failed, read directly: the same as without the probe.)
-  Mesh m;
+  // (If fork failed, read directly: the same as without the probe.) OpenMesh's complaints
+  // about a file it still reads would only be noise on the user's terminal.
   OpenMesh::IO::Options opt;
-  if (!OpenMesh::IO::read_mesh(m, path, opt))
-    throw InputError(path + ": OpenMesh cannot read it as a .om file");
+  const bool err_was_enabled = omerr().is_enabled();
+  omerr().disable();
+  const bool ok = OpenMesh::IO::read_mesh(m, path, opt);
+  if (err_was_enabled) omerr().enable();
+  if (!ok) throw InputError(path + ": OpenMesh cannot read it as a .om file");
   make_knot_data_persistent(m);
+}
+
+Mesh read_om(const std::string& path) {
+  Mesh m;
+  if (read_om_chunks(path, m) == OmRead::unsupported) {
+    m = Mesh();  // (an empty mesh: a cheap copy)
+    read_om_with_openmesh(path, m);
+  }
   return m;
 }
 

@@ -3,7 +3,9 @@
 // - .obj, .off: own reader and writer (shortest round-trip numbers, so coordinates and intervals
 //   read back bit-exact); knot data in a "# nurbsub-knots {JSON}" comment line, after the last
 //   face (docs/formats-mesh.md).
-// - .om: OpenMesh's native format; the knot data are persistent properties.
+// - .om: OpenMesh's native format (version 2.2, as OpenMesh 9 writes it), read and written by
+//   own code (mesh_om.hpp; files of older versions go to OpenMesh's reader); the knot data are
+//   persistent properties.
 // - .ply: for viewers (x, y, z as double, faces as `list uchar int`, binary little-endian by
 //   default), knot data in a "comment nurbsub-knots {JSON}" header line; own reader (ASCII and
 //   binary), as OpenMesh's PLY reader goes through single precision.

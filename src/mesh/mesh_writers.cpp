@@ -1,4 +1,5 @@
-// Writers for OBJ, OFF and PLY (own, buffered, shortest round-trip numbers) and .om (OpenMesh's).
+// Writers for OBJ, OFF and PLY (own, buffered, shortest round-trip numbers) and .om (own, in
+// OpenMesh's format: mesh_om.cpp).
 // The knot data goes where viewers ignore it: a comment after the last face (OBJ, OFF), a header
 // comment (PLY), persistent properties (.om).
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -13,68 +14,12 @@
 #include <sstream>
 
 #include "mesh/mesh_files.hpp"
+#include "mesh/mesh_om.hpp"
+#include "mesh/out_buffer.hpp"
 
 namespace nurbsub {
 
 namespace {
-
-// Output through one big buffer: numbers are formatted in place, the stream sees few large
-// writes.
-class OutBuffer {
- public:
-  explicit OutBuffer(std::FILE* f) : file_(f), buf_(std::size_t(1) << 20) {}
-
-  void text(std::string_view s) {
-    if (s.size() > buf_.size() - used_) flush();
-    if (s.size() > buf_.size()) {
-      write(s.data(), s.size());
-      return;
-    }
-    std::memcpy(buf_.data() + used_, s.data(), s.size());
-    used_ += s.size();
-  }
-  void ch(char c) {
-    room(1);
-    buf_[used_++] = c;
-  }
-  void number(double x) {
-    room(32);
-    auto r = std::to_chars(buf_.data() + used_, buf_.data() + buf_.size(), x);
-    used_ = std::size_t(r.ptr - buf_.data());
-  }
-  void integer(long long x) {
-    room(24);
-    auto r = std::to_chars(buf_.data() + used_, buf_.data() + buf_.size(), x);
-    used_ = std::size_t(r.ptr - buf_.data());
-  }
-  template <class T>
-  void little_endian(T x) {
-    static_assert(std::is_arithmetic_v<T>);
-    room(sizeof(T));
-    unsigned char bytes[sizeof(T)];
-    std::memcpy(bytes, &x, sizeof(T));
-    if constexpr (std::endian::native == std::endian::big) std::reverse(bytes, bytes + sizeof(T));
-    std::memcpy(buf_.data() + used_, bytes, sizeof(T));
-    used_ += sizeof(T);
-  }
-  void flush() {
-    write(buf_.data(), used_);
-    used_ = 0;
-  }
-
- private:
-  void room(std::size_t n) {
-    if (buf_.size() - used_ < n) flush();
-  }
-  void write(const char* data, std::size_t n) {
-    if (n != 0 && std::fwrite(data, 1, n, file_) != n)
-      throw IoError(std::string("writing a mesh failed: ") + std::strerror(errno));
-  }
-
-  std::FILE* file_;
-  std::vector<char> buf_;
-  std::size_t used_ = 0;
-};
 
 void require_compact(const Mesh& m) {
   if (std::size_t(std::distance(m.vertices().begin(), m.vertices().end())) != m.n_vertices() ||
@@ -193,16 +138,7 @@ void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary) {
 
 void write_mesh_om(std::FILE* f, const Mesh& m) {
   require_compact(m);
-  std::ostringstream os(std::ios::out | std::ios::binary);
-  // The .om writer reports its byte count on OpenMesh's log; keep the caller's output clean.
-  const bool log_was_enabled = omlog().is_enabled();
-  omlog().disable();
-  const bool ok = OpenMesh::IO::write_mesh(m, os, ".om", OpenMesh::IO::Options::Default);
-  if (log_was_enabled) omlog().enable();
-  if (!ok) throw IoError("OpenMesh's .om writer failed");
-  const std::string bytes = std::move(os).str();
-  if (std::fwrite(bytes.data(), 1, bytes.size(), f) != bytes.size())
-    throw IoError(std::string("writing a mesh failed: ") + std::strerror(errno));
+  write_om_chunks(f, m);
 }
 
 void write_mesh(std::FILE* f, MeshFormat format, const Mesh& m) {

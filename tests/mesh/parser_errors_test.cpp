@@ -353,7 +353,7 @@ TEST_F(ParserErrors, Ply_HeaderTruncationAndCounts) {
 TEST_F(ParserErrors, Om_NotAnOmFile) {
   path_ = dir_.file("junk.om");
   write_text(path_, "this is not an OpenMesh file\n");
-  EXPECT_CONTAINS(input_error([&] { read_mesh(path_); }), path_ + ": OpenMesh cannot read it");
+  EXPECT_CONTAINS(input_error([&] { read_mesh(path_); }), path_ + ": not a .om file");
 }
 
 }  // namespace
