@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 #include <string>
 
@@ -61,48 +63,67 @@ MeshText parse_file(const std::string& path, MeshFormat format) {
   }
 }
 
-// OpenMesh's own reader, for the .om files ours leaves to it (older versions, normals and
-// the like): into `m`, a fresh mesh.
-void read_om_with_openmesh(const std::string& path, Mesh& m) {
-  // Debian's OpenMesh is built with assertions, and its .om reader aborts on some damaged
-  // files: read the file once in a child process first, so that a damaged file becomes an
-  // input error instead of killing the program.
+// .om files older than version 2.2 (OpenMesh 8 and before) go through OpenMesh's own reader,
+// in a child process: Debian's OpenMesh is built with assertions, and its reader aborts on
+// some damaged files, or writes out of bounds on others. The child writes what it read as a
+// 2.2 file, which the checked reader then reads, so OpenMesh's reader never runs in this
+// process and a damaged file becomes an input error. (Properties OpenMesh creates for other
+// names are not persistent, and so are not carried over.)
+void read_older_om(const std::string& path, Mesh& m) {
+  std::string copy = (std::filesystem::temp_directory_path() / "nurbsub-om-XXXXXX").string();
+  const int fd = mkstemp(copy.data());
+  if (fd < 0) throw IoError("cannot make a temporary file to read '" + path + "': " + system_reason());
+  struct Remove {
+    const std::string& p;
+    ~Remove() { std::remove(p.c_str()); }
+  } remove_copy{copy};
   std::fflush(nullptr);
   const pid_t child = fork();
   if (child == 0) {
-    // The probe's complaints would only repeat the parent's; its exit status is the answer.
+    // Its complaints and its exit status stay its own; it dies by the default action of any
+    // signal that stops it (not by a handler of ours, a sanitizer's or a fuzzer's).
     if (std::FILE* null = std::fopen("/dev/null", "w")) dup2(fileno(null), STDERR_FILENO);
-    Mesh probe;
-    OpenMesh::IO::Options popt;
-    const bool ok = OpenMesh::IO::read_mesh(probe, path, popt);
-    _exit(ok ? 0 : 1);
-  }
-  if (child > 0) {
-    int status = 0;
-    while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
+    Mesh older;
+    OpenMesh::IO::Options opt;
+    if (!OpenMesh::IO::read_mesh(older, path, opt)) _exit(1);
+    make_knot_data_persistent(older);
+    std::FILE* f = fdopen(fd, "wb");
+    try {
+      if (!f) _exit(2);
+      write_om_chunks(f, older);
+    } catch (...) {
+      _exit(2);
     }
-    if (WIFSIGNALED(status))
-      throw InputError(path + ": damaged .om file (OpenMesh's reader stopped on signal " +
-                       std::to_string(WTERMSIG(status)) + ")");
-    if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
-      throw InputError(path + ": OpenMesh cannot read it as a .om file");
+    _exit(std::fclose(f) == 0 ? 0 : 2);
   }
-  // (If fork failed, read directly: the same as without the probe.) OpenMesh's complaints
-  // about a file it still reads would only be noise on the user's terminal.
-  OpenMesh::IO::Options opt;
-  const bool err_was_enabled = omerr().is_enabled();
-  omerr().disable();
-  const bool ok = OpenMesh::IO::read_mesh(m, path, opt);
-  if (err_was_enabled) omerr().enable();
-  if (!ok) throw InputError(path + ": OpenMesh cannot read it as a .om file");
-  make_knot_data_persistent(m);
+  close(fd);
+  if (child < 0) throw IoError("cannot start a process to read '" + path + "': " + system_reason());
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw InputError(path + ": damaged .om file (OpenMesh's reader stopped on signal " +
+                     std::to_string(WTERMSIG(status)) + ")");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) == 1)
+    throw InputError(path + ": OpenMesh cannot read it as a .om file");
+  if (WEXITSTATUS(status) != 0)
+    throw IoError("cannot write a temporary copy of '" + path + "' as .om version 2.2");
+  try {
+    if (read_om_chunks(copy, m) != OmRead::done) throw InputError("not version 2.2");
+  } catch (const Error& e) {
+    // The copy's name means nothing to the user: the file is what is damaged.
+    std::string what = e.what();
+    if (what.rfind(copy + ": ", 0) == 0) what.erase(0, copy.size() + 2);
+    throw InputError(path + ": damaged .om file (as OpenMesh read it: " + what + ")");
+  }
 }
 
 Mesh read_om(const std::string& path) {
   Mesh m;
   if (read_om_chunks(path, m) == OmRead::unsupported) {
     m = Mesh();  // (an empty mesh: a cheap copy)
-    read_om_with_openmesh(path, m);
+    read_older_om(path, m);
   }
   return m;
 }

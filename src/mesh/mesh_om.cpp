@@ -30,7 +30,9 @@ using HH = Mesh::HalfedgeHandle;
 // The format's constants (OpenMesh's OMFormat.hh).
 constexpr std::uint8_t kVersion22 = (2 << 5) | 2;  // major in the top 3 bits, minor below
 enum Entity : unsigned { kVertex = 0, kMesh = 1, kFace = 2, kEdge = 4, kHalfedge = 6, kSentinel = 7 };
-enum Type : unsigned { kPos = 0, kCustom = 6, kTopology = 7 };
+enum Type : unsigned {
+  kPos = 0, kNormal = 1, kTexcoord = 2, kStatus = 3, kColor = 4, kCustom = 6, kTopology = 7
+};
 
 // A chunk header: 1 reserved bit, then name (1), entity (3), type (4), signed (1), float (1),
 // dimension - 1 (3), and the size code (2): 8 << code bits for integers, 32 << code for floats.
@@ -197,19 +199,22 @@ class OmReader {
     if (version > kVersion22)
       fail("uses .om version " + std::to_string(version >> 5) + '.' + std::to_string(version & 31) +
            ", newer than the 2.2 that OpenMesh 9 reads and writes");
-    if (version != kVersion22) return OmRead::unsupported;
     std::uint32_t counts[3];
     for (auto& c : counts) c = u32("the header");
     nv_ = counts[0], nf_ = counts[1], ne_ = counts[2];
     if (nv_ >= 0x7fffffffu || nf_ >= 0x7fffffffu || ne_ >= 0x3fffffffu)
       fail("the header's counts (" + counts_text() + ") exceed what OpenMesh can hold");
-    // The smallest file these counts allow (1-byte indices, single-precision points): a
-    // damaged header must not make us allocate more than the file could ever fill.
-    const std::uint64_t least = 16 + (nv_ ? 2 + 12ull * nv_ + 2 + nv_ : 0) +
-                                (ne_ ? 2 + 6ull * ne_ : 0) + (nf_ ? 2 + nf_ : 0);
+    // The smallest file these counts allow (1-byte indices, single-precision points; before
+    // 2.0, faces as lists of at least 3 vertices and no edges): a damaged header must not make
+    // us, or OpenMesh's reader, allocate or loop for more than the file could ever fill.
+    const std::uint64_t least =
+        version >= (2 << 5) ? 16 + (nv_ ? 2 + 12ull * nv_ + 2 + nv_ : 0) +
+                                  (ne_ ? 2 + 6ull * ne_ : 0) + (nf_ ? 2 + nf_ : 0)
+                            : 16 + (nv_ ? 2 + 12ull * nv_ : 0) + (nf_ ? 2 + 3ull * nf_ : 0);
     if (least > size_)
       fail("the header's counts (" + counts_text() + ") need at least " + std::to_string(least) +
            " bytes, and the file has " + std::to_string(size_));
+    if (version != kVersion22) return OmRead::unsupported;
     size_fresh_mesh(m_, nv_, ne_, nf_);
 
     // OpenMesh's reader also stops at the end of the file; a file cut at a chunk boundary
@@ -224,14 +229,19 @@ class OmReader {
         custom(h, prop);
         continue;
       }
-      if (h.named) return OmRead::unsupported;
-      if (h.type == kPos && h.entity == kVertex) {
-        if (!positions(h)) return OmRead::unsupported;
+      if (h.type == kPos && h.entity == kVertex && !h.named) {
+        positions(h);
       } else if (h.type == kTopology && (h.entity == kHalfedge || h.entity == kVertex ||
-                                         h.entity == kFace)) {
+                                         h.entity == kFace) && !h.named) {
         topology(h);
+      } else if (const std::size_t size = attribute_size(h); size > 0 && !h.named) {
+        // Normals, colours, texture coordinates and status: OpenMesh's reader, asked for
+        // nothing more (as read_mesh asks it), passes over them too.
+        skip(elements(h.entity) * std::uint64_t(size),
+             "a chunk of normals, colours, texture coordinates or status");
       } else {
-        return OmRead::unsupported;  // normals, colours, texture coordinates, status
+        fail("a chunk of unknown kind (entity " + std::to_string(h.entity) + ", type " +
+             std::to_string(h.type) + ") at byte " + std::to_string(pos_ - 2));
       }
     }
     if (nv_ > 0 && !seen_points_) fail("it has vertices but no chunk of vertex positions");
@@ -297,8 +307,31 @@ class OmReader {
     seen = true;
   }
 
-  bool positions(const ChunkHeader& h) {
-    if (!h.is_float || h.dim != 2 || h.bits > 1) return false;  // not 3 floats or doubles
+  // Bytes per element of the attribute chunks OpenMesh 9 writes (0 for anything else):
+  // normals as 3 floats or doubles, colours as 3 bytes, texture coordinates as 2 floats,
+  // status as a 32-bit word.
+  static std::size_t attribute_size(const ChunkHeader& h) {
+    const bool vertex_or_face = h.entity == kVertex || h.entity == kFace;
+    switch (h.type) {
+      case kNormal:
+        return vertex_or_face && h.is_float && h.dim == 2 && h.bits <= 1 ? 12u << h.bits : 0;
+      case kTexcoord:
+        return h.entity == kVertex && h.is_float && h.dim == 1 && h.bits == 0 ? 8 : 0;
+      case kColor:
+        return vertex_or_face && !h.is_float && h.dim == 2 && h.bits == 0 ? 3 : 0;
+      case kStatus:
+        return h.entity == kVertex || h.entity == kFace || h.entity == kEdge ||
+                       h.entity == kHalfedge
+                   ? 4
+                   : 0;
+      default:
+        return 0;
+    }
+  }
+
+  void positions(const ChunkHeader& h) {
+    if (!h.is_float || h.dim != 2 || h.bits > 1)
+      fail("its vertex positions are not 3 single- or double-precision numbers");
     once(seen_points_, "vertex positions");
     const char* what = "the vertex positions";
     static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
@@ -314,7 +347,6 @@ class OmReader {
         }
       });
     }
-    return true;
   }
 
   // Reads n entries of `size` bytes through a buffer, handing over whole entries.

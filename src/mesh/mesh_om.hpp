@@ -27,13 +27,15 @@ enum class OmRead { done, unsupported };
 
 // Reads a .om file into `out`, a fresh mesh: the same mesh OpenMesh's reader gives (handles,
 // connectivity, points), with the nurbsub properties persistent and other named properties
-// of types OpenMesh knows created as OpenMesh does. Returns `unsupported`, with `out` to be
-// discarded, for files this reader leaves to OpenMesh's: versions before 2.2, and chunks
-// other than points, topology and named properties (normals, colours, texture coordinates,
-// status). Throws InputError ("path: ...") for a file that is not a .om file, is newer,
-// truncated or inconsistent (sizes, counts, indices out of range, a chunk missing or twice),
-// IoError if it cannot be read. Links between elements are in range, but whether they fit
-// together is for grid recovery to check (LinkCheck::full), as with OpenMesh's reader.
+// of types OpenMesh knows created as OpenMesh does; normals, colours, texture coordinates and
+// status are passed over, as OpenMesh's reader does unless asked for them. Returns
+// `unsupported`, with `out` to be discarded, for versions before 2.2, which it leaves to
+// OpenMesh's reader (once their counts are found to fit the file's size). Throws InputError
+// ("path: ...") for a file that is not a .om file, is newer, truncated or inconsistent
+// (sizes, counts, indices out of range, a chunk missing, twice or of unknown kind, no end
+// marker), IoError if it cannot be read. Links between elements are in range, but whether
+// they fit together is for grid recovery to check (LinkCheck::full), as with OpenMesh's
+// reader.
 OmRead read_om_chunks(const std::string& path, Mesh& out);
 
 }  // namespace nurbsub

@@ -1,5 +1,8 @@
 // Our .om reader and writer against OpenMesh's own: the writer must give OpenMesh's bytes, the
 // reader OpenMesh's mesh; damaged files must give input errors, never crashes or hangs.
+// OpenMesh's colour properties default-construct Vec3uc without initializing it, which GCC
+// reports where it inlines their push_back (here, by requesting colours).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <cstring>
 #include <memory>
@@ -228,12 +231,33 @@ TEST_F(OmReader, SinglePrecisionPoints) {
   EXPECT_TRUE(same_mesh(read_mesh(path_), openmesh_read(path_)));
 }
 
-TEST_F(OmReader, OtherChunksAndOlderVersionsGoToOpenMesh) {
+TEST_F(OmReader, AttributesPassedOverAsOpenMeshDoes) {
+  using Opt = OpenMesh::IO::Options;
   Mesh m = surface_to_mesh(random_surface(3, 3, 5, 5, false, false, false, 313));
   m.request_vertex_normals();
+  m.request_face_normals();
   m.update_normals();
-  write_openmesh(m, OpenMesh::IO::Options::VertexNormal);
-  EXPECT_TRUE(same_mesh(read_mesh(path_), openmesh_read(path_)));
+  m.request_vertex_colors();
+  m.request_face_colors();
+  m.request_vertex_texcoords2D();
+  m.request_vertex_status();
+  m.request_edge_status();
+  m.request_halfedge_status();
+  m.request_face_status();
+  for (auto v : m.vertices()) m.set_texcoord2D(v, {float(v.idx()), 0.5f});
+  const Opt::value_type all = Opt::VertexNormal | Opt::FaceNormal | Opt::VertexColor |
+                              Opt::FaceColor | Opt::VertexTexCoord | Opt::Status;
+  const std::vector<Opt::value_type> flag_sets = {
+      Opt::VertexNormal, Opt::FaceNormal, Opt::VertexColor, Opt::FaceColor,
+      Opt::VertexTexCoord, Opt::Status, all};
+  for (const Opt::value_type flags : flag_sets) {
+    write_openmesh(m, Opt(flags));
+    ASSERT_GT(read_text(path_).size(), our_bytes(m).size()) << "the attributes were written";
+    EXPECT_TRUE(same_mesh(read_mesh(path_), openmesh_read(path_))) << flags;
+  }
+}
+
+TEST_F(OmReader, OlderVersionsGoToOpenMesh) {
   // Version 2.1 (no type names in property chunks): a mesh without properties reads the same.
   Mesh plain = surface_to_mesh(random_surface(3, 3, 5, 5, false, false, false, 314));
   for (const char* p : {kEdgeIntervalProperty}) {
