@@ -4,8 +4,8 @@
 //   read back bit-exact); knot data in a "# nurbsub-knots {JSON}" comment line, after the last
 //   face (docs/formats-mesh.md).
 // - .om: OpenMesh's native format (version 2.2, as OpenMesh 9 writes it), read and written by
-//   own code (mesh_om.hpp; files of older versions go to OpenMesh's reader); the knot data are
-//   persistent properties.
+//   own code (mesh_om.hpp; files of older versions go through OpenMesh's reader, in a child
+//   process); the knot data are persistent properties.
 // - .ply: for viewers (x, y, z as double, faces as `list uchar int`, binary little-endian by
 //   default), knot data in a "comment nurbsub-knots {JSON}" header line; own reader (ASCII and
 //   binary), as OpenMesh's PLY reader goes through single precision.
