@@ -128,6 +128,8 @@ std::string format_difference(double d);
 void job_kernel(Runner& r, int degree, Index n);
 void job_kernel_threads(Runner& r, int degree, Index n);
 void job_floor(Runner& r, int degree, Index n);
+// Our kernel at every grid size, trials going round the sizes (for time per point across sizes).
+void job_kernel_sizes(Runner& r, int degree, const std::vector<Index>& grids);
 void job_occt(Runner& r, int degree, Index n);
 void job_torus(Runner& r, Index n);
 void job_opensubdiv(Runner& r, Index n);

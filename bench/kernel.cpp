@@ -182,6 +182,55 @@ void job_kernel_threads(Runner& r, int degree, Index n) {
   }
 }
 
+void job_kernel_sizes(Runner& r, int degree, const std::vector<Index>& grids) {
+  r.mark_baseline();
+  // Trials go round the sizes, one of each in turn, so that all see the same machine (it is
+  // shared, and a busy spell would otherwise fall on whichever size ran then): time per point
+  // across sizes is compared from these. Each timed run follows untimed ones of the same size
+  // (at least 3 ms of them), so that a small grid is measured warm, as in its own consecutive
+  // trials, not just after a large one has pushed it out of the caches.
+  struct Size {
+    Index n;
+    Surface s;
+    Planned p0;
+    Grid out;
+    std::vector<double> times;
+  };
+  std::vector<Size> sizes;
+  for (Index n : grids) {
+    Size z{n, clamped_nonuniform(degree, n, std::uint64_t(1000 * degree + n)), {}, {}, {}};
+    z.p0 = plan(z.s);
+    sizes.push_back(std::move(z));
+  }
+  auto run_once = [](Size& z) {
+    Planned p = plan(z.s);
+    apply_tensor(p.su, p.sv, z.s.points, z.out);
+  };
+  int trials = r.settings().quick ? 2 : 9;
+  if (r.settings().trials > 0) trials = r.settings().trials;
+  for (Size& z : sizes) run_once(z);  // warm-up, and outputs allocated
+  for (int k = 0; k < trials; ++k)
+    for (Size& z : sizes) {
+      // (A grid that fits in the caches needs a few runs to be warm again: measured, 1 run
+      // left 256^2 at twice its consecutive-trial time, 4 runs matched it.)
+      const double warm0 = now_s();
+      do run_once(z);
+      while (now_s() - warm0 < 3e-3);
+      const double t0 = now_s();
+      run_once(z);
+      z.times.push_back(now_s() - t0);
+    }
+  for (Size& z : sizes) {
+    Record rec = base("kernel", "nurbsub", "sizes interleaved", degree, z.n);
+    rec.in_bytes = bytes(z.s.points);
+    rec.out_points = z.p0.su.output_size * z.p0.sv.output_size;
+    rec.out_bytes = rec.out_points * 3 * std::int64_t(sizeof(double));
+    rec.note = "as `nurbsub`, trials going round the grid sizes";
+    rec.no_peak = true;  // the same stage as `nurbsub`'s
+    r.add_timed(rec, z.times);
+  }
+}
+
 // The floor: copying as many bytes as our output, and filling freshly allocated memory.
 void job_floor(Runner& r, int degree, Index n) {
   r.mark_baseline();

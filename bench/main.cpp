@@ -261,7 +261,9 @@ void report(std::ostream& o, const std::vector<Record>& rs, const Plan& p, const
       const Record* api = find(rs, "kernel", "nurbsub", "subdivide()", d, n);
       const Record* before = find(rs, "kernel", "nurbsub", "two-pass (before)", d, n);
       const double ns = ours->median_s / double(ours->out_points) * 1e9;
-      ns_by_degree[d].push_back(ns);
+      // Across sizes, the trials that went round the sizes are the fair comparison.
+      const Record* inter = find(rs, "kernel", "nurbsub", "sizes interleaved", d, n);
+      ns_by_degree[d].push_back(inter ? inter->median_s / double(inter->out_points) * 1e9 : ns);
       const std::string touch = fmt_time(ft) + " (" + fmt_time(fth) + ")";
       const double peak_ratio =
           ours->peak_bytes > 0 ? double(ours->peak_bytes) / double(ours->in_bytes + ours->out_bytes) : -1;
@@ -289,6 +291,15 @@ void report(std::ostream& o, const std::vector<Record>& rs, const Plan& p, const
     if (r.case_name == "kernel" && r.threads > 1)
       o << "\n- " << r.threads << " threads, d=" << r.degree << " " << r.grid << "^2: " << r.note
         << "; speedup of the fastest trials " << fmt(find(rs, "kernel", "nurbsub", "paired with " + std::to_string(r.threads) + " threads", r.degree, r.grid)->min_s / r.min_s);
+  for (int d : p.degrees) {
+    std::string line;
+    for (Index n : p.kernel_grids)
+      if (const Record* inter = find(rs, "kernel", "nurbsub", "sizes interleaved", d, n))
+        line += (line.empty() ? "" : ", ") + std::to_string(n) + "^2 " +
+                fmt(inter->median_s / double(inter->out_points) * 1e9, "%.2f") + " ns";
+    if (!line.empty())
+      o << "\n- time per output point, trials going round the sizes, d=" << d << ": " << line;
+  }
   for (auto& r : rs)
     if (r.case_name == "kernel" && !r.check.empty())
       o << "\n- check d=" << r.degree << " " << r.grid << "^2 " << r.impl
@@ -319,7 +330,7 @@ void report(std::ostream& o, const std::vector<Record>& rs, const Plan& p, const
       if (x > spread) spread = x, at = "d=" + std::to_string(d);
     }
     if (!ns_by_degree.empty() && ns_by_degree.begin()->second.size() >= 2)
-      targets.push_back({"time per output point flat (within 15%) across grid sizes",
+      targets.push_back({"time per output point flat (within 15%) across grid sizes (trials going round the sizes)",
                          "worst spread " + fmt(100 * spread, "%.0f") + "% (" + at + ")", spread <= 0.15 ? 1 : 0});
     // Growth with the degree: time per point relative to the lowest degree, against d / d0.
     if (ns_by_degree.size() >= 2) {
@@ -603,6 +614,8 @@ int main(int argc, char** argv) {
         run(r, [&](Runner& x) { job_floor(x, d, n); });
         if (s.threads > 1 && (n >= 1024 || s.quick)) run(r, [&](Runner& x) { job_kernel_threads(x, d, n); });
       }
+  if (wanted(s, "kernel") && p.kernel_grids.size() >= 2)
+    for (int d : p.degrees) run(r, [&](Runner& x) { job_kernel_sizes(x, d, p.kernel_grids); });
   if (wanted(s, "occt"))
     for (Index n : p.kernel_grids)
       for (int d : p.degrees) run(r, [&](Runner& x) { job_occt(x, d, n); });
