@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 #include "io/atomic_file.hpp"
@@ -186,11 +187,20 @@ int run_subdivide(const SubdivideArgs& a) {
     result = std::move(s);
   }
   ph.mark("subdivide");
+  // The validated mesh is the very mesh a mesh format writes (surface_to_mesh of the result):
+  // it is written as it is rather than made a second time. (A unique_ptr: OpenMesh meshes
+  // have no move, and the mesh is constructed in place.)
+  std::unique_ptr<Mesh> checked;
   if (a.validate && is_surface(result)) {
-    validated_mesh(std::get<Surface>(result), a, a.output);
+    checked.reset(new Mesh(validated_mesh(std::get<Surface>(result), a, a.output)));
     ph.mark("validate");
   }
-  write_document(a.output, out_format, result, levels);
+  const bool mesh_format = out_format == Format::obj_mesh || out_format == Format::off ||
+                           out_format == Format::om || out_format == Format::ply;
+  if (checked && mesh_format)
+    write_mesh(a.output, *checked);
+  else
+    write_document(a.output, out_format, result, levels);
   ph.mark("write");
   if (a.timings) ph.print();
   return 0;
