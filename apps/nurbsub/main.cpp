@@ -3,11 +3,13 @@
 // 5 file I/O, 6 resource limit.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <new>
 #include <string>
 
 #include "commands.hpp"
 #include "kernel/errors.hpp"
+#include "kernel/memory.hpp"
 
 using namespace nurbsub;
 using namespace nurbsub::cli;
@@ -29,6 +31,12 @@ int main(int argc, char** argv) {
   CLI::App app{"nurbsub: non-uniform B-spline subdivision (Cashman, Dodgson and Sabin's refine and smooth)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "nurbsub 0.1.0");
+  app.fallthrough();  // so that --huge-pages may also follow the subcommand
+  bool huge = false;
+  app.add_flag("--huge-pages", huge,
+               "Ask for transparent huge pages for large arrays (off by default in the CLI: on "
+               "virtual machines that hand freed memory back to their host, a one-shot run is "
+               "faster without; NURBSUB_HUGE_PAGES=1 or 0 sets it too)");
 
   SubdivideArgs sub;
   std::string multiplicity = "preserve", variant = "three-point";
@@ -104,6 +112,12 @@ int main(int argc, char** argv) {
     app.exit(err);
     return int(ErrorKind::usage);
   }
+
+  // A run of the CLI is one process that touches its large arrays once: see memory.hpp.
+  if (huge)
+    set_huge_pages(true);
+  else if (!std::getenv("NURBSUB_HUGE_PAGES"))
+    set_huge_pages(false);
 
   try {
     if (*s) {

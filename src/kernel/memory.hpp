@@ -6,9 +6,19 @@ namespace nurbsub {
 
 // Asks for transparent huge pages on [p, p + bytes) where the system gives them on request
 // (Linux with THP in "madvise" mode), so that first touching the memory costs one page fault
-// per 2 MB instead of one per 4 KB (on the reference machine that makes a first touch about 4x
-// cheaper, and freeing it too). Only worth it for memory not yet touched; ranges under 8 MB are
-// left alone. Never fails: without the facility it does nothing.
+// per 2 MB instead of one per 4 KB. Only worth it for memory not yet touched; ranges under 8 MB
+// are left alone. Never fails: without the facility, or with the advice turned off, it does
+// nothing.
 void advise_huge_pages(void* p, std::size_t bytes);
+
+// Whether advise_huge_pages gives its advice: on by default, NURBSUB_HUGE_PAGES=0 (or 1) in
+// the environment sets the default, set_huge_pages overrides both. Why it is a choice (figures
+// in docs/performance.md): in a process that frees and reuses large arrays, huge pages make
+// their first touch several times cheaper (the mesh-to-mesh level at 1024^2: 262 ms instead of
+// 369 ms); but on a virtual machine that hands freed memory back to its host, huge pages fresh
+// from the system cost about 2 s per GB to touch against 0.4 s for ordinary pages, so a
+// one-shot process is faster without them (the CLI turns them off unless asked).
+void set_huge_pages(bool on);
+bool huge_pages();
 
 }  // namespace nurbsub

@@ -62,13 +62,14 @@ std::vector<int> structural_defect_edges(const Mesh& m) {
     if (!linked || !same_face || !chained || !two_sides || !triangle) bad.push_back(edge_id(m, h));
   }
   const std::size_t max_steps = m.n_halfedges() + 1;
+  std::vector<int> cycle;  // one buffer for all faces: no allocation per face
   for (FH f : m.faces()) {
     const HH h0 = m.halfedge_handle(f);
     if (!in_range(m, h0)) continue;  // nothing to name by edge; CGAL reports the face
     HH h = h0;
     std::size_t steps = 0;
     bool closes = false;
-    std::vector<int> cycle;
+    cycle.clear();
     while (steps < max_steps) {
       cycle.push_back(edge_id(m, h));
       if (m.face_handle(h) != f) break;

@@ -103,6 +103,21 @@ def test_evaluate_samples_the_surface(run, tmp_path):
     assert sum(1 for l in out.read_text().splitlines() if l.startswith("v ")) == 63
 
 
+@pytest.mark.parametrize("ext", [".obj", ".off", ".om", ".ply"])
+def test_written_mesh_is_the_same_validated_or_not_and_with_huge_pages(run, tmp_path, ext):
+    # The validated mesh is written as it is; without validation the mesh is made for writing.
+    # Memory advice must not change a byte.
+    plain = tmp_path / ("plain" + ext)
+    run("subdivide", DATA / "tube.obj", "-o", plain, "--no-validate", check=0)
+    for i, extra in enumerate([[], ["--huge-pages"]]):
+        out = tmp_path / (f"checked{i}" + ext)
+        run(*extra, "subdivide", DATA / "tube.obj", "-o", out, check=0)
+        assert out.read_bytes() == plain.read_bytes()
+    after = tmp_path / ("after" + ext)
+    run("subdivide", DATA / "tube.obj", "-o", after, "--huge-pages", check=0)
+    assert after.read_bytes() == plain.read_bytes()
+
+
 def test_timings_are_printed_per_phase(run, tmp_path):
     p = run("subdivide", DATA / "surface-small.json", "-o", tmp_path / "t.obj", "--timings", check=0)
     for phase in ("read", "subdivide", "validate", "write", "total"):
