@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <cstdint>
-#include <cstring>
 #include <memory>
-#include <type_traits>
 
 #include "kernel/memory.hpp"
 
@@ -189,20 +187,24 @@ void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::
   m.resize(n_vertices, n_edges, n_faces);
 }
 
-bool build_manifold_mesh(const double* xyz, Index n_vertices, const std::vector<Index>& face_starts,
+bool build_manifold_mesh(std::vector<Mesh::Point>& points, const std::vector<Index>& face_starts,
                          const std::vector<int>& corners, Mesh& out) {
-  if (face_starts.empty() || n_vertices < 0 || n_vertices >= INT_MAX ||
+  if (face_starts.empty() || points.size() >= std::size_t(INT_MAX) ||
       corners.size() > kMaxCorners || face_starts.size() > kMaxCorners)
     return false;
-  const std::size_t nv = std::size_t(n_vertices), nf = face_starts.size() - 1;
+  const std::size_t nv = points.size(), nf = face_starts.size() - 1;
   if (face_starts.front() != 0 || face_starts.back() != Index(corners.size())) return false;
   const int* corner = corners.data();
 
   // Faces: sizes, indices, repeated vertices; out-degrees, shifted by one to become the starts
-  // of the outgoing lists. Big arrays are advised to use huge pages before they are first
-  // touched (first touch is a good part of the cost of a big mesh).
+  // of the outgoing lists.
+  //
+  // No huge pages here, for these arrays or the mesh's (unlike size_fresh_mesh): a file is
+  // read in a process of its own as a rule, whose memory is fresh to the machine, and on a
+  // virtual machine whose host takes back freed memory (as the benchmark machine's does), fresh
+  // huge pages are much dearer to touch than small ones (measured there: 2 s against 0.4 s a
+  // GB; it made reading a 390 MB OFF file take 5 s instead of 1.8).
   auto lists = std::make_unique_for_overwrite<ListRange[]>(nv + 1);
-  advise_huge_pages(lists.get(), (nv + 1) * sizeof(ListRange));
   std::fill(lists.get(), lists.get() + nv + 1, ListRange{0, 0});
   std::vector<int> scratch;
   Index largest_face = 0;
@@ -231,8 +233,6 @@ bool build_manifold_mesh(const double* xyz, Index n_vertices, const std::vector<
   // big arrays is written before it is read: no initialisation.
   auto outgoing = std::make_unique_for_overwrite<Outgoing[]>(corners.size());
   const auto corner_halfedge = std::make_unique_for_overwrite<std::uint32_t[]>(corners.size());
-  advise_huge_pages(outgoing.get(), corners.size() * sizeof(Outgoing));
-  advise_huge_pages(corner_halfedge.get(), corners.size() * sizeof(std::uint32_t));
   struct Gap {
     std::uint32_t vertex, first_halfedge, last_halfedge;
   };
@@ -293,7 +293,11 @@ bool build_manifold_mesh(const double* xyz, Index n_vertices, const std::vector<
   outgoing.reset();
   lists.reset();
 
-  size_fresh_mesh(out, nv, n_edges, nf);
+  // The soup's points array becomes the mesh's before the mesh is sized, which then leaves it
+  // as it is: no copy, and no zero-filled array of its size to be thrown away. (`points` gets
+  // the fresh mesh's empty one.)
+  out.property(out.points_pph()).data_vector().swap(points);
+  out.resize(nv, n_edges, nf);  // (small pages: see above)
 
   // Face halfedges: to-vertex, face, next and prev. The face's halfedge is its last corner's
   // and a vertex's the one leaving it in the last face around it, as add_face leaves them
@@ -325,11 +329,6 @@ bool build_manifold_mesh(const double* xyz, Index n_vertices, const std::vector<
     out.set_halfedge_handle(vh, gap_out);
   }
 
-  // Points, bit for bit.
-  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double) &&
-                std::is_trivially_copyable_v<Mesh::Point>);
-  auto& points = out.property(out.points_pph()).data_vector();
-  if (nv > 0) std::memcpy(static_cast<void*>(points.data()), xyz, nv * sizeof(Mesh::Point));
   return true;
 }
 

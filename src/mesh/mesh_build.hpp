@@ -10,9 +10,10 @@
 
 namespace nurbsub {
 
-// Fills `out`, a fresh mesh, with the soup's mesh: vertex k at xyz[3k .. 3k + 2], face f on
+// Fills `out`, a fresh mesh, with the soup's mesh: vertex k at points[k], face f on
 // corners[face_starts[f] .. face_starts[f + 1]) (so face_starts has one entry more than there
-// are faces, the first 0 and the last corners.size()). The result is the very mesh that
+// are faces, the first 0 and the last corners.size()); the points are moved into it (`points`
+// is left empty) when it returns true. The result is the very mesh that
 // adding the vertices and then the faces one by one in order with add_face gives: same vertex
 // and face handles, same edge and halfedge numbering, same halfedge of every vertex and face,
 // isolated vertices left without a halfedge.
@@ -23,13 +24,14 @@ namespace nurbsub {
 // faces, or two faces whose orientations disagree), a vertex whose faces do not form one
 // single fan (a closed one, or an open one with one boundary gap), two faces on the same
 // vertices, sizes beyond OpenMesh's int handles. The caller then builds the mesh face by face,
-// which reports the fault (or accepts what add_face accepts beyond this).
+// which reports the fault (or accepts what add_face accepts beyond this); `points` is then
+// untouched too.
 // Sizes a fresh mesh's arrays, and those of the properties it already has, to these counts,
 // asking for huge pages before any of them is first touched: on a large mesh the first touch
 // of its memory is most of the cost of building it.
 void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::size_t n_faces);
 
-bool build_manifold_mesh(const double* xyz, Index n_vertices, const std::vector<Index>& face_starts,
+bool build_manifold_mesh(std::vector<Mesh::Point>& points, const std::vector<Index>& face_starts,
                          const std::vector<int>& corners, Mesh& out);
 
 }  // namespace nurbsub

@@ -9,7 +9,11 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <string_view>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -32,34 +36,70 @@ std::string lower_extension(const std::string& path) {
 
 std::string system_reason() { return std::strerror(errno); }
 
-std::string read_whole_file(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw IoError("cannot open '" + path + "': " + system_reason());
-  std::string data;
-  char chunk[1 << 16];
-  if (std::fseek(f, 0, SEEK_END) == 0) {
-    const long size = std::ftell(f);
-    if (size > 0) data.reserve(std::size_t(size));
-    std::rewind(f);
+// A whole file's bytes. A regular file is mapped read-only instead of copied: a large mesh
+// file then costs no second copy and no fresh memory (which the kernel would have to zero):
+// its pages are those of the page cache. Anything else (an empty file, a pipe, a directory, a
+// file that cannot be mapped) is read into a string. (As with any mapping, a file that another
+// process truncates while it is read, or a disk error, ends the program with SIGBUS instead of
+// an error.)
+class FileBytes {
+ public:
+  explicit FileBytes(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw IoError("cannot open '" + path + "': " + system_reason());
+    struct stat st;
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+      const std::size_t size = std::size_t(st.st_size);
+      void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+      if (p != MAP_FAILED) {
+        ::madvise(p, size, MADV_SEQUENTIAL);  // read once, front to back: read ahead far
+        map_ = p;
+        size_ = size;
+        ::close(fd);
+        return;
+      }
+    }
+    const bool ok = read_all(fd);
+    const std::string reason = ok ? std::string() : system_reason();
+    ::close(fd);
+    if (!ok) throw IoError("cannot read '" + path + "': " + reason);
   }
-  std::size_t got;
-  while ((got = std::fread(chunk, 1, sizeof chunk, f)) > 0) data.append(chunk, got);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) throw IoError("cannot read '" + path + "': " + system_reason());
-  return data;
-}
+  ~FileBytes() {
+    if (map_) ::munmap(map_, size_);
+  }
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+
+  std::string_view text() const {
+    return map_ ? std::string_view(static_cast<const char*>(map_), size_) : std::string_view(data_);
+  }
+
+ private:
+  bool read_all(int fd) {
+    char chunk[1 << 16];
+    for (;;) {
+      const ssize_t got = ::read(fd, chunk, sizeof chunk);
+      if (got > 0) data_.append(chunk, std::size_t(got));
+      else if (got == 0) return true;
+      else if (errno != EINTR) return false;
+    }
+  }
+
+  void* map_ = nullptr;
+  std::size_t size_ = 0;
+  std::string data_;
+};
 
 // OBJ, OFF and PLY go through our own parsers.
 MeshText parse_file(const std::string& path, MeshFormat format) {
-  const std::string data = read_whole_file(path);
+  const FileBytes file(path);
   switch (format) {
     case MeshFormat::obj:
-      return parse_obj(data, path);
+      return parse_obj(file.text(), path);
     case MeshFormat::off:
-      return parse_off(data, path);
+      return parse_off(file.text(), path);
     default:
-      return parse_ply(data, path);
+      return parse_ply(file.text(), path);
   }
 }
 
@@ -143,7 +183,8 @@ MeshFormat mesh_format(const std::string& path) {
 Mesh read_mesh(const std::string& path) {
   const MeshFormat format = mesh_format(path);
   if (format == MeshFormat::om) return read_om(path);
-  return build_mesh(parse_file(path, format), path);
+  MeshText text = parse_file(path, format);
+  return build_mesh(text, path);
 }
 
 void write_mesh(const std::string& path, const Mesh& mesh) {
@@ -175,8 +216,8 @@ Surface load_mesh_surface(const std::string& path, const MeshDefaults& defaults)
   if (format != MeshFormat::om) {
     // Straight from the knot comment to the surface: the grid is recovered once, and no
     // properties are made only to be read back.
-    const MeshText text = parse_file(path, format);
-    const Mesh mesh = build_plain_mesh(text, path);
+    MeshText text = parse_file(path, format);
+    const Mesh mesh = build_plain_mesh(text, path);  // (takes the points)
     try {
       return text.knot_json.empty() ? mesh_to_surface(mesh, defaults)
                                     : comment_to_surface(mesh, text.knot_json, LinkCheck::trusted);

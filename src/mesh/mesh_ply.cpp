@@ -221,12 +221,8 @@ MeshText parse_ply(std::string_view bytes, const std::string& name) {
   }
   if (vertices->count > unsigned(INT_MAX) || (faces && faces->count > unsigned(INT_MAX)))
     fail(name, vertices->line, "too many elements for a mesh");
-  t.points.reserve(std::size_t(3 * vertices->count));
-  t.vertex_lines.reserve(std::size_t(vertices->count));
-  if (faces) {
-    t.face_lines.reserve(std::size_t(faces->count));
-    t.corners.reserve(std::size_t(4 * faces->count));
-  }
+  t.points.reserve(std::size_t(vertices->count));
+  if (faces) t.corners.reserve(std::size_t(4 * faces->count));
 
   // Entries: vertex coordinates and face indices are kept, other values checked and skipped.
   if (encoding == Encoding::ascii) {

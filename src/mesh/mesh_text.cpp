@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
 
 #include "mesh/knot_properties.hpp"
 #include "mesh/mesh_build.hpp"
@@ -59,44 +60,75 @@ bool is_freeform_keyword(std::string_view kw) {
   return std::find(std::begin(words), std::end(words), kw) != std::end(words);
 }
 
+// The vertex index of an OBJ face corner that is not a number alone: v/vt, v//vn or v/vt/vn.
+// Only v matters, the others must still be numbers.
+long long slashed_index(std::string_view tok, const std::string& name, int line) {
+  std::string_view rest = tok;
+  std::size_t slash = rest.find('/');
+  long long index = 0;
+  if (!parse_integer(rest.substr(0, slash), index))
+    fail(name, line, cat(quoted(tok), " is not a vertex index"));
+  for (int part = 0; slash != std::string_view::npos; ++part) {
+    rest.remove_prefix(slash + 1);
+    slash = rest.find('/');
+    long long other = 0;
+    std::string_view field = rest.substr(0, slash);
+    if (part >= 2 || (!field.empty() && !parse_integer(field, other)))
+      fail(name, line, cat(quoted(tok), " is not a vertex index"));
+  }
+  return index;
+}
+
+// OBJ gives no counts, and growing the arrays by doubling copies them into fresh memory each
+// time (measured: a sixth of the time to parse a large file). Instead, once the first `kSample`
+// vertices (or faces) are in, room is reserved for as many as the rest of the text holds at the
+// average length of their lines. An estimate only: beyond it the arrays grow as usual, and room
+// that is not used is never touched (it costs address space, not memory). So that it cannot
+// cost much address space either, no more is reserved than the rest of the text's size.
+constexpr std::size_t kSample = 1000;
+
+// The estimated total: `count` (kSample) elements read, the first line of which ended at text
+// offset `first_end`, the last at the current one; each takes `bytes` in the arrays.
+std::size_t estimated_total(const Lines& lines, std::size_t first_end, std::size_t count,
+                            std::size_t bytes) {
+  const std::size_t per_line = (lines.offset() - first_end) / (count - 1);
+  return count + lines.remaining() / std::max(per_line, bytes);
+}
+
 }  // namespace
 
 MeshText parse_obj(std::string_view text, const std::string& name) {
   MeshText t;
   Lines lines(text);
   std::string_view line, body, tok;
+  int largest = -1;  // corner
+  std::size_t first_vertex_end = 0, first_face_end = 0;  // text offsets, for estimated_total
   while (lines.next(line)) {
     const int ln = lines.number();
     if (skip_line(line, ln, t, name, body)) continue;
     Tokens tokens(body);
     tokens.next(tok);
     if (tok == "v") {
-      double xyz[3];
+      double xyz[3], x;
+      Number n;
       int count = 0;
-      while (tokens.next(tok)) {
-        const double x = coordinate(tok, name, ln);
+      while (tokens.next_double(tok, x, n)) {
+        x = coordinate(tok, n, x, name, ln);
         if (count < 3) xyz[count] = x;
         ++count;  // a 4th value (rational weight) or colours are read and ignored
       }
       if (count < 3) fail(name, ln, cat("a vertex needs 3 coordinates, this one has ", count));
       add_vertex(t, xyz, ln, name);
+      if (t.vertex_count() == 1)
+        first_vertex_end = lines.offset();
+      else if (std::size_t(t.vertex_count()) == kSample)
+        t.points.reserve(estimated_total(lines, first_vertex_end, kSample, sizeof(Mesh::Point)));
     } else if (tok == "f" || tok == "fo") {
       const long long so_far = t.vertex_count();
-      while (tokens.next(tok)) {
-        // v, v/vt, v//vn or v/vt/vn: only v matters, the others must still be numbers.
-        std::string_view rest = tok;
-        std::size_t slash = rest.find('/');
-        long long index = 0;
-        if (!parse_integer(rest.substr(0, slash), index))
-          fail(name, ln, cat(quoted(tok), " is not a vertex index"));
-        for (int part = 0; slash != std::string_view::npos; ++part) {
-          rest.remove_prefix(slash + 1);
-          slash = rest.find('/');
-          long long other = 0;
-          std::string_view field = rest.substr(0, slash);
-          if (part >= 2 || (!field.empty() && !parse_integer(field, other)))
-            fail(name, ln, cat(quoted(tok), " is not a vertex index"));
-        }
+      long long index = 0;
+      bool plain;  // a number alone
+      while (tokens.next_integer(tok, index, plain)) {
+        if (!plain) index = slashed_index(tok, name, ln);
         if (index == 0) fail(name, ln, "vertex index 0: OBJ indices start at 1");
         const long long zero_based = index > 0 ? index - 1 : so_far + index;
         if (zero_based < 0)
@@ -104,8 +136,18 @@ MeshText parse_obj(std::string_view text, const std::string& name) {
                              so_far, " vertices so far)"));
         if (zero_based >= INT_MAX) fail(name, ln, cat("vertex index ", index, " is out of range"));
         t.corners.push_back(int(zero_based));
+        largest = std::max(largest, int(zero_based));
       }
       end_face(t, ln, name);
+      if (t.face_count() == 1) {
+        first_face_end = lines.offset();
+      } else if (std::size_t(t.face_count()) == kSample) {
+        const std::size_t corners_per_face = t.corners.size() / kSample + 1;  // (rounded up)
+        const std::size_t faces = estimated_total(lines, first_face_end, kSample,
+                                                  sizeof(Index) + corners_per_face * sizeof(int));
+        t.face_starts.reserve(faces + 1);
+        t.corners.reserve(faces * corners_per_face);
+      }
     } else if (is_freeform_keyword(tok)) {
       fail(name, ln, cat("free-form geometry (", quoted(tok),
                          ") is not a polygonal mesh; read it as a free-form model"));
@@ -113,7 +155,9 @@ MeshText parse_obj(std::string_view text, const std::string& name) {
     // Everything else (vt, vn, vp, g, o, s, usemtl, mtllib, l, p, unknown keywords) does not
     // concern the mesh, as for other OBJ readers.
   }
-  // Positive indices may refer to vertices defined later in the file.
+  // Positive indices may refer to vertices defined later in the file; the face to name is the
+  // first with one beyond the last vertex.
+  if (largest < t.vertex_count()) return t;
   for (Index f = 0; f < t.face_count(); ++f)
     for (Index c = t.face_starts[std::size_t(f)]; c < t.face_starts[std::size_t(f + 1)]; ++c)
       if (t.corners[std::size_t(c)] >= t.vertex_count())
@@ -181,19 +225,18 @@ MeshText parse_off(std::string_view text, const std::string& name) {
     fail(name, counts_number,
          cat("the header declares ", nv, " vertices and ", nf, " faces, more than the remaining ",
              lines.remaining(), " bytes of the file can hold"));
-  t.points.reserve(std::size_t(3 * nv));
-  t.vertex_lines.reserve(std::size_t(nv));
-  t.face_lines.reserve(std::size_t(nf));
+  t.points.reserve(std::size_t(nv));
   t.face_starts.reserve(std::size_t(nf + 1));
   t.corners.reserve(std::size_t(4 * nf));
   for (unsigned long long i = 0; i < nv; ++i) {
     if (!next_content())
       fail(name, lines.number(), cat("the file ends after ", i, " of the ", nv, " vertices"));
     Tokens tokens(body);
-    double xyz[3];
+    double xyz[3], x;
+    Number n;
     int count = 0;
-    while (tokens.next(tok)) {
-      const double x = coordinate(tok, name, lines.number());
+    while (tokens.next_double(tok, x, n)) {
+      x = coordinate(tok, n, x, name, lines.number());
       if (count < 3) xyz[count] = x;
       ++count;  // colours, normals or texture coordinates of the variants are ignored
     }
@@ -207,14 +250,14 @@ MeshText parse_off(std::string_view text, const std::string& name) {
     const int ln = lines.number();
     Tokens tokens(body);
     long long k = 0;
-    tokens.next(tok);
-    if (!parse_integer(tok, k) || k < 0)
-      fail(name, ln, cat(quoted(tok), " is not a vertex count"));
+    bool ok = false;
+    tokens.next_integer(tok, k, ok);
+    if (!ok || k < 0) fail(name, ln, cat(quoted(tok), " is not a vertex count"));
     for (long long c = 0; c < k; ++c) {
       long long index = 0;
-      if (!tokens.next(tok))
+      if (!tokens.next_integer(tok, index, ok))
         fail(name, ln, cat("the face has ", c, " of the ", k, " vertex indices it declares"));
-      if (!parse_integer(tok, index)) fail(name, ln, cat(quoted(tok), " is not a vertex index"));
+      if (!ok) fail(name, ln, cat(quoted(tok), " is not a vertex index"));
       if (index < 0 || (unsigned long long)index >= nv)
         fail(name, ln, cat("vertex index ", index, " is out of range: the file has ", nv,
                            " vertices (indices from 0)"));
@@ -222,8 +265,9 @@ MeshText parse_off(std::string_view text, const std::string& name) {
     }
     // Colour values may follow (MeshLab writes them); they must still be numbers.
     double ignored = 0;
-    while (tokens.next(tok))
-      if (parse_double(tok, ignored) != Number::ok)
+    Number n;
+    while (tokens.next_double(tok, ignored, n))
+      if (n != Number::ok)
         fail(name, ln, cat(quoted(tok), " after the face's vertex indices is not a number"));
     end_face(t, ln, name);
   }
@@ -286,20 +330,19 @@ FH find_duplicate(const Mesh& m, const std::vector<VH>& face, std::vector<int>& 
 
 }  // namespace
 
-Mesh build_plain_mesh(const MeshText& t, const std::string& name) {
+Mesh build_plain_mesh(MeshText& t, const std::string& name) {
   Mesh m;  // the only mesh returned, so that it is never copied (OpenMesh meshes do not move)
+  if (t.points.size() != std::size_t(t.vertex_count()))  // (built once already?)
+    throw std::logic_error("build_plain_mesh: the soup's points and vertex lines disagree");
   if (t.face_starts.size() == std::size_t(t.face_count()) + 1 &&
-      t.points.size() == 3 * std::size_t(t.vertex_count()) &&
-      build_manifold_mesh(t.points.data(), t.vertex_count(), t.face_starts, t.corners, m))
+      build_manifold_mesh(t.points, t.face_starts, t.corners, m))
     return m;
   // Anything else (m is still empty) face by face, which finds the fault or accepts what
   // add_face accepts beyond (such as a vertex where two fans meet).
   m.reserve(std::size_t(t.vertex_count()), std::size_t(2 * t.corners.size() / 3 + 4),
             std::size_t(t.face_count()));
-  for (Index v = 0; v < t.vertex_count(); ++v) {
-    const double* p = t.points.data() + 3 * v;
-    m.add_vertex(Mesh::Point(p[0], p[1], p[2]));
-  }
+  for (const Mesh::Point& p : t.points) m.add_vertex(p);
+  t.points = {};  // as the direct build leaves it
   std::vector<VH> face;
   std::vector<int> want, have;
   const QuietOpenMeshErrors quiet;
@@ -339,7 +382,7 @@ Mesh build_plain_mesh(const MeshText& t, const std::string& name) {
   return m;
 }
 
-Mesh build_mesh(const MeshText& t, const std::string& name) {
+Mesh build_mesh(MeshText& t, const std::string& name) {
   Mesh m = build_plain_mesh(t, name);
   if (!t.knot_json.empty()) {
     try {

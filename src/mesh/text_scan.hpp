@@ -69,25 +69,6 @@ class Lines {
   int number_ = 0;
 };
 
-// Whitespace-separated tokens of a line.
-class Tokens {
- public:
-  explicit Tokens(std::string_view s) : rest_(s) {}
-  bool next(std::string_view& tok) {
-    std::size_t b = 0;
-    while (b < rest_.size() && is_space(rest_[b])) ++b;
-    if (b == rest_.size()) return false;
-    std::size_t e = b;
-    while (e < rest_.size() && !is_space(rest_[e])) ++e;
-    tok = rest_.substr(b, e - b);
-    rest_.remove_prefix(e);
-    return true;
-  }
-
- private:
-  std::string_view rest_;
-};
-
 enum class Number { ok, not_a_number, out_of_range };
 
 inline Number parse_double(std::string_view tok, double& x) {
@@ -107,9 +88,96 @@ inline bool parse_integer(std::string_view tok, long long& x) {
   return r.ec == std::errc() && r.ptr == e && b != e;
 }
 
-inline double coordinate(std::string_view tok, const std::string& name, int line) {
-  double x = 0;
-  switch (parse_double(tok, x)) {
+// The digits of a plain decimal integer at the front of [b, e), '-' allowed: the usual token
+// of a mesh file, read here without from_chars's overflow check at every digit (18 digits
+// cannot overflow). Where the digits end, or nullptr for anything else (no digit, more than 18
+// digits), which is left to parse_integer.
+inline const char* leading_integer(const char* b, const char* e, long long& x) {
+  const bool negative = b != e && *b == '-';
+  const char* const digits = b + (negative ? 1 : 0);
+  const char* p = digits;
+  long long v = 0;
+  for (; p != e && static_cast<unsigned>(*p - '0') < 10u; ++p) {
+    if (p - digits == 18) return nullptr;  // could overflow: from_chars checks it
+    v = 10 * v + (*p - '0');
+  }
+  if (p == digits) return nullptr;
+  x = negative ? -v : v;
+  return p;
+}
+
+// Whitespace-separated tokens of a line.
+class Tokens {
+ public:
+  explicit Tokens(std::string_view s) : rest_(s) {}
+  bool next(std::string_view& tok) {
+    skip_space();
+    if (rest_.empty()) return false;
+    std::size_t e = 0;
+    while (e < rest_.size() && !is_space(rest_[e])) ++e;
+    tok = rest_.substr(0, e);
+    rest_.remove_prefix(e);
+    return true;
+  }
+  // The next token as next() gives it, with what parse_double (`n`, `x`) or parse_integer
+  // (`ok`, `x`) makes of it. A plain number is read where it stands, its end found by reading
+  // it (one pass instead of two over most of a mesh file); anything else goes through next()
+  // (out of line, so that the common case is inlined in the parsers' loops).
+  bool next_double(std::string_view& tok, double& x, Number& n) {
+    skip_space();
+    if (rest_.empty()) return false;
+    const char* b = rest_.data();
+    const char* e = b + rest_.size();
+    const auto r = std::from_chars(b, e, x);
+    if (r.ptr != b && ends_token(r.ptr, e)) {
+      n = r.ec == std::errc() ? Number::ok : Number::out_of_range;
+      take(tok, r.ptr);
+      return true;
+    }
+    return other_double(tok, x, n);
+  }
+  bool next_integer(std::string_view& tok, long long& x, bool& ok) {
+    skip_space();
+    if (rest_.empty()) return false;
+    const char* b = rest_.data();
+    const char* e = b + rest_.size();
+    if (const char* p = leading_integer(b, e, x); p && ends_token(p, e)) {
+      ok = true;
+      take(tok, p);
+      return true;
+    }
+    return other_integer(tok, x, ok);
+  }
+
+ private:
+  [[gnu::noinline]] bool other_double(std::string_view& tok, double& x, Number& n) {
+    next(tok);
+    n = parse_double(tok, x);
+    return true;
+  }
+  [[gnu::noinline]] bool other_integer(std::string_view& tok, long long& x, bool& ok) {
+    next(tok);
+    ok = parse_integer(tok, x);
+    return true;
+  }
+  void skip_space() {
+    std::size_t b = 0;
+    while (b < rest_.size() && is_space(rest_[b])) ++b;
+    rest_.remove_prefix(b);
+  }
+  static bool ends_token(const char* p, const char* e) { return p == e || is_space(*p); }
+  void take(std::string_view& tok, const char* end) {
+    tok = rest_.substr(0, std::size_t(end - rest_.data()));
+    rest_.remove_prefix(tok.size());
+  }
+
+  std::string_view rest_;
+};
+
+// Why `tok`, with parse_double's verdict `n`, is not a coordinate.
+[[noreturn]] inline void coordinate_error(std::string_view tok, Number n, const std::string& name,
+                                          int line) {
+  switch (n) {
     case Number::ok:
       break;
     case Number::out_of_range:
@@ -117,13 +185,26 @@ inline double coordinate(std::string_view tok, const std::string& name, int line
     case Number::not_a_number:
       fail(name, line, cat(quoted(tok), " is not a number"));
   }
-  if (!std::isfinite(x)) fail(name, line, cat("coordinate ", quoted(tok), " is not finite"));
+  fail(name, line, cat("coordinate ", quoted(tok), " is not finite"));
+}
+
+// A coordinate: `x`, read from `tok` with parse_double's verdict `n`, checked to be in range and
+// finite.
+inline double coordinate(std::string_view tok, Number n, double x, const std::string& name,
+                         int line) {
+  if (n != Number::ok || !std::isfinite(x)) coordinate_error(tok, n, name, line);
   return x;
+}
+
+inline double coordinate(std::string_view tok, const std::string& name, int line) {
+  double x = 0;
+  const Number n = parse_double(tok, x);
+  return coordinate(tok, n, x, name, line);
 }
 
 inline void add_vertex(MeshText& t, const double* xyz, int line, const std::string& name) {
   if (t.vertex_count() >= INT_MAX) fail(name, line, "too many vertices for a mesh");
-  t.points.insert(t.points.end(), xyz, xyz + 3);
+  t.points.emplace_back(xyz[0], xyz[1], xyz[2]);
   t.vertex_lines.push_back(line);
 }
 

@@ -8,7 +8,7 @@ target_link_libraries(make_sample_meshes PRIVATE nurbsub_sample_meshes nurbsub_w
 
 add_executable(mesh_tests grid_recovery_test.cpp knot_properties_test.cpp mesh_build_test.cpp
                           mesh_files_test.cpp mesh_om_test.cpp parser_errors_test.cpp sample_test.cpp
-                          sample_data_test.cpp)
+                          sample_data_test.cpp text_read_test.cpp)
 target_link_libraries(mesh_tests PRIVATE nurbsub_mesh nurbsub_sample_meshes OpenMeshCore
                       nlohmann_json::nlohmann_json GTest::gtest_main nurbsub_warnings)
 target_compile_definitions(mesh_tests PRIVATE NURBSUB_DATA_DIR="${NURBSUB_DATA_DIR}")

@@ -23,7 +23,7 @@ MeshText soup(int n_vertices, const Faces& faces) {
   MeshText t;
   for (int v = 0; v < n_vertices; ++v) {
     // Distinct points with full mantissas, so that a point copied wrong shows.
-    t.points.insert(t.points.end(), {v / 3.0, -v / 7.0, v * 0.1 + 1e-300});
+    t.points.emplace_back(v / 3.0, -v / 7.0, v * 0.1 + 1e-300);
     t.vertex_lines.push_back(v + 1);
   }
   for (const auto& f : faces) {
@@ -34,18 +34,19 @@ MeshText soup(int n_vertices, const Faces& faces) {
   return t;
 }
 
+// (On a copy of the points, which a successful build takes.)
 bool build_fast(const MeshText& t, Mesh& m) {
-  return build_manifold_mesh(t.points.data(), t.vertex_count(), t.face_starts, t.corners, m);
+  std::vector<Mesh::Point> points = t.points;
+  const bool built = build_manifold_mesh(points, t.face_starts, t.corners, m);
+  EXPECT_EQ(points.size(), built ? 0 : t.points.size()) << "points taken only when built";
+  return built;
 }
 
 // The oracle: OpenMesh's add_face, face by face in order. False if one of them fails.
 bool build_by_add_face(const MeshText& t, Mesh& m) {
   const bool was_enabled = omerr().is_enabled();
   omerr().disable();
-  for (Index v = 0; v < t.vertex_count(); ++v) {
-    const double* p = t.points.data() + 3 * v;
-    m.add_vertex(Mesh::Point(p[0], p[1], p[2]));
-  }
+  for (const Mesh::Point& p : t.points) m.add_vertex(p);
   bool ok = true;
   std::vector<VH> face;
   for (Index f = 0; f < t.face_count() && ok; ++f) {
@@ -224,8 +225,8 @@ bool check_against_add_face(const MeshText& t) {
   return fast_ok;
 }
 
-// The message of build_plain_mesh's error.
-std::string build_error(const MeshText& t) {
+// The message of build_plain_mesh's error (on a copy: it takes the points).
+std::string build_error(MeshText t) {
   return input_error([&] { build_plain_mesh(t, "m.obj"); });
 }
 
@@ -234,12 +235,13 @@ TEST(MeshBuild, SampleFiles_AlsoThroughBuildPlainMesh) {
        {"grid-crease.obj", "nurbs-cylinder.obj", "plain-grid.obj", "tube.obj", "torus.off"}) {
     SCOPED_TRACE(file);
     const std::string text = read_text(data_path(file));
-    const MeshText t =
+    MeshText t =
         std::string(file).ends_with(".obj") ? parse_obj(text, file) : parse_off(text, file);
     EXPECT_TRUE(check_against_add_face(t));
     Mesh reference;
     ASSERT_TRUE(build_by_add_face(t, reference));
     EXPECT_TRUE(identical(build_plain_mesh(t, file), reference));
+    EXPECT_TRUE(t.points.empty()) << "the points went into the mesh";
   }
 }
 
@@ -265,7 +267,7 @@ TEST(MeshBuild, IsolatedVertex_KeepsNoHalfedge) {
   Faces faces = grid_faces(4, 4, false, false);
   for (auto& f : faces)
     for (int& v : f) v += v >= 5;  // vertex 5 in no face
-  const MeshText t = soup(17, faces);
+  MeshText t = soup(17, faces);
   EXPECT_TRUE(check_against_add_face(t));
   Mesh m = build_plain_mesh(t, "m.obj");
   EXPECT_TRUE(m.is_isolated(VH(5)));
@@ -495,12 +497,13 @@ TEST(MeshBuildFallback, ThreeFacesOnAnEdge) {
 
 TEST(MeshBuildFallback, BowTie_AddFaceAcceptsIt) {
   // Two triangles meeting at vertex 0 only: add_face makes a vertex with two gaps.
-  const MeshText t = soup(5, {{0, 1, 2}, {0, 3, 4}});
+  MeshText t = soup(5, {{0, 1, 2}, {0, 3, 4}});
   Mesh m;
   EXPECT_FALSE(build_fast(t, m));
-  const Mesh built = build_plain_mesh(t, "m.obj");
   Mesh reference;
   ASSERT_TRUE(build_by_add_face(t, reference));
+  const Mesh built = build_plain_mesh(t, "m.obj");
+  EXPECT_TRUE(t.points.empty()) << "taken by the build face by face too";
   EXPECT_FALSE(built.is_manifold(VH(0)));
   EXPECT_TRUE(identical(built, reference));
 }

@@ -57,16 +57,26 @@ inline std::string read_text(const std::string& path) {
   return s.str();
 }
 
-// The message of the InputError that `f` throws; a test failure if it throws none.
-template <class F>
-std::string input_error(F&& f) {
+// The message of the error of type E that `f` throws; a test failure if it throws none.
+template <class E, class F>
+std::string thrown_message(F&& f, const char* expected) {
   try {
     f();
-  } catch (const InputError& e) {
+  } catch (const E& e) {
     return e.what();
   }
-  ADD_FAILURE() << "expected an InputError";
+  ADD_FAILURE() << "expected an " << expected;
   return "";
+}
+
+template <class F>
+std::string input_error(F&& f) {
+  return thrown_message<InputError>(f, "InputError");
+}
+
+template <class F>
+std::string io_error(F&& f) {
+  return thrown_message<IoError>(f, "IoError");
 }
 
 #define EXPECT_CONTAINS(text, part)                                                   \
