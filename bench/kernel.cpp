@@ -3,12 +3,14 @@
 #include <sys/mman.h>
 #include <sys/resource.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 #include "bench.hpp"
 #include "kernel/errors.hpp"
@@ -140,9 +142,14 @@ void job_kernel_threads(Runner& r, int degree, Index n) {
   } else {
     // 1 and T threads alternate, trial by trial, so that both see the same machine (it is
     // shared): the speedup is the ratio of these two medians.
-    int trials = 31;
+    int trials = 41;
     if (r.settings().trials > 0) trials = r.settings().trials;
     if (r.settings().quick) trials = 2;
+    // This virtual machine hands freed memory back to its host in the background, and the
+    // stages before this one free gigabytes: that work competes with the two threads for the
+    // memory system for a second or so (a full run once measured 1.15x here, the same case
+    // alone 1.86x to 1.91x). Let it finish first.
+    if (!r.settings().quick) std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     std::vector<double> one, many;
     run_with(1);
     run_with(t);
