@@ -132,9 +132,9 @@ void job_kernel_threads(Runner& r, int degree, Index n) {
   rec.in_bytes = bytes(s.points);
   rec.out_points = p0.su.output_size * p0.sv.output_size;
   rec.out_bytes = rec.out_points * 3 * std::int64_t(sizeof(double));
-  rec.note = "plan + fused tensor pass, output rows shared among threads";
+  rec.note = "plan (both directions at once) + fused tensor pass, output rows shared among threads";
   auto run_with = [&](int threads) {
-    Planned p = plan(s);
+    const TensorLevel p = plan_tensor_level(s.u, s.v, {}, threads);
     apply_tensor(p.su, p.sv, s.points, out, threads);
   };
   if (r.child()) {

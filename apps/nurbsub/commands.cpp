@@ -163,6 +163,7 @@ int run_subdivide(const SubdivideArgs& a) {
   SubdivideOptions opt;
   opt.level = a.level;
   opt.levels = 1;
+  opt.threads = a.threads;
   const bool progress = stderr_is_terminal() && a.levels > 1;
   Model result = std::move(doc.model);  // the input is not needed again: no copy
   std::vector<Curve> levels;

@@ -19,6 +19,7 @@ struct SubdivideArgs {
   bool freeform = false;  // write .obj as free-form geometry
   bool timings = false;   // print per-phase times on stderr
   std::optional<double> max_points;
+  int threads = 1;        // for surfaces: planning and the tensor pass
 };
 
 int run_subdivide(const SubdivideArgs& a);

@@ -64,6 +64,9 @@ int main(int argc, char** argv) {
   s->add_flag("--force", sub.force, "Allow the output to overwrite the input");
   s->add_flag("--freeform", sub.freeform, "Write .obj as OBJ free-form geometry instead of a polygonal mesh");
   s->add_flag("--timings", sub.timings, "Print the time of each phase on stderr");
+  s->add_option("-j,--threads", sub.threads,
+                "Threads for a surface's levels (default 1; the result is the same for any number)")
+      ->check(CLI::Range(1, 256));
   s->add_option_function<double>("--max-points", [&sub](double n) { sub.max_points = n; },
                                  "Refuse jobs above this many output control points (default: from available memory)")
       ->check(CLI::PositiveNumber);

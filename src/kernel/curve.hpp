@@ -29,6 +29,9 @@ struct Curve {
 struct SubdivideOptions {
   int levels = 1;
   LevelOptions level;
+  // Surfaces: threads for planning (both directions at once) and for the tensor pass; the
+  // result is the same, bit for bit. Curves: ignored. 1 starts no thread.
+  int threads = 1;
 };
 
 // Throws InputError naming `what` and the element if the curve is inconsistent.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <sstream>
 
 #include "kernel/errors.hpp"
@@ -82,6 +83,26 @@ Grid from_homogeneous(const Grid& h, std::vector<double>& w_out) {
   return g;
 }
 
+TensorLevel plan_tensor_level(const Direction& u, const Direction& v, const LevelOptions& opt,
+                              int threads) {
+  auto plan = [&opt](const Direction& d, LevelPlan& p, Stencil& st) {
+    p = plan_level(d, opt);
+    st = compile_stencil(p);
+  };
+  TensorLevel t;
+  if (threads <= 1) {
+    plan(u, t.u, t.su);
+    plan(v, t.v, t.sv);
+    return t;
+  }
+  // The future rethrows what the second thread threw; it is waited for before any exception
+  // of this thread leaves (its destructor joins).
+  auto second = std::async(std::launch::async, [&] { plan(v, t.v, t.sv); });
+  plan(u, t.u, t.su);
+  second.get();
+  return t;
+}
+
 Surface subdivide(const Surface& s, const SubdivideOptions& opt) {
   validate(s, "surface", opt.level.multiplicity != Multiplicity::grow);
   if (opt.levels < 0) throw InputError("the number of levels is negative");
@@ -96,11 +117,11 @@ Surface subdivide(const Surface& s, const SubdivideOptions& opt) {
   LevelOptions lo = opt.level;
   lo.ratios.clear();  // per-interval ratios are a curve option; surfaces use one ratio
   for (int l = 0; l < opt.levels; ++l) {
-    LevelPlan pu = plan_level(cur.u, lo), pv = plan_level(cur.v, lo);
-    g = apply_tensor(compile_stencil(pu), compile_stencil(pv), *in);
+    TensorLevel t = plan_tensor_level(cur.u, cur.v, lo, opt.threads);
+    g = apply_tensor(t.su, t.sv, *in, opt.threads);
     in = &g;
-    cur.u = pu.output;
-    cur.v = pv.output;
+    cur.u = std::move(t.u.output);
+    cur.v = std::move(t.v.output);
   }
   if (s.rational())
     cur.points = from_homogeneous(g, cur.weights);

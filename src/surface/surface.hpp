@@ -74,6 +74,18 @@ void apply_tensor(const Stencil& su, const Stencil& sv, const Grid& in, Grid& ou
 void apply_tensor_into(const Stencil& su, const Stencil& sv, ConstGridView in, GridView out,
                        int threads = 1);
 
+// One level planned in both directions: plan_level, then compile_stencil, for u and for v.
+// With threads > 1 the two directions are planned at the same time (v on a second thread):
+// planning is a few percent of a level, which would otherwise run on one core while the
+// tensor pass uses all of them.
+struct TensorLevel {
+  LevelPlan u, v;  // the plans; their `output` is the new knot data
+  Stencil su, sv;  // their stencils, for apply_tensor
+};
+TensorLevel plan_tensor_level(const Direction& u, const Direction& v, const LevelOptions& opt = {},
+                              int threads = 1);
+
+// `opt.threads` is passed to plan_tensor_level and apply_tensor.
 Surface subdivide(const Surface& s, const SubdivideOptions& opt = {});
 
 }  // namespace nurbsub

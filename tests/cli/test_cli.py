@@ -118,6 +118,14 @@ def test_written_mesh_is_the_same_validated_or_not_and_with_huge_pages(run, tmp_
     assert after.read_bytes() == plain.read_bytes()
 
 
+def test_threads_give_the_same_bytes(run, tmp_path):
+    one, many = tmp_path / "one.om", tmp_path / "many.om"
+    run("subdivide", DATA / "grid-crease.obj", "-o", one, "--levels", 3, check=0)
+    run("subdivide", DATA / "grid-crease.obj", "-o", many, "--levels", 3, "--threads", 3, check=0)
+    assert one.read_bytes() == many.read_bytes()
+    assert run("subdivide", DATA / "grid-crease.obj", "-o", many, "--threads", 0).returncode == USAGE
+
+
 def test_timings_are_printed_per_phase(run, tmp_path):
     p = run("subdivide", DATA / "surface-small.json", "-o", tmp_path / "t.obj", "--timings", check=0)
     for phase in ("read", "subdivide", "validate", "write", "total"):

@@ -137,6 +137,45 @@ TEST(Surface, OrderOfDirections_DoesNotMatter) {
     EXPECT_NEAR(a.points.coords[i], bt.coords[i], 1e-12);
 }
 
+TEST(Surface, Threads_SameResultBitForBit) {
+  std::mt19937_64 rng(4);
+  for (int case_no = 0; case_no < 12; ++case_no) {
+    Surface s;
+    RandomKnots k;
+    k.degree = 1 + case_no % 5;
+    k.points = 40 + case_no;
+    k.periodic = case_no % 3 == 1;
+    s.u = random_direction(rng, k);
+    k.degree = 1 + (case_no + 2) % 5;
+    k.points = 33;
+    k.periodic = case_no % 4 == 2;
+    s.v = random_direction(rng, k);
+    s.points = Grid(40 + case_no, 33, 3);
+    for (auto& c : s.points.coords) c = double(rng() % 100000) / 1000;
+    if (case_no % 2) s.weights.assign(s.points.coords.size() / 3, 1.25);
+    SubdivideOptions one;
+    one.levels = 2;
+    const Surface a = subdivide(s, one);
+    for (int t : {2, 3, 8}) {
+      SubdivideOptions many = one;
+      many.threads = t;
+      const Surface b = subdivide(s, many);
+      ASSERT_EQ(a.points.coords, b.points.coords) << "case " << case_no << ", " << t << " threads";
+      EXPECT_EQ(a.weights, b.weights);
+      EXPECT_EQ(a.u.intervals, b.u.intervals);
+      EXPECT_EQ(a.v.intervals, b.v.intervals);
+    }
+    const TensorLevel p1 = plan_tensor_level(s.u, s.v, {}, 1), p2 = plan_tensor_level(s.u, s.v, {}, 2);
+    EXPECT_EQ(p1.su.band_weight, p2.su.band_weight);
+    EXPECT_EQ(p1.sv.band_weight, p2.sv.band_weight);
+  }
+  // An error in the direction planned on the second thread reaches the caller.
+  Direction bad;
+  bad.degree = 3;
+  bad.intervals = {1.0, -1.0, 1.0, 1.0, 1.0, 1.0};
+  EXPECT_THROW(plan_tensor_level(Direction::uniform(3, 8, false, true), bad, {}, 2), InputError);
+}
+
 TEST(Surface, BadGrids_AreRejectedWithTheElement) {
   Surface s;
   s.u = Direction::uniform(3, 5, false);
