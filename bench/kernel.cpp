@@ -194,7 +194,7 @@ void job_kernel_sizes(Runner& r, int degree, const std::vector<Index>& grids) {
   // Trials go round the sizes, one of each in turn, so that all see the same machine (it is
   // shared, and a busy spell would otherwise fall on whichever size ran then): time per point
   // across sizes is compared from these. Each timed run follows untimed ones of the same size
-  // (at least 3 ms of them), so that a small grid is measured warm, as in its own consecutive
+  // (at least 20 ms of them), so that a small grid is measured warm, as in its own consecutive
   // trials, not just after a large one has pushed it out of the caches.
   struct Size {
     Index n;
@@ -218,11 +218,12 @@ void job_kernel_sizes(Runner& r, int degree, const std::vector<Index>& grids) {
   for (Size& z : sizes) run_once(z);  // warm-up, and outputs allocated
   for (int k = 0; k < trials; ++k)
     for (Size& z : sizes) {
-      // (A grid that fits in the caches needs a few runs to be warm again: measured, 1 run
-      // left 256^2 at twice its consecutive-trial time, 4 runs matched it.)
+      // (A grid that fits in the caches needs several runs to be warm again: measured at 256^2,
+      // 1 run left it at twice its consecutive-trial time, 3 ms of runs 8% above at d=7, 10 to
+      // 30 ms matched it.)
       const double warm0 = now_s();
       do run_once(z);
-      while (now_s() - warm0 < 3e-3);
+      while (now_s() - warm0 < 20e-3);
       const double t0 = now_s();
       run_once(z);
       z.times.push_back(now_s() - t0);
