@@ -21,15 +21,24 @@ struct Span {
   std::size_t begin = 0, size = 0;
 };
 
+// The composition's working memory. compile_stencil keeps one per thread between calls:
+// allocated afresh, its first touch (page faults, zeroing) took about a third of planning a
+// 256-point direction of degree 7. (It holds a few MB at most: 16 bytes per term of every
+// stage's rows.)
 struct Composed {
   std::vector<Term> arena;
   std::vector<Span> rows;
+  std::vector<Term> scratch, merged;
+  std::vector<Span> next;
 };
 
-Composed compose_rows(const LevelPlan& plan) {
-  Composed c;
+// Fills `c` (its vectors cleared, their capacity kept): c.rows are the composed rows, spans of
+// c.arena.
+void compose_rows(const LevelPlan& plan, Composed& c) {
   std::vector<Term>& arena = c.arena;
-  std::vector<Term> scratch, merged;
+  std::vector<Term>& scratch = c.scratch;
+  std::vector<Term>& merged = c.merged;
+  arena.clear();
   const Index n0 = plan.input_points();
   // Room for every stage's rows, each at most as long as the bound on combination sizes.
   {
@@ -43,7 +52,9 @@ Composed compose_rows(const LevelPlan& plan) {
     }
     arena.reserve(total);
   }
-  std::vector<Span> cur(static_cast<std::size_t>(n0)), next;
+  std::vector<Span>& cur = c.rows;
+  std::vector<Span>& next = c.next;
+  cur.assign(static_cast<std::size_t>(n0), Span{});
   for (Index i = 0; i < n0; ++i) {
     cur[std::size_t(i)] = {arena.size(), 1};
     arena.push_back({i, 1.0});
@@ -103,14 +114,13 @@ Composed compose_rows(const LevelPlan& plan) {
       if (arena[sp.begin + t].weight != 0.0) arena[sp.begin + kept++] = arena[sp.begin + t];
     sp.size = kept;
   }
-  c.rows = std::move(cur);
-  return c;
 }
 
 }  // namespace
 
 Stencil compile_stencil(const LevelPlan& plan) {
-  const Composed c = compose_rows(plan);
+  thread_local Composed c;
+  compose_rows(plan, c);
   Stencil st;
   st.input_size = plan.input_points();
   st.output_size = Index(c.rows.size());
