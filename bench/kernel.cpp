@@ -27,12 +27,8 @@ double cpu_s() {
   return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-struct Planned {
-  Stencil su, sv;
-};
-Planned plan(const Surface& s) {
-  return {compile_stencil(plan_level(s.u)), compile_stencil(plan_level(s.v))};
-}
+// Both directions planned, as the library plans a level.
+TensorLevel plan(const Surface& s) { return plan_tensor_level(s.u, s.v); }
 
 std::int64_t bytes(const Grid& g) { return std::int64_t(g.coords.size() * sizeof(double)); }
 
@@ -48,20 +44,25 @@ Record base(const char* c, const char* impl, const char* variant, int degree, In
   return r;
 }
 
+// The input's and output's sizes of a level, for the report's ratios.
+void set_sizes(Record& rec, const Grid& in, const TensorLevel& p) {
+  rec.in_bytes = bytes(in);
+  rec.out_points = p.su.output_size * p.sv.output_size;
+  rec.out_bytes = rec.out_points * 3 * std::int64_t(sizeof(double));
+}
+
 int trials_for(Index n) { return n <= 256 ? 15 : n <= 1024 ? 9 : 7; }
 
 // Our one level on a grid: plan both directions, then the fused tensor pass.
 void run_ours(Runner& r, const char* case_name, const Surface& s, int degree, Index n) {
   Grid out;
-  Planned p0 = plan(s);
+  TensorLevel p0 = plan(s);
   Record rec = base(case_name, "nurbsub", "", degree, n);
-  rec.in_bytes = bytes(s.points);
-  rec.out_points = p0.su.output_size * p0.sv.output_size;
-  rec.out_bytes = rec.out_points * 3 * std::int64_t(sizeof(double));
+  set_sizes(rec, s.points, p0);
   rec.note = "plan both directions + fused tensor pass into an existing output grid";
   const int trials = trials_for(n);
   r.time(rec, trials, [&] {
-    Planned p = plan(s);
+    TensorLevel p = plan(s);
     apply_tensor(p.su, p.sv, s.points, out);
   });
   Record fresh = rec;
@@ -69,7 +70,7 @@ void run_ours(Runner& r, const char* case_name, const Surface& s, int degree, In
   fresh.note = "as above, the output grid allocated by the call (first touch of new memory)";
   Grid keep;
   r.time(fresh, trials, [&] {
-    Planned p = plan(s);
+    TensorLevel p = plan(s);
     keep = Grid();  // the previous output is released, as a caller replacing it would
     keep = apply_tensor(p.su, p.sv, s.points);
   });
@@ -78,7 +79,7 @@ void run_ours(Runner& r, const char* case_name, const Surface& s, int degree, In
     Record pl = rec;
     pl.variant = "plan only";
     pl.note = "plan_level + compile_stencil, both directions (included in the times above)";
-    Planned keep_plan;
+    TensorLevel keep_plan;
     r.time(pl, trials, [&] { keep_plan = plan(s); });
     Record api = rec;
     api.variant = "subdivide()";
@@ -96,7 +97,7 @@ void run_ours(Runner& r, const char* case_name, const Surface& s, int degree, In
     before.note = "the previous implementation: whole-grid v pass, then whole-row u pass";
     Grid ref;
     r.time(before, std::max(3, trials / 2), [&] {
-      Planned p = plan(s);
+      TensorLevel p = plan(s);
       ref = Grid();
       ref = reference_apply_tensor(p.su, p.sv, s.points);
     });
@@ -127,11 +128,9 @@ void job_kernel_threads(Runner& r, int degree, Index n) {
   Surface s = clamped_nonuniform(degree, n, std::uint64_t(1000 * degree + n));
   const int t = r.settings().threads;
   Grid out;
-  Planned p0 = plan(s);
+  TensorLevel p0 = plan(s);
   Record rec = base("kernel", "nurbsub", "", degree, n, t);
-  rec.in_bytes = bytes(s.points);
-  rec.out_points = p0.su.output_size * p0.sv.output_size;
-  rec.out_bytes = rec.out_points * 3 * std::int64_t(sizeof(double));
+  set_sizes(rec, s.points, p0);
   rec.note = "plan (both directions at once) + fused tensor pass, output rows shared among threads";
   auto run_with = [&](int threads) {
     const TensorLevel p = plan_tensor_level(s.u, s.v, {}, threads);
@@ -199,7 +198,7 @@ void job_kernel_sizes(Runner& r, int degree, const std::vector<Index>& grids) {
   struct Size {
     Index n;
     Surface s;
-    Planned p0;
+    TensorLevel p0;
     Grid out;
     std::vector<double> times;
   };
@@ -210,7 +209,7 @@ void job_kernel_sizes(Runner& r, int degree, const std::vector<Index>& grids) {
     sizes.push_back(std::move(z));
   }
   auto run_once = [](Size& z) {
-    Planned p = plan(z.s);
+    TensorLevel p = plan(z.s);
     apply_tensor(p.su, p.sv, z.s.points, z.out);
   };
   int trials = r.settings().quick ? 2 : 9;
@@ -230,9 +229,7 @@ void job_kernel_sizes(Runner& r, int degree, const std::vector<Index>& grids) {
     }
   for (Size& z : sizes) {
     Record rec = base("kernel", "nurbsub", "sizes interleaved", degree, z.n);
-    rec.in_bytes = bytes(z.s.points);
-    rec.out_points = z.p0.su.output_size * z.p0.sv.output_size;
-    rec.out_bytes = rec.out_points * 3 * std::int64_t(sizeof(double));
+    set_sizes(rec, z.s.points, z.p0);
     rec.note = "as `nurbsub`, trials going round the grid sizes";
     rec.no_peak = true;  // the same stage as `nurbsub`'s
     r.add_timed(rec, z.times);

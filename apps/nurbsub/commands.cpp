@@ -196,9 +196,7 @@ int run_subdivide(const SubdivideArgs& a) {
     checked.reset(new Mesh(validated_mesh(std::get<Surface>(result), a, a.output)));
     ph.mark("validate");
   }
-  const bool mesh_format = out_format == Format::obj_mesh || out_format == Format::off ||
-                           out_format == Format::om || out_format == Format::ply;
-  if (checked && mesh_format)
+  if (checked && is_mesh_format(out_format))
     write_mesh(a.output, *checked);
   else
     write_document(a.output, out_format, result, levels);

@@ -9,6 +9,11 @@ namespace nurbsub::cli {
 
 enum class Format { json, obj_mesh, obj_freeform, off, om, ply, svg };
 
+// The formats written as a mesh (surface_to_mesh of a surface).
+inline bool is_mesh_format(Format f) {
+  return f == Format::obj_mesh || f == Format::off || f == Format::om || f == Format::ply;
+}
+
 struct Document {
   Model model;
   Format format = Format::json;  // what it was read from

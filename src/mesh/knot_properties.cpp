@@ -551,9 +551,9 @@ Mesh subdivide_in_place(const Mesh& mesh, const GridSurface& gs, const Subdivide
   validate(s.v, "surface (v)", check_multiplicity);
   LevelOptions lo = opt.level;
   lo.ratios.clear();  // as subdivide(): per-interval ratios are a curve option
-  const LevelPlan pu = plan_level(s.u, lo), pv = plan_level(s.v, lo);
-  const Stencil su = compile_stencil(pu), sv = compile_stencil(pv);
-  const Direction &u = pu.output, &v = pv.output;
+  const TensorLevel t = plan_tensor_level(s.u, s.v, lo);
+  const Stencil &su = t.su, &sv = t.sv;
+  const Direction &u = t.u.output, &v = t.v.output;
   GridTopology g;
   Mesh out = build_grid_mesh(
       su.output_size, sv.output_size, u.periodic, v.periodic,

@@ -1,9 +1,12 @@
 #pragma once
 // The mesh of a polygon soup with its connectivity written directly (internal to the mesh
 // layer): one pass pairs the directed edges, one checks every vertex's fan, one writes
-// OpenMesh's arrays. Much faster than one add_face per face, for the soups it takes.
+// OpenMesh's arrays. Much faster than one add_face per face, for the soups it takes. Also the
+// mesh builders' shared helpers: sizing a fresh mesh, silencing OpenMesh's error stream.
 #include <cstddef>
 #include <vector>
+
+#include <OpenMesh/Core/System/omstream.hh>
 
 #include "kernel/knots.hpp"
 #include "mesh/mesh_types.hpp"
@@ -33,5 +36,21 @@ void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::
 
 bool build_manifold_mesh(std::vector<Mesh::Point>& points, const std::vector<Index>& face_starts,
                          const std::vector<int>& corners, Mesh& out);
+
+// OpenMesh's error stream silenced for a scope, its state restored on every exit: OpenMesh
+// reports there what our own messages say better (a failed add_face), or what is no error for
+// us (a property type it cannot create).
+class QuietOpenMeshErrors {
+ public:
+  QuietOpenMeshErrors() : was_enabled_(omerr().is_enabled()) { omerr().disable(); }
+  ~QuietOpenMeshErrors() {
+    if (was_enabled_) omerr().enable();
+  }
+  QuietOpenMeshErrors(const QuietOpenMeshErrors&) = delete;
+  QuietOpenMeshErrors& operator=(const QuietOpenMeshErrors&) = delete;
+
+ private:
+  bool was_enabled_;
+};
 
 }  // namespace nurbsub

@@ -110,7 +110,9 @@ MeshText parse_file(const std::string& path, MeshFormat format) {
 // process and a damaged file becomes an input error. (Properties OpenMesh creates for other
 // names are not persistent, and so are not carried over.)
 void read_older_om(const std::string& path, Mesh& m) {
-  std::string copy = (std::filesystem::temp_directory_path() / "nurbsub-om-XXXXXX").string();
+  // mkstemp's template: the name ends in six characters it replaces.
+  std::string copy =
+      (std::filesystem::temp_directory_path() / ("nurbsub-om-" + std::string(6, 'X'))).string();
   const int fd = mkstemp(copy.data());
   if (fd < 0) throw IoError("cannot make a temporary file to read '" + path + "': " + system_reason());
   struct Remove {

@@ -1,6 +1,5 @@
 #include "mesh/mesh_om.hpp"
 
-#include <OpenMesh/Core/System/omstream.hh>
 #include <OpenMesh/Core/Utils/PropertyCreator.hh>
 #include <bit>
 #include <cerrno>
@@ -190,9 +189,9 @@ class OmReader {
     // swaps bytes elsewhere).
     if constexpr (std::endian::native != std::endian::little) return OmRead::unsupported;
     open();
-    unsigned char head[16];
-    if (size_ < 4 || (bytes(head, 4, "the header"), head[0] != 'O' || head[1] != 'M'))
-      fail("not a .om file (it does not start with \"OM\")");
+    unsigned char head[4] = {};
+    if (size_ >= 4) bytes(head, 4, "the header");
+    if (head[0] != 'O' || head[1] != 'M') fail("not a .om file (it does not start with \"OM\")");
     if (head[2] != 'T' && head[2] != 'Q' && head[2] != 'P')
       fail("not a .om file (unknown mesh kind '" + printable(head[2]) + "')");
     const unsigned version = head[3];
@@ -255,7 +254,9 @@ class OmReader {
   [[noreturn]] void fail(const std::string& what) const { throw InputError(path_ + ": " + what); }
 
   static std::string printable(unsigned char c) {
-    return c >= 32 && c < 127 ? std::string(1, char(c)) : "\\x" + std::to_string(c);
+    if (c >= 32 && c < 127) return std::string(1, char(c));
+    const char* hex = "0123456789abcdef";
+    return std::string("\\x") + hex[c >> 4] + hex[c & 15];
   }
   std::string counts_text() const {
     return std::to_string(nv_) + " vertices, " + std::to_string(nf_) + " faces, " +
@@ -507,35 +508,37 @@ class OmReader {
     return m_.property(ph).data_vector();
   }
 
-  void foreign(unsigned entity, const std::string& prop, const std::string& type,
-               std::uint32_t block, std::size_t n) {
-    // OpenMesh complains on its error log about types it cannot create; that is not an error.
-    const bool err_was_enabled = omerr().is_enabled();
-    omerr().disable();
+  // The property OpenMesh's reader would create for this chunk (null for a type it does not
+  // know), as its PropertyCreationManager makes it.
+  OpenMesh::BaseProperty* create_as_openmesh(unsigned entity, const std::string& type,
+                                             const std::string& prop) {
     auto& creator = OpenMesh::PropertyCreationManager::instance();
-    OpenMesh::BaseProperty* p = nullptr;
     switch (entity) {
       case kVertex:
         creator.create_property<OpenMesh::VertexHandle>(m_, type, prop);
-        p = m_._get_vprop(prop);
-        break;
+        return m_._get_vprop(prop);
       case kFace:
         creator.create_property<OpenMesh::FaceHandle>(m_, type, prop);
-        p = m_._get_fprop(prop);
-        break;
+        return m_._get_fprop(prop);
       case kEdge:
         creator.create_property<OpenMesh::EdgeHandle>(m_, type, prop);
-        p = m_._get_eprop(prop);
-        break;
+        return m_._get_eprop(prop);
       case kHalfedge:
         creator.create_property<OpenMesh::HalfedgeHandle>(m_, type, prop);
-        p = m_._get_hprop(prop);
-        break;
+        return m_._get_hprop(prop);
       default:
         creator.create_property<OpenMesh::MeshHandle>(m_, type, prop);
-        p = m_._get_mprop(prop);
+        return m_._get_mprop(prop);
     }
-    if (err_was_enabled) omerr().enable();
+  }
+
+  void foreign(unsigned entity, const std::string& prop, const std::string& type,
+               std::uint32_t block, std::size_t n) {
+    OpenMesh::BaseProperty* p = nullptr;
+    {
+      const QuietOpenMeshErrors quiet;  // a type it cannot create is no error here
+      p = create_as_openmesh(entity, type, prop);
+    }
     // OpenMesh's own test of whether a block fits the property.
     const std::size_t unknown = OpenMesh::BaseProperty::UnknownSize;
     const bool fits = p && p->get_storage_name() == type &&

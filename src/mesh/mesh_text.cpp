@@ -290,21 +290,6 @@ MeshElementError locate(const MeshElementError& e, const std::string& name, cons
 
 namespace {
 
-// OpenMesh reports a failed add_face on its error stream; our message says it better. Restores
-// the stream's state on every exit.
-class QuietOpenMeshErrors {
- public:
-  QuietOpenMeshErrors() : was_enabled_(omerr().is_enabled()) { omerr().disable(); }
-  ~QuietOpenMeshErrors() {
-    if (was_enabled_) omerr().enable();
-  }
-  QuietOpenMeshErrors(const QuietOpenMeshErrors&) = delete;
-  QuietOpenMeshErrors& operator=(const QuietOpenMeshErrors&) = delete;
-
- private:
-  bool was_enabled_;
-};
-
 // " (line N)" for a face of a text file.
 std::string line_note(const MeshText& t, FH f) {
   const int line = t.face_lines[std::size_t(f.idx())];

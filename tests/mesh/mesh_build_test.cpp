@@ -462,37 +462,36 @@ TEST(MeshBuild, RandomFaults_NeverTakenUnlessAddFaceMakesAManifold) {
   }
 }
 
+// The fast build declines the soup, and build_plain_mesh's message for it.
+void expect_left_to_add_face(const MeshText& t, const std::string& message) {
+  Mesh m;
+  EXPECT_FALSE(build_fast(t, m));
+  EXPECT_EQ(build_error(t), message);
+}
+
 // The cases the fast build leaves to add_face, and the messages build_plain_mesh gives.
 TEST(MeshBuildFallback, SameDirectionTwice_OrientationsDisagree) {
   const MeshText t = soup(4, {{0, 1, 2}, {1, 2, 3}});
-  Mesh m;
-  EXPECT_FALSE(build_fast(t, m));
-  EXPECT_EQ(build_error(t),
+  expect_left_to_add_face(t,
             "m.obj:6: face 1 runs along edge 1-2 the same way as face 0 (line 5): their "
             "orientations disagree");
 }
 
 TEST(MeshBuildFallback, SameDirectionTwice_WithTheOppositeAfterThem) {
   const MeshText t = soup(5, {{0, 1, 2}, {0, 1, 4}, {1, 0, 3}});
-  Mesh m;
-  EXPECT_FALSE(build_fast(t, m));
-  EXPECT_EQ(build_error(t),
+  expect_left_to_add_face(t,
             "m.obj:7: face 1 runs along edge 0-1 the same way as face 0 (line 6): their "
             "orientations disagree");
 }
 
 TEST(MeshBuildFallback, SameDirectionTwice_WithTheOppositeBeforeThem) {
   const MeshText t = soup(5, {{1, 0, 3}, {0, 1, 2}, {0, 1, 4}});
-  Mesh m;
-  EXPECT_FALSE(build_fast(t, m));
-  EXPECT_EQ(build_error(t), "m.obj:8: face 2: edge 0-1 already has two faces (non-manifold edge)");
+  expect_left_to_add_face(t, "m.obj:8: face 2: edge 0-1 already has two faces (non-manifold edge)");
 }
 
 TEST(MeshBuildFallback, ThreeFacesOnAnEdge) {
   const MeshText t = soup(5, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
-  Mesh m;
-  EXPECT_FALSE(build_fast(t, m));
-  EXPECT_EQ(build_error(t), "m.obj:8: face 2: edge 0-1 already has two faces (non-manifold edge)");
+  expect_left_to_add_face(t, "m.obj:8: face 2: edge 0-1 already has two faces (non-manifold edge)");
 }
 
 TEST(MeshBuildFallback, BowTie_AddFaceAcceptsIt) {
@@ -569,9 +568,7 @@ TEST(MeshBuildFallback, DuplicateInsideAClosedSurface) {
 
 TEST(MeshBuildFallback, RepeatedVertex) {
   const MeshText t = soup(4, {{0, 1, 2}, {1, 3, 1, 2}});
-  Mesh m;
-  EXPECT_FALSE(build_fast(t, m));
-  EXPECT_EQ(build_error(t), "m.obj:6: face 1 uses vertex 1 twice");
+  expect_left_to_add_face(t, "m.obj:6: face 1 uses vertex 1 twice");
 }
 
 TEST(MeshBuildFallback, LongFaceWithARepeatedVertex) {
