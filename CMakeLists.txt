@@ -1,8 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
 project(nurbsub VERSION 0.1.0 LANGUAGES CXX)
 
-# Layers, each its own target, dependencies one way only:
-#   kernel (Eigen) <- surface <- io (nlohmann-json) <- mesh (OpenMesh) <- validate (CGAL) <- apps
+# Layers, each its own target, dependencies one way only (src/CMakeLists.txt):
+#   kernel (Eigen) <- surface <- mesh (OpenMesh) <- formats (nlohmann-json), validate (CGAL) <- apps
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

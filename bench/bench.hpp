@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "surface/surface.hpp"
+#include "nurbsub/surface/surface.hpp"
 
 namespace bench {
 

@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "bench.hpp"
-#include "mesh/mesh_files.hpp"
+#include "nurbsub/formats/mesh_files.hpp"
 
 extern char** environ;
 

@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "bench.hpp"
-#include "kernel/errors.hpp"
+#include "nurbsub/kernel/errors.hpp"
 
 namespace bench {
 

@@ -1,6 +1,6 @@
 // OpenMesh's CatmullClarkT, and our own mesh-to-mesh path, on the same torus mesh.
 // (The mesh headers first: CatmullClarkT.hh relies on them.)
-#include "mesh/knot_properties.hpp"
+#include "nurbsub/mesh/knot_properties.hpp"
 // clang-format off
 #include <cstddef>
 #include <OpenMesh/Core/System/config.h>

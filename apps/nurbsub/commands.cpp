@@ -9,14 +9,14 @@
 #include <memory>
 #include <sstream>
 
-#include "io/atomic_file.hpp"
-#include "kernel/errors.hpp"
-#include "kernel/evaluate.hpp"
-#include "mesh/grid_mesh.hpp"
-#include "mesh/knot_properties.hpp"
-#include "mesh/mesh_files.hpp"
-#include "mesh/sample.hpp"
-#include "validate/validate_mesh.hpp"
+#include "nurbsub/formats/atomic_file.hpp"
+#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/kernel/evaluate.hpp"
+#include "nurbsub/mesh/grid_mesh.hpp"
+#include "nurbsub/mesh/knot_properties.hpp"
+#include "nurbsub/formats/mesh_files.hpp"
+#include "nurbsub/mesh/sample.hpp"
+#include "nurbsub/validate/validate_mesh.hpp"
 
 namespace nurbsub::cli {
 

@@ -3,8 +3,8 @@
 #include <optional>
 #include <string>
 
-#include "documents.hpp"
-#include "kernel/level.hpp"
+#include "nurbsub/formats/documents.hpp"
+#include "nurbsub/kernel/level.hpp"
 
 namespace nurbsub::cli {
 

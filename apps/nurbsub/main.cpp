@@ -8,8 +8,8 @@
 #include <string>
 
 #include "commands.hpp"
-#include "kernel/errors.hpp"
-#include "kernel/memory.hpp"
+#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/kernel/memory.hpp"
 
 using namespace nurbsub;
 using namespace nurbsub::cli;

@@ -1,10 +1,10 @@
-#include "kernel/curve.hpp"
+#include "nurbsub/kernel/curve.hpp"
 
 #include <Eigen/Core>
 #include <cmath>
 #include <sstream>
 
-#include "kernel/errors.hpp"
+#include "nurbsub/kernel/errors.hpp"
 
 namespace nurbsub {
 

@@ -1,4 +1,4 @@
-#include "kernel/evaluate.hpp"
+#include "nurbsub/kernel/evaluate.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,9 +1,9 @@
-#include "kernel/knots.hpp"
+#include "nurbsub/kernel/knots.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "kernel/errors.hpp"
+#include "nurbsub/kernel/errors.hpp"
 
 namespace nurbsub {
 

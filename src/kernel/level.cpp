@@ -1,11 +1,11 @@
-#include "kernel/level.hpp"
+#include "nurbsub/kernel/level.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
 
-#include "kernel/errors.hpp"
+#include "nurbsub/kernel/errors.hpp"
 
 namespace nurbsub {
 

@@ -1,4 +1,4 @@
-#include "kernel/memory.hpp"
+#include "nurbsub/kernel/memory.hpp"
 
 #include <atomic>
 #include <cstdint>

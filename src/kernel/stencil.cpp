@@ -1,9 +1,9 @@
-#include "kernel/stencil.hpp"
+#include "nurbsub/kernel/stencil.hpp"
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "kernel/stencil_kernels.hpp"
+#include "nurbsub/kernel/stencil_kernels.hpp"
 
 namespace nurbsub {
 

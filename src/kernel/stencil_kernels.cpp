@@ -1,4 +1,4 @@
-#include "kernel/stencil_kernels.hpp"
+#include "nurbsub/kernel/stencil_kernels.hpp"
 
 #include <algorithm>
 #include <cstdint>

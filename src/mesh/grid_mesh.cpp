@@ -1,11 +1,11 @@
-#include "mesh/grid_mesh.hpp"
+#include "nurbsub/mesh/grid_mesh.hpp"
 
 #include <algorithm>
 #include <iterator>
 #include <limits>
 #include <sstream>
 
-#include "mesh/mesh_build.hpp"
+#include "nurbsub/mesh/mesh_build.hpp"
 
 namespace nurbsub {
 

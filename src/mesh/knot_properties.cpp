@@ -1,4 +1,4 @@
-#include "mesh/knot_properties.hpp"
+#include "nurbsub/mesh/knot_properties.hpp"
 
 #include <bit>
 #include <charconv>
@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "mesh/sample.hpp"
+#include "nurbsub/mesh/sample.hpp"
 
 namespace nurbsub {
 

@@ -1,11 +1,11 @@
-#include "mesh/mesh_build.hpp"
+#include "nurbsub/mesh/mesh_build.hpp"
 
 #include <algorithm>
 #include <climits>
 #include <cstdint>
 #include <memory>
 
-#include "kernel/memory.hpp"
+#include "nurbsub/kernel/memory.hpp"
 
 namespace nurbsub {
 

@@ -1,11 +1,11 @@
-#include "mesh/sample.hpp"
+#include "nurbsub/mesh/sample.hpp"
 
-#include "mesh/grid_mesh.hpp"
+#include "nurbsub/mesh/grid_mesh.hpp"
 
 #include <sstream>
 
-#include "kernel/errors.hpp"
-#include "kernel/evaluate.hpp"
+#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/kernel/evaluate.hpp"
 
 namespace nurbsub {
 

@@ -1,11 +1,11 @@
-#include "surface/surface.hpp"
+#include "nurbsub/surface/surface.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <future>
 #include <sstream>
 
-#include "kernel/errors.hpp"
+#include "nurbsub/kernel/errors.hpp"
 
 namespace nurbsub {
 

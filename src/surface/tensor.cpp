@@ -13,9 +13,9 @@
 #include <thread>
 #include <vector>
 
-#include "kernel/memory.hpp"
-#include "kernel/stencil_kernels.hpp"
-#include "surface/surface.hpp"
+#include "nurbsub/kernel/memory.hpp"
+#include "nurbsub/kernel/stencil_kernels.hpp"
+#include "nurbsub/surface/surface.hpp"
 
 namespace nurbsub {
 

@@ -6,10 +6,10 @@
 # falls back to a plain implementation and the self-intersection check reports "not available".
 option(NURBSUB_WITH_PMP "Use CGAL Polygon_mesh_processing (GPL) in the validate layer" ON)
 
-add_library(nurbsub_validate validate_mesh.cpp plain_checks.cpp report.cpp)
-target_link_libraries(nurbsub_validate
-  PUBLIC nurbsub_kernel OpenMeshCore
-  PRIVATE CGAL::CGAL nurbsub_warnings)
+nurbsub_layer(validate
+  SOURCES validate_mesh.cpp plain_checks.cpp report.cpp
+  PUBLIC_DEPS nurbsub_mesh
+  PRIVATE_DEPS CGAL::CGAL)
 if(NURBSUB_WITH_PMP)
   target_compile_definitions(nurbsub_validate PRIVATE NURBSUB_WITH_PMP=1)
 else()

@@ -1,6 +1,6 @@
 // Checks that need no CGAL: plain loops over the OpenMesh halfedge structure. Every walk is
 // bounded by the number of halfedges, so a corrupt structure cannot make it loop forever.
-#include "validate/plain_checks.hpp"
+#include "plain_checks.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,7 @@
 // by the tests (to compare the plain manifold check against CGAL PMP's). Not a public API.
 #include <vector>
 
-#include "mesh/mesh_types.hpp"
+#include "nurbsub/mesh/mesh_types.hpp"
 
 namespace nurbsub::validate_detail {
 

@@ -4,8 +4,8 @@
 #include <sstream>
 #include <string_view>
 
-#include "validate/plain_checks.hpp"
-#include "validate/validate_mesh.hpp"
+#include "plain_checks.hpp"
+#include "nurbsub/validate/validate_mesh.hpp"
 
 namespace nurbsub {
 namespace {

@@ -9,7 +9,7 @@
 // Not thread-safe on one mesh: PMP's dynamic property maps attach (and remove) a temporary
 // OpenMesh property through a const_cast, and a failed validity check briefly redirects
 // std::cerr to capture CGAL's verbose reason.
-#include "validate/validate_mesh.hpp"
+#include "nurbsub/validate/validate_mesh.hpp"
 
 #include <algorithm>
 #include <array>
@@ -23,7 +23,7 @@
 #include <utility>
 #include <vector>
 
-#include "validate/plain_checks.hpp"
+#include "plain_checks.hpp"
 
 #ifndef NURBSUB_WITH_PMP
 #define NURBSUB_WITH_PMP 0

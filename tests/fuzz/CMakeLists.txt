@@ -1,11 +1,11 @@
 # Fuzz targets. With NURBSUB_FUZZ (clang) they are libFuzzer executables; otherwise each target
 # is linked with a replay driver and ctest runs it over its seed corpus and regression inputs.
 set(fuzz_kernel_libs nurbsub_kernel)
-set(fuzz_json_model_libs nurbsub_io)
-set(fuzz_obj_freeform_libs nurbsub_io)
-set(fuzz_obj_mesh_libs nurbsub_mesh)
-set(fuzz_off_mesh_libs nurbsub_mesh)
-set(fuzz_om_mesh_libs nurbsub_mesh)
+set(fuzz_json_model_libs nurbsub_formats)
+set(fuzz_obj_freeform_libs nurbsub_formats)
+set(fuzz_obj_mesh_libs nurbsub_formats)
+set(fuzz_off_mesh_libs nurbsub_formats)
+set(fuzz_om_mesh_libs nurbsub_formats)
 foreach(t kernel json_model obj_freeform obj_mesh off_mesh om_mesh)
   if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${t}.cpp")
     continue()
@@ -20,4 +20,5 @@ foreach(t kernel json_model obj_freeform obj_mesh off_mesh om_mesh)
              COMMAND fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
   endif()
   target_link_libraries(fuzz_${t} PRIVATE ${fuzz_${t}_libs})
+  target_include_directories(fuzz_${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)  # internal text readers
 endforeach()

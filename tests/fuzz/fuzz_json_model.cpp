@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string>
 
-#include "io/json_model.hpp"
-#include "kernel/errors.hpp"
+#include "nurbsub/formats/json_model.hpp"
+#include "nurbsub/kernel/errors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace nurbsub;

@@ -5,9 +5,9 @@
 #include <cstring>
 #include <vector>
 
-#include "kernel/curve.hpp"
-#include "kernel/errors.hpp"
-#include "kernel/stencil.hpp"
+#include "nurbsub/kernel/curve.hpp"
+#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/kernel/stencil.hpp"
 
 namespace {
 struct Bytes {

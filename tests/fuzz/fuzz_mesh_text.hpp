@@ -5,9 +5,9 @@
 #include <string>
 #include <string_view>
 
-#include "kernel/errors.hpp"
-#include "mesh/knot_properties.hpp"
-#include "mesh/mesh_text.hpp"
+#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/mesh/knot_properties.hpp"
+#include "formats/mesh_text.hpp"
 
 namespace nurbsub::fuzz {
 

@@ -2,8 +2,8 @@
 #include <cstdint>
 #include <string>
 
-#include "io/obj_freeform.hpp"
-#include "kernel/errors.hpp"
+#include "nurbsub/formats/obj_freeform.hpp"
+#include "nurbsub/kernel/errors.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace nurbsub;

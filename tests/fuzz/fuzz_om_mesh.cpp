@@ -13,8 +13,8 @@
 // The sanitizers' runtime, when it is linked in (weak: absent in plain builds).
 extern "C" void __sanitizer_set_death_callback(void (*callback)(void)) __attribute__((weak));
 
-#include "kernel/errors.hpp"
-#include "mesh/mesh_files.hpp"
+#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/formats/mesh_files.hpp"
 
 namespace {
 

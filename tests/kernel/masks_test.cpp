@@ -3,7 +3,7 @@
 
 #include <map>
 
-#include "kernel/evaluate.hpp"
+#include "nurbsub/kernel/evaluate.hpp"
 #include "support.hpp"
 
 namespace nurbsub::test {

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "kernel/memory.hpp"
+#include "nurbsub/kernel/memory.hpp"
 
 namespace nurbsub::test {
 namespace {

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <map>
 
-#include "kernel/evaluate.hpp"
+#include "nurbsub/kernel/evaluate.hpp"
 #include "support.hpp"
 
 namespace nurbsub::test {

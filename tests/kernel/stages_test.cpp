@@ -3,8 +3,8 @@
 
 #include <Eigen/Dense>
 
-#include "kernel/errors.hpp"
-#include "kernel/stencil.hpp"
+#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/kernel/stencil.hpp"
 #include "support.hpp"
 
 namespace nurbsub::test {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "bspline_oracle.hpp"
-#include "kernel/curve.hpp"
+#include "nurbsub/kernel/curve.hpp"
 
 namespace nurbsub::test {
 

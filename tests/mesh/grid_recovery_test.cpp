@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
-#include "mesh/grid_mesh.hpp"
+#include "nurbsub/mesh/grid_mesh.hpp"
 #include "support.hpp"
 
 namespace nurbsub::test {

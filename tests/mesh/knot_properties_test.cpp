@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 
-#include "mesh/knot_properties.hpp"
-#include "mesh/sample.hpp"
+#include "nurbsub/mesh/knot_properties.hpp"
+#include "nurbsub/mesh/sample.hpp"
 #include "support.hpp"
 
 namespace nurbsub::test {

@@ -6,8 +6,8 @@
 #include <numeric>
 #include <random>
 
-#include "mesh/mesh_build.hpp"
-#include "mesh/mesh_text.hpp"
+#include "nurbsub/mesh/mesh_build.hpp"
+#include "formats/mesh_text.hpp"
 #include "support.hpp"
 
 namespace nurbsub::test {

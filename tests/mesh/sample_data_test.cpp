@@ -2,8 +2,8 @@
 // they still are what the generator makes.
 #include <OpenMesh/Core/IO/MeshIO.hh>
 
-#include "mesh/mesh_files.hpp"
-#include "mesh/sample.hpp"
+#include "nurbsub/formats/mesh_files.hpp"
+#include "nurbsub/mesh/sample.hpp"
 #include "sample_meshes.hpp"
 #include "support.hpp"
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "mesh/mesh_files.hpp"
-#include "mesh/sample.hpp"
+#include "nurbsub/formats/mesh_files.hpp"
+#include "nurbsub/mesh/sample.hpp"
 
 namespace nurbsub::samples {
 

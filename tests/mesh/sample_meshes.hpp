@@ -2,7 +2,7 @@
 // The sample meshes of data/, made here so that they can be regenerated and checked.
 #include <string>
 
-#include "surface/surface.hpp"
+#include "nurbsub/surface/surface.hpp"
 
 namespace nurbsub::samples {
 

@@ -2,8 +2,8 @@
 // agreement with curve evaluation along v then u, periodic sampling, plain meshes of grids.
 #include <cmath>
 
-#include "kernel/evaluate.hpp"
-#include "mesh/sample.hpp"
+#include "nurbsub/kernel/evaluate.hpp"
+#include "nurbsub/mesh/sample.hpp"
 #include "sample_meshes.hpp"
 #include "support.hpp"
 

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "kernel/errors.hpp"
-#include "mesh/mesh_types.hpp"
-#include "surface/surface.hpp"
+#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/mesh/mesh_types.hpp"
+#include "nurbsub/surface/surface.hpp"
 
 namespace nurbsub::test {
 

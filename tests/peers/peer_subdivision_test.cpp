@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "surface/surface.hpp"
+#include "nurbsub/surface/surface.hpp"
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wall"

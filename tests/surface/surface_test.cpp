@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "../kernel/support.hpp"
-#include "kernel/errors.hpp"
-#include "surface/surface.hpp"
+#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/surface/surface.hpp"
 
 namespace nurbsub::test {
 namespace {

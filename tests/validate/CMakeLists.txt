@@ -1,4 +1,5 @@
 # Tests of the validate layer. Meshes are built programmatically (no assets).
 add_executable(validate_tests validate_tests.cpp)
+target_include_directories(validate_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)  # plain_checks.hpp (internal)
 target_link_libraries(validate_tests PRIVATE nurbsub_validate GTest::gtest_main nurbsub_warnings)
 gtest_discover_tests(validate_tests)

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "validate/plain_checks.hpp"
-#include "validate/validate_mesh.hpp"
+#include "nurbsub/validate/validate_mesh.hpp"
 
 namespace nurbsub {
 namespace {

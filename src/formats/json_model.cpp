@@ -1,0 +1,539 @@
+#include "nurbsub/formats/json_model.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string_view>
+
+#include "nurbsub/formats/atomic_file.hpp"
+#include "nurbsub/kernel/errors.hpp"
+
+namespace nurbsub {
+
+namespace {
+
+using json = nlohmann::json;
+
+// Shortest text that reads back as the same double (std::to_chars guarantees the round trip).
+std::string number_text(double x) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+// Locations are written the way a reader looks them up in the file: u.knots[7], points[3][1].
+std::string member(const std::string& parent, std::string_view key) {
+  return parent.empty() ? std::string(key) : parent + "." + std::string(key);
+}
+std::string element(const std::string& parent, std::size_t i) {
+  return parent + "[" + std::to_string(i) + "]";
+}
+
+// What a value is, for "expected X, got Y" messages.
+std::string what_is(const json& j) {
+  if (j.is_string()) {
+    std::string s = j.get<std::string>();
+    if (s.size() > 24) s = s.substr(0, 21) + "...";
+    return "the string \"" + s + "\"";
+  }
+  if (j.is_number()) return "the number " + j.dump();
+  if (j.is_boolean()) return j.get<bool>() ? "true" : "false";
+  if (j.is_null()) return "null";
+  return std::string("an ") + j.type_name();  // "an array", "an object"
+}
+
+class Reader {
+ public:
+  explicit Reader(const std::string& source) : source_(source) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw InputError(where.empty() ? source_ + ": " + what : source_ + ": " + where + ": " + what);
+  }
+
+  Model model(const json& doc) const {
+    if (!doc.is_object()) fail("", "expected a JSON object at the top level, got " + what_is(doc));
+    const json& type = require(doc, "", "type");
+    if (!type.is_string())
+      fail("type", "expected the string \"curve\" or \"surface\", got " + what_is(type));
+    const std::string t = type.get<std::string>();
+    if (t == "curve") return curve(doc);
+    if (t == "surface") return surface(doc);
+    fail("type", "unknown model type \"" + t + "\" (expected \"curve\" or \"surface\")");
+  }
+
+ private:
+  // Knot data as read, remembering which key described it (for count errors).
+  struct DirectionRead {
+    Direction dir;
+    std::string count_key;  // location to blame for a wrong count: "knots" or "intervals"
+    bool from_knots = false;  // count_key names absolute knots (one more than the intervals)
+  };
+
+  const json& require(const json& obj, const std::string& where, const char* key) const {
+    auto it = obj.find(key);
+    if (it == obj.end()) fail(member(where, key), "missing");
+    return *it;
+  }
+  static const json* optional(const json& obj, const char* key) {
+    auto it = obj.find(key);
+    return it == obj.end() ? nullptr : &*it;
+  }
+  const json& array(const json& j, const std::string& where, const char* of) const {
+    if (!j.is_array()) fail(where, std::string("expected an array of ") + of + ", got " + what_is(j));
+    return j;
+  }
+
+  double number(const json& j, const std::string& where) const {
+    if (!j.is_number()) fail(where, "expected a number, got " + what_is(j));
+    double x = j.get<double>();
+    // JSON has no NaN, but a literal beyond the double range (1e999) parses as infinity.
+    if (!std::isfinite(x)) fail(where, "the number is too large for a double");
+    return x;
+  }
+  int integer(const json& j, const std::string& where, int lo, int hi) const {
+    if (!j.is_number()) fail(where, "expected an integer, got " + what_is(j));
+    double x = j.get<double>();
+    if (x != std::floor(x)) fail(where, "expected an integer, got " + j.dump());
+    if (!(x >= lo && x <= hi))
+      fail(where, j.dump() + " is outside " + std::to_string(lo) + ".." + std::to_string(hi));
+    return int(x);
+  }
+  bool boolean(const json& j, const std::string& where) const {
+    if (!j.is_boolean()) fail(where, "expected true or false, got " + what_is(j));
+    return j.get<bool>();
+  }
+  std::vector<double> numbers(const json& j, const std::string& where) const {
+    array(j, where, "numbers");
+    std::vector<double> v;
+    v.reserve(j.size());
+    for (std::size_t i = 0; i < j.size(); ++i) v.push_back(number(j[i], element(where, i)));
+    return v;
+  }
+  std::vector<double> intervals(const json& j, const std::string& where) const {
+    std::vector<double> h = numbers(j, where);
+    for (std::size_t i = 0; i < h.size(); ++i)
+      if (h[i] < 0) fail(element(where, i), "interval " + number_text(h[i]) + " is negative");
+    return h;
+  }
+
+  // A direction's knot data from the keys of `obj`; `where` is "" for a curve, "u"/"v" for a
+  // surface.
+  DirectionRead direction(const json& obj, const std::string& where) const {
+    DirectionRead r;
+    Direction& dir = r.dir;
+    dir.degree = integer(require(obj, where, "degree"), member(where, "degree"), 1, kMaxDegree);
+    if (const json* p = optional(obj, "periodic")) dir.periodic = boolean(*p, member(where, "periodic"));
+    const json* knots = optional(obj, "knots");
+    const json* given = optional(obj, "intervals");
+    const std::string kw = member(where, "knots"), iw = member(where, "intervals");
+    if (dir.periodic) {
+      if (knots) fail(kw, "a periodic direction is given by \"intervals\" (one per point), not knots");
+      if (!given) fail(iw, "missing (a periodic direction needs one interval per point)");
+      dir.intervals = intervals(*given, iw);
+      r.count_key = iw;
+      return r;
+    }
+    if (!knots && !given)
+      fail(kw, "missing (an open direction needs \"knots\", optionally with \"intervals\")");
+    if (!knots) {
+      dir.intervals = intervals(*given, iw);
+      if (const json* o = optional(obj, "origin")) dir.origin = number(*o, member(where, "origin"));
+      r.count_key = iw;
+      return r;
+    }
+    const std::vector<double> k = numbers(*knots, kw);
+    r.count_key = kw;
+    r.from_knots = true;
+    if (!given) {
+      for (std::size_t i = 1; i < k.size(); ++i)
+        if (k[i] < k[i - 1])
+          fail(element(kw, i), "knot " + number_text(k[i]) + " is less than the knot before it (" +
+                                   number_text(k[i - 1]) + "): knots must not decrease");
+      int degree = dir.degree;
+      dir = Direction::open_from_knots(degree, k);
+      return r;
+    }
+    // Both: the intervals are exact, the knots must agree with them.
+    dir.intervals = intervals(*given, iw);
+    if (k.empty()) fail(kw, "no knots");
+    if (dir.intervals.size() + 1 != k.size())
+      fail(iw, "expected " + std::to_string(k.size() - 1) + " intervals (one fewer than the " +
+                   std::to_string(k.size()) + " knots), got " + std::to_string(dir.intervals.size()));
+    dir.origin = k.front();
+    const std::vector<double> from_intervals = dir.knots();
+    const double span = k.back() - k.front();
+    for (std::size_t i = 0; i < k.size(); ++i) {
+      double tolerance = 1e-9 * std::max(std::abs(k[i]), span);
+      if (!(std::abs(from_intervals[i] - k[i]) <= tolerance))
+        fail(element(kw, i), "knot " + number_text(k[i]) + " disagrees with knots[0] + intervals = " +
+                                 number_text(from_intervals[i]) +
+                                 " (relative tolerance 1e-9); the intervals are authoritative, "
+                                 "correct or remove the knots");
+    }
+    return r;
+  }
+
+  // The counts of knot data and points agree, then the kernel's own checks (multiplicities,
+  // empty domain) with the source and location in front of its message.
+  void check_direction(const DirectionRead& r, Index points, const std::string& points_where,
+                       const std::string& along) const {
+    const Direction& dir = r.dir;
+    const Index d = dir.degree;
+    const std::string pts = std::to_string(points);
+    if (dir.periodic) {
+      if (points < 2) fail(points_where, "a periodic direction needs at least 2 points" + along + ", got " + pts);
+      if (Index(dir.intervals.size()) != points)
+        fail(r.count_key, "expected " + pts + " intervals (one per point" + along + "), got " +
+                              std::to_string(dir.intervals.size()));
+    } else {
+      if (points < d + 1)
+        fail(points_where, "degree " + std::to_string(d) + " needs at least " + std::to_string(d + 1) +
+                               " points" + along + ", got " + pts);
+      const Index knots = points + d + 1;
+      const bool as_knots = r.from_knots;
+      const Index got = Index(dir.intervals.size()) + (as_knots ? 1 : 0);
+      const Index want = as_knots ? knots : knots - 1;
+      if (got != want)
+        fail(r.count_key, "expected " + std::to_string(want) + (as_knots ? " knots" : " intervals") +
+                              " for " + pts + " points" + along + " of degree " + std::to_string(d) +
+                              " (points + degree + 1 knots), got " + std::to_string(got));
+    }
+    validate(dir, source_ + ": " + r.count_key);
+  }
+
+  PointArray points(const json& j, const std::string& where) const {
+    array(j, where, "points");
+    if (j.empty()) fail(where, "no points");
+    PointArray p;
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      const std::string w = element(where, i);
+      const json& pt = j[i];
+      if (!pt.is_array()) fail(w, "expected a point (an array of coordinates), got " + what_is(pt));
+      if (pt.empty()) fail(w, "a point needs at least one coordinate");
+      if (i == 0) p = PointArray(Index(j.size()), int(pt.size()));
+      if (Index(pt.size()) != p.dim)
+        fail(w, "has " + std::to_string(pt.size()) + " coordinates, but " + element(where, 0) +
+                    " has " + std::to_string(p.dim));
+      for (std::size_t k = 0; k < pt.size(); ++k) p.point(Index(i))[k] = number(pt[k], element(w, k));
+    }
+    return p;
+  }
+
+  Grid grid(const json& j, const std::string& where) const {
+    array(j, where, "rows of points (points[i][j]: i along u, j along v)");
+    if (j.empty()) fail(where, "no points");
+    Grid g;
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      const std::string row_where = element(where, i);
+      const json& row = j[i];
+      array(row, row_where, "points (one row of the grid)");
+      if (row.empty()) fail(row_where, "empty row");
+      if (i > 0 && Index(row.size()) != g.nv)
+        fail(row_where, "row has " + std::to_string(row.size()) + " points, but " +
+                            element(where, 0) + " has " + std::to_string(g.nv));
+      for (std::size_t jj = 0; jj < row.size(); ++jj) {
+        const std::string w = element(row_where, jj);
+        const json& pt = row[jj];
+        if (!pt.is_array()) fail(w, "expected a point (an array of coordinates), got " + what_is(pt));
+        if (pt.empty()) fail(w, "a point needs at least one coordinate");
+        if (i == 0 && jj == 0) g = Grid(Index(j.size()), Index(row.size()), int(pt.size()));
+        if (Index(pt.size()) != g.dim)
+          fail(w, "has " + std::to_string(pt.size()) + " coordinates, but " + where +
+                      "[0][0] has " + std::to_string(g.dim));
+        for (std::size_t k = 0; k < pt.size(); ++k)
+          g.point(Index(i), Index(jj))[k] = number(pt[k], element(w, k));
+      }
+    }
+    return g;
+  }
+
+  double weight(const json& j, const std::string& where) const {
+    double w = number(j, where);
+    if (!(w > 0)) fail(where, "weight " + number_text(w) + " is not positive");
+    return w;
+  }
+
+  Curve curve(const json& doc) const {
+    Curve c;
+    DirectionRead knots = direction(doc, "");
+    c.points = points(require(doc, "", "points"), "points");
+    check_direction(knots, c.points.count, "points", "");
+    c.knots = std::move(knots.dir);
+    if (const json* w = optional(doc, "weights")) {
+      array(*w, "weights", "numbers");
+      if (Index(w->size()) != c.points.count)
+        fail("weights", "expected " + std::to_string(c.points.count) + " weights (one per point), got " +
+                            std::to_string(w->size()));
+      for (std::size_t i = 0; i < w->size(); ++i) c.weights.push_back(weight((*w)[i], element("weights", i)));
+    }
+    validate(c, source_);
+    return c;
+  }
+
+  Surface surface(const json& doc) const {
+    Surface s;
+    const json& u = require(doc, "", "u");
+    const json& v = require(doc, "", "v");
+    if (!u.is_object()) fail("u", "expected an object with the u direction's degree and knots, got " + what_is(u));
+    if (!v.is_object()) fail("v", "expected an object with the v direction's degree and knots, got " + what_is(v));
+    DirectionRead du = direction(u, "u"), dv = direction(v, "v");
+    s.points = grid(require(doc, "", "points"), "points");
+    check_direction(du, s.points.nu, "points", " along u");
+    check_direction(dv, s.points.nv, "points[0]", " along v");
+    s.u = std::move(du.dir);
+    s.v = std::move(dv.dir);
+    if (const json* w = optional(doc, "weights")) {
+      array(*w, "weights", "rows of weights (weights[i][j] for points[i][j])");
+      if (Index(w->size()) != s.points.nu)
+        fail("weights", "expected " + std::to_string(s.points.nu) + " rows of weights, got " +
+                            std::to_string(w->size()));
+      for (std::size_t i = 0; i < w->size(); ++i) {
+        const std::string rw = element("weights", i);
+        const json& row = array((*w)[i], rw, "numbers");
+        if (Index(row.size()) != s.points.nv)
+          fail(rw, "expected " + std::to_string(s.points.nv) + " weights, got " + std::to_string(row.size()));
+        for (std::size_t jj = 0; jj < row.size(); ++jj) s.weights.push_back(weight(row[jj], element(rw, jj)));
+      }
+    }
+    validate(s, source_);
+    return s;
+  }
+
+  const std::string& source_;
+};
+
+// ---- Locating syntax errors ------------------------------------------------------------------
+
+// A second, SAX pass over text that failed to parse: it follows the path of keys and indices,
+// so the error can be reported at e.g. points[1][0] (nlohmann's own exception for a number
+// beyond the double range carries no position at all).
+class LocatingSax : public nlohmann::json_sax<json> {
+ public:
+  bool null() override { return scalar(); }
+  bool boolean(bool) override { return scalar(); }
+  bool number_integer(number_integer_t) override { return scalar(); }
+  bool number_unsigned(number_unsigned_t) override { return scalar(); }
+  bool number_float(number_float_t, const string_t&) override { return scalar(); }
+  bool string(string_t&) override { return scalar(); }
+  bool binary(binary_t&) override { return scalar(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool key(string_t& k) override {
+    frames_.back().key = k;
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) override {
+    failed_ = true;
+    position_ = position;
+    id_ = ex.id;
+    message_ = ex.what();
+    for (std::size_t f = 0; f < frames_.size(); ++f) {
+      const Frame& fr = frames_[f];
+      // The innermost array has not started the failing element: it is the next one.
+      if (fr.array)
+        path_ = element(path_, std::size_t(f + 1 == frames_.size() ? fr.index + 1 : fr.index));
+      else if (!fr.key.empty())
+        path_ = member(path_, fr.key);
+    }
+    return false;
+  }
+
+  bool failed_ = false;
+  std::size_t position_ = 0;
+  int id_ = 0;
+  std::string message_, path_;
+
+ private:
+  struct Frame {
+    bool array;
+    long long index;  // last element started (arrays)
+    std::string key;  // key whose value is being read (objects), empty between members
+  };
+  void begin_value() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  void end_value() {
+    if (!frames_.empty() && !frames_.back().array) frames_.back().key.clear();
+  }
+  bool scalar() {
+    begin_value();
+    end_value();
+    return true;
+  }
+  bool open(bool array) {
+    begin_value();
+    frames_.push_back({array, -1, {}});
+    return true;
+  }
+  bool close() {
+    frames_.pop_back();
+    end_value();
+    return true;
+  }
+  std::vector<Frame> frames_;
+};
+
+// nlohmann's messages start with a tag such as "[json.exception.parse_error.101] ".
+std::string without_tag(std::string msg) {
+  if (msg.rfind("[json.exception.", 0) == 0) {
+    auto close = msg.find("] ");
+    if (close != std::string::npos) msg = msg.substr(close + 2);
+  }
+  return msg;
+}
+
+InputError located_parse_error(const std::string& text, const std::string& source,
+                               const json::exception& original) {
+  LocatingSax sax;
+  json::sax_parse(text, &sax);
+  if (!sax.failed_) return InputError(source + ": invalid JSON: " + without_tag(original.what()));
+  // Line and column of the character where parsing stopped, counted from 1.
+  const std::size_t end = std::min(sax.position_, text.size());
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < end; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  const std::string where = (sax.path_.empty() ? "" : sax.path_ + ": ");
+  const std::string at = "line " + std::to_string(line) + ", column " + std::to_string(column);
+  std::string msg = without_tag(sax.message_);
+  if (sax.id_ == 406)  // number overflow: JSON has no infinity, and 1e999 is no double
+    return InputError(source + ": " + where + "the number is too large for a double (" + at + "): " + msg);
+  return InputError(source + ": " + where + "invalid JSON (byte " + std::to_string(sax.position_) + "): " + msg);
+}
+
+// ---- Writing ----------------------------------------------------------------------------------
+
+class Writer {
+ public:
+  std::string take() { return std::move(out_); }
+
+  void model(const Model& m) {
+    if (const Curve* c = std::get_if<Curve>(&m))
+      curve(*c);
+    else
+      surface(std::get<Surface>(m));
+  }
+
+ private:
+  void number(double x) {
+    char buf[32];
+    auto r = std::to_chars(buf, buf + sizeof buf, x);
+    std::string_view s(buf, std::size_t(r.ptr - buf));
+    out_ += s;
+    // Keep doubles recognisable as such ("1.0", not "1"); the value is the same either way.
+    if (s.find_first_of(".e") == std::string_view::npos) out_ += ".0";
+  }
+  void numbers(const double* p, std::size_t n) {
+    out_ += '[';
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i) out_ += ", ";
+      number(p[i]);
+    }
+    out_ += ']';
+  }
+  void numbers(const std::vector<double>& v) { numbers(v.data(), v.size()); }
+
+  // The keys of a direction, separated by `sep` ("\n  " at the top level, " " inline); after
+  // other keys unless `first`.
+  void direction_keys(const Direction& d, const char* sep, bool first) {
+    if (!first) {
+      out_ += ',';
+      out_ += sep;
+    }
+    out_ += "\"degree\": " + std::to_string(d.degree);
+    if (d.periodic) {
+      out_ += ',';
+      out_ += sep;
+      out_ += "\"periodic\": true,";
+    } else {
+      out_ += ',';
+      out_ += sep;
+      out_ += "\"knots\": ";
+      numbers(d.knots());
+      out_ += ',';
+    }
+    out_ += sep;
+    out_ += "\"intervals\": ";
+    numbers(d.intervals);
+  }
+
+  void curve(const Curve& c) {
+    out_ += "{\n  \"type\": \"curve\"";
+    direction_keys(c.knots, "\n  ", false);
+    out_ += ",\n  \"points\": [";
+    for (Index i = 0; i < c.points.count; ++i) {
+      out_ += i ? ",\n    " : "\n    ";
+      numbers(c.points.point(i), std::size_t(c.points.dim));
+    }
+    out_ += "\n  ]";
+    if (c.rational()) {
+      out_ += ",\n  \"weights\": ";
+      numbers(c.weights);
+    }
+    out_ += "\n}\n";
+  }
+
+  void surface(const Surface& s) {
+    out_ += "{\n  \"type\": \"surface\",\n  \"u\": {";
+    direction_keys(s.u, " ", true);
+    out_ += "},\n  \"v\": {";
+    direction_keys(s.v, " ", true);
+    out_ += "},\n  \"points\": [";
+    const Grid& g = s.points;
+    for (Index i = 0; i < g.nu; ++i) {
+      out_ += i ? ",\n    [" : "\n    [";
+      for (Index j = 0; j < g.nv; ++j) {
+        out_ += j ? ",\n      " : "\n      ";
+        numbers(g.point(i, j), std::size_t(g.dim));
+      }
+      out_ += "\n    ]";
+    }
+    out_ += "\n  ]";
+    if (s.rational()) {
+      out_ += ",\n  \"weights\": [";
+      for (Index i = 0; i < g.nu; ++i) {
+        out_ += i ? ",\n    " : "\n    ";
+        numbers(s.weights.data() + i * g.nv, std::size_t(g.nv));
+      }
+      out_ += "\n  ]";
+    }
+    out_ += "\n}\n";
+  }
+
+  std::string out_;
+};
+
+}  // namespace
+
+Model read_json_model(const std::string& text, const std::string& source_name) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    throw located_parse_error(text, source_name, e);
+  }
+  return Reader(source_name).model(doc);
+}
+
+Model load_json_model(const std::string& path) { return read_json_model(read_file(path), path); }
+
+std::string write_json_model(const Model& model) {
+  try {
+    // Multiplicities are not checked: the `grow` policy legitimately makes high ones.
+    validate(model, "model", false);
+  } catch (const InputError& e) {
+    throw ValidationError(std::string("cannot write JSON: ") + e.what());
+  }
+  Writer w;
+  w.model(model);
+  return w.take();
+}
+
+}  // namespace nurbsub

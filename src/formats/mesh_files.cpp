@@ -1,0 +1,249 @@
+#include "nurbsub/formats/mesh_files.hpp"
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "nurbsub/formats/mesh_om.hpp"
+#include "mesh_text.hpp"
+
+namespace nurbsub {
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+std::string system_reason() { return std::strerror(errno); }
+
+// A whole file's bytes. A regular file is mapped read-only instead of copied: a large mesh
+// file then costs no second copy and no fresh memory (which the kernel would have to zero):
+// its pages are those of the page cache. Anything else (an empty file, a pipe, a directory, a
+// file that cannot be mapped) is read into a string. (As with any mapping, a file that another
+// process truncates while it is read, or a disk error, ends the program with SIGBUS instead of
+// an error.)
+class FileBytes {
+ public:
+  explicit FileBytes(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw IoError("cannot open '" + path + "': " + system_reason());
+    struct stat st;
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+      const std::size_t size = std::size_t(st.st_size);
+      void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+      if (p != MAP_FAILED) {
+        ::madvise(p, size, MADV_SEQUENTIAL);  // read once, front to back: read ahead far
+        map_ = p;
+        size_ = size;
+        ::close(fd);
+        return;
+      }
+    }
+    const bool ok = read_all(fd);
+    const std::string reason = ok ? std::string() : system_reason();
+    ::close(fd);
+    if (!ok) throw IoError("cannot read '" + path + "': " + reason);
+  }
+  ~FileBytes() {
+    if (map_) ::munmap(map_, size_);
+  }
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+
+  std::string_view text() const {
+    return map_ ? std::string_view(static_cast<const char*>(map_), size_) : std::string_view(data_);
+  }
+
+ private:
+  bool read_all(int fd) {
+    char chunk[1 << 16];
+    for (;;) {
+      const ssize_t got = ::read(fd, chunk, sizeof chunk);
+      if (got > 0) data_.append(chunk, std::size_t(got));
+      else if (got == 0) return true;
+      else if (errno != EINTR) return false;
+    }
+  }
+
+  void* map_ = nullptr;
+  std::size_t size_ = 0;
+  std::string data_;
+};
+
+// OBJ, OFF and PLY go through our own parsers.
+MeshText parse_file(const std::string& path, MeshFormat format) {
+  const FileBytes file(path);
+  switch (format) {
+    case MeshFormat::obj:
+      return parse_obj(file.text(), path);
+    case MeshFormat::off:
+      return parse_off(file.text(), path);
+    default:
+      return parse_ply(file.text(), path);
+  }
+}
+
+// .om files older than version 2.2 (OpenMesh 8 and before) go through OpenMesh's own reader,
+// in a child process: Debian's OpenMesh is built with assertions, and its reader aborts on
+// some damaged files, or writes out of bounds on others. The child writes what it read as a
+// 2.2 file, which the checked reader then reads, so OpenMesh's reader never runs in this
+// process and a damaged file becomes an input error. (Properties OpenMesh creates for other
+// names are not persistent, and so are not carried over.)
+void read_older_om(const std::string& path, Mesh& m) {
+  // mkstemp's template: the name ends in six characters it replaces.
+  std::string copy =
+      (std::filesystem::temp_directory_path() / ("nurbsub-om-" + std::string(6, 'X'))).string();
+  const int fd = mkstemp(copy.data());
+  if (fd < 0) throw IoError("cannot make a temporary file to read '" + path + "': " + system_reason());
+  struct Remove {
+    const std::string& p;
+    ~Remove() { std::remove(p.c_str()); }
+  } remove_copy{copy};
+  std::fflush(nullptr);
+  const pid_t child = fork();
+  if (child == 0) {
+    // Its complaints and its exit status stay its own; it dies by the default action of any
+    // signal that stops it (not by a handler of ours, a sanitizer's or a fuzzer's).
+    if (std::FILE* null = std::fopen("/dev/null", "w")) dup2(fileno(null), STDERR_FILENO);
+    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
+    Mesh older;
+    OpenMesh::IO::Options opt;
+    if (!OpenMesh::IO::read_mesh(older, path, opt)) _exit(1);
+    make_knot_data_persistent(older);
+    std::FILE* f = fdopen(fd, "wb");
+    try {
+      if (!f) _exit(2);
+      write_om_chunks(f, older);
+    } catch (...) {
+      _exit(2);
+    }
+    _exit(std::fclose(f) == 0 ? 0 : 2);
+  }
+  close(fd);
+  if (child < 0) throw IoError("cannot start a process to read '" + path + "': " + system_reason());
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw InputError(path + ": damaged .om file (OpenMesh's reader stopped on signal " +
+                     std::to_string(WTERMSIG(status)) + ")");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) == 1)
+    throw InputError(path + ": OpenMesh cannot read it as a .om file");
+  if (WEXITSTATUS(status) != 0)
+    throw IoError("cannot write a temporary copy of '" + path + "' as .om version 2.2");
+  try {
+    if (read_om_chunks(copy, m) != OmRead::done) throw InputError("not version 2.2");
+  } catch (const Error& e) {
+    // The copy's name means nothing to the user: the file is what is damaged.
+    std::string what = e.what();
+    if (what.rfind(copy + ": ", 0) == 0) what.erase(0, copy.size() + 2);
+    throw InputError(path + ": damaged .om file (as OpenMesh read it: " + what + ")");
+  }
+}
+
+Mesh read_om(const std::string& path) {
+  Mesh m;
+  if (read_om_chunks(path, m) == OmRead::unsupported) {
+    m = Mesh();  // (an empty mesh: a cheap copy)
+    read_older_om(path, m);
+  }
+  return m;
+}
+
+}  // namespace
+
+MeshFormat mesh_format(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".obj") return MeshFormat::obj;
+  if (ext == ".off") return MeshFormat::off;
+  if (ext == ".om") return MeshFormat::om;
+  if (ext == ".ply") return MeshFormat::ply;
+  throw UsageError("'" + path + "': unknown mesh format '" + ext +
+                   "' (expected .obj, .off, .om or .ply)");
+}
+
+Mesh read_mesh(const std::string& path) {
+  const MeshFormat format = mesh_format(path);
+  if (format == MeshFormat::om) return read_om(path);
+  MeshText text = parse_file(path, format);
+  return build_mesh(text, path);
+}
+
+void write_mesh(const std::string& path, const Mesh& mesh) {
+  const MeshFormat format = mesh_format(path);
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw IoError("cannot write '" + tmp + "': " + system_reason());
+  try {
+    write_mesh(f, format, mesh);
+  } catch (...) {
+    std::fclose(f);
+    std::remove(tmp.c_str());
+    throw;
+  }
+  if (std::fclose(f) != 0) {
+    const std::string reason = system_reason();
+    std::remove(tmp.c_str());
+    throw IoError("cannot write '" + tmp + "': " + reason);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = system_reason();
+    std::remove(tmp.c_str());
+    throw IoError("cannot rename '" + tmp + "' to '" + path + "': " + reason);
+  }
+}
+
+Surface load_mesh_surface(const std::string& path, const MeshDefaults& defaults) {
+  const MeshFormat format = mesh_format(path);
+  if (format != MeshFormat::om) {
+    // Straight from the knot comment to the surface: the grid is recovered once, and no
+    // properties are made only to be read back.
+    MeshText text = parse_file(path, format);
+    const Mesh mesh = build_plain_mesh(text, path);  // (takes the points)
+    try {
+      return text.knot_json.empty() ? mesh_to_surface(mesh, defaults)
+                                    : comment_to_surface(mesh, text.knot_json, LinkCheck::trusted);
+    } catch (const MeshElementError& e) {
+      throw locate(e, path, text);
+    } catch (const InputError& e) {
+      if (text.knot_json.empty()) throw InputError(path + ": " + e.what());
+      std::ostringstream m;
+      m << path << ':' << text.knot_line << ": " << e.what();
+      throw InputError(m.str());
+    }
+  }
+  const Mesh mesh = read_om(path);
+  try {
+    return mesh_to_surface(mesh, defaults);
+  } catch (const MeshElementError& e) {
+    throw MeshElementError(e.element, e.index, path + ": " + e.what());
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+void save_mesh_surface(const std::string& path, const Surface& s) {
+  write_mesh(path, surface_to_mesh(s));
+}
+
+}  // namespace nurbsub

@@ -1,0 +1,157 @@
+// Writers for OBJ, OFF and PLY (own, buffered, shortest round-trip numbers) and .om (own, in
+// OpenMesh's format: mesh_om.cpp).
+// The knot data goes where viewers ignore it: a comment after the last face (OBJ, OFF), a header
+// comment (PLY), persistent properties (.om).
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <algorithm>
+#include <bit>
+#include <cerrno>
+#include <charconv>
+#include <cstdint>
+#include <cstring>
+#include <iterator>
+#include <optional>
+#include <sstream>
+
+#include "nurbsub/formats/mesh_files.hpp"
+#include "nurbsub/formats/mesh_om.hpp"
+#include "out_buffer.hpp"
+
+namespace nurbsub {
+
+namespace {
+
+void require_compact(const Mesh& m) {
+  if (std::size_t(std::distance(m.vertices().begin(), m.vertices().end())) != m.n_vertices() ||
+      std::size_t(std::distance(m.faces().begin(), m.faces().end())) != m.n_faces())
+    throw InputError("the mesh has deleted elements; call garbage_collection() before writing");
+}
+
+void points_as_text(OutBuffer& out, const Mesh& m, std::string_view prefix) {
+  for (auto v : m.vertices()) {
+    const auto& p = m.point(v);
+    out.text(prefix);
+    out.number(p[0]);
+    out.ch(' ');
+    out.number(p[1]);
+    out.ch(' ');
+    out.number(p[2]);
+    out.ch('\n');
+  }
+}
+
+void knot_comment(OutBuffer& out, const std::optional<std::string>& knots) {
+  if (!knots) return;
+  out.text("# nurbsub-knots ");
+  out.text(*knots);
+  out.ch('\n');
+}
+
+}  // namespace
+
+void write_mesh_obj(std::FILE* f, const Mesh& m) {
+  require_compact(m);
+  // The knot comment is computed first: a mesh whose knot data is inconsistent writes nothing.
+  std::optional<std::string> knots = knot_comment_json(m);
+  OutBuffer out(f);
+  points_as_text(out, m, "v ");
+  for (auto face : m.faces()) {
+    out.ch('f');
+    for (auto v : m.fv_range(face)) {
+      out.ch(' ');
+      out.integer(v.idx() + 1);
+    }
+    out.ch('\n');
+  }
+  knot_comment(out, knots);
+  out.flush();
+}
+
+// Faces as "count i0 i1 ..." lines, 0-based: the body of OFF and of ASCII PLY.
+static void faces_counted_as_text(OutBuffer& out, const Mesh& m) {
+  for (auto face : m.faces()) {
+    out.integer(m.valence(face));
+    for (auto v : m.fv_range(face)) {
+      out.ch(' ');
+      out.integer(v.idx());
+    }
+    out.ch('\n');
+  }
+}
+
+void write_mesh_off(std::FILE* f, const Mesh& m) {
+  require_compact(m);
+  std::optional<std::string> knots = knot_comment_json(m);
+  OutBuffer out(f);
+  // Counts on their own line (OpenMesh misreads them on the OFF line) and no comment before
+  // them (its reader then reads nothing).
+  out.text("OFF\n");
+  out.integer(static_cast<long long>(m.n_vertices()));
+  out.ch(' ');
+  out.integer(static_cast<long long>(m.n_faces()));
+  out.text(" 0\n");
+  points_as_text(out, m, "");
+  faces_counted_as_text(out, m);
+  knot_comment(out, knots);
+  out.flush();
+}
+
+void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary) {
+  require_compact(m);
+  for (auto face : m.faces())
+    if (m.valence(face) > 255)
+      throw InputError("face " + std::to_string(face.idx()) + " has more than 255 vertices");
+  std::optional<std::string> knots = knot_comment_json(m);
+  OutBuffer out(f);
+  out.text("ply\nformat ");
+  out.text(binary ? "binary_little_endian" : "ascii");
+  out.text(" 1.0\ncomment written by nurbsub\n");
+  if (knots) {
+    // MeshLab rejects PLY header lines longer than about 500 characters: split the JSON over
+    // continuation comments ("nurbsub-knots+"), which the reader joins. Compact JSON has no
+    // white space, so no character is lost at a split.
+    constexpr std::size_t kChunk = 400;
+    for (std::size_t at = 0; at < knots->size(); at += kChunk) {
+      out.text(at == 0 ? "comment nurbsub-knots " : "comment nurbsub-knots+ ");
+      out.text(std::string_view(*knots).substr(at, kChunk));
+      out.ch('\n');
+    }
+  }
+  out.text("element vertex ");
+  out.integer(static_cast<long long>(m.n_vertices()));
+  out.text("\nproperty double x\nproperty double y\nproperty double z\nelement face ");
+  out.integer(static_cast<long long>(m.n_faces()));
+  out.text("\nproperty list uchar int vertex_indices\nend_header\n");
+  if (binary) {
+    for (auto v : m.vertices())
+      for (int c = 0; c < 3; ++c) out.little_endian(m.point(v)[c]);
+    for (auto face : m.faces()) {
+      out.little_endian(static_cast<unsigned char>(m.valence(face)));
+      for (auto v : m.fv_range(face)) out.little_endian(std::int32_t(v.idx()));
+    }
+  } else {
+    points_as_text(out, m, "");
+    faces_counted_as_text(out, m);
+  }
+  out.flush();
+}
+
+void write_mesh_om(std::FILE* f, const Mesh& m) {
+  require_compact(m);
+  write_om_chunks(f, m);
+}
+
+void write_mesh(std::FILE* f, MeshFormat format, const Mesh& m) {
+  switch (format) {
+    case MeshFormat::obj:
+      return write_mesh_obj(f, m);
+    case MeshFormat::off:
+      return write_mesh_off(f, m);
+    case MeshFormat::ply:
+      return write_mesh_ply(f, m, true);
+    case MeshFormat::om:
+      return write_mesh_om(f, m);
+  }
+}
+
+}  // namespace nurbsub

@@ -1,0 +1,323 @@
+// Our .om reader and writer against OpenMesh's own: the writer must give OpenMesh's bytes, the
+// reader OpenMesh's mesh; damaged files must give input errors, never crashes or hangs.
+// OpenMesh's colour properties default-construct Vec3uc without initializing it, which GCC
+// reports where it inlines their push_back (here, by requesting colours).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <cstring>
+#include <memory>
+#include <set>
+#include <random>
+#include <sstream>
+
+#include "nurbsub/formats/mesh_files.hpp"
+#include "../mesh/support.hpp"
+
+namespace nurbsub::test {
+namespace {
+
+using VH = Mesh::VertexHandle;
+using FH = Mesh::FaceHandle;
+using HH = Mesh::HalfedgeHandle;
+
+// What OpenMesh's writer makes of a mesh (default options, as ours claims to match).
+template <class M>
+std::string openmesh_bytes(const M& m, OpenMesh::IO::Options opt = OpenMesh::IO::Options::Default) {
+  std::ostringstream os(std::ios::out | std::ios::binary);
+  omlog().disable();
+  const bool ok = OpenMesh::IO::write_mesh(m, os, ".om", opt);
+  omlog().enable();
+  EXPECT_TRUE(ok);
+  return std::move(os).str();
+}
+
+std::string our_bytes(const Mesh& m) {
+  std::FILE* f = std::tmpfile();
+  write_mesh_om(f, m);
+  std::string bytes(std::size_t(std::ftell(f)), '\0');
+  std::rewind(f);
+  EXPECT_EQ(std::fread(bytes.data(), 1, bytes.size(), f), bytes.size());
+  std::fclose(f);
+  return bytes;
+}
+
+Mesh openmesh_read(const std::string& path) {
+  Mesh m;
+  OpenMesh::IO::Options opt;
+  EXPECT_TRUE(OpenMesh::IO::read_mesh(m, path, opt)) << path;
+  return m;
+}
+
+template <class Prop, class Handle>
+::testing::AssertionResult same_property(const Mesh& a, const Mesh& b, const char* name,
+                                         std::size_t n) {
+  Prop pa, pb;
+  const bool ha = a.get_property_handle(pa, name), hb = b.get_property_handle(pb, name);
+  if (ha != hb) return ::testing::AssertionFailure() << "property " << name << " on one side only";
+  if (!ha) return ::testing::AssertionSuccess();
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& x = a.property(pa, Handle(int(k)));
+    const auto& y = b.property(pb, Handle(int(k)));
+    if (std::memcmp(&x, &y, sizeof x) != 0)
+      return ::testing::AssertionFailure() << "property " << name << " differs at " << k;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// Element for element: counts, every link, points bit for bit, the nurbsub properties.
+::testing::AssertionResult same_mesh(const Mesh& a, const Mesh& b) {
+  if (a.n_vertices() != b.n_vertices() || a.n_edges() != b.n_edges() ||
+      a.n_faces() != b.n_faces())
+    return ::testing::AssertionFailure() << "counts differ";
+  for (std::size_t k = 0; k < a.n_halfedges(); ++k) {
+    const HH h{int(k)};
+    if (a.next_halfedge_handle(h) != b.next_halfedge_handle(h) ||
+        a.prev_halfedge_handle(h) != b.prev_halfedge_handle(h) ||
+        a.to_vertex_handle(h) != b.to_vertex_handle(h) || a.face_handle(h) != b.face_handle(h))
+      return ::testing::AssertionFailure() << "halfedge " << k << " differs";
+  }
+  for (std::size_t k = 0; k < a.n_vertices(); ++k) {
+    const VH v{int(k)};
+    if (a.halfedge_handle(v) != b.halfedge_handle(v))
+      return ::testing::AssertionFailure() << "vertex " << k << "'s halfedge differs";
+    if (std::memcmp(&a.point(v), &b.point(v), sizeof(Mesh::Point)) != 0)
+      return ::testing::AssertionFailure() << "vertex " << k << "'s point differs";
+  }
+  for (std::size_t k = 0; k < a.n_faces(); ++k)
+    if (a.halfedge_handle(FH(int(k))) != b.halfedge_handle(FH(int(k))))
+      return ::testing::AssertionFailure() << "face " << k << "'s halfedge differs";
+  using EP = OpenMesh::EPropHandleT<double>;
+  using VP = OpenMesh::VPropHandleT<double>;
+  for (auto r : {same_property<EP, Mesh::EdgeHandle>(a, b, kEdgeIntervalProperty, a.n_edges()),
+                 same_property<VP, VH>(a, b, kUIntervalProperty, a.n_vertices()),
+                 same_property<VP, VH>(a, b, kVIntervalProperty, a.n_vertices()),
+                 same_property<VP, VH>(a, b, kWeightProperty, a.n_vertices())})
+    if (!r) return r;
+  OpenMesh::MPropHandleT<std::string> ka, kb;
+  const bool ha = a.get_property_handle(ka, kKnotsProperty);
+  if (ha != b.get_property_handle(kb, kKnotsProperty))
+    return ::testing::AssertionFailure() << "knot data on one side only";
+  if (ha && a.property(ka) != b.property(kb))
+    return ::testing::AssertionFailure() << "knot data differ";
+  return ::testing::AssertionSuccess();
+}
+
+// Surfaces of every kind, and sizes on both sides of the 8/16/32-bit index thresholds
+// (OpenMesh picks the size from 4 * edges: up to 256, up to 65536, beyond).
+std::vector<std::unique_ptr<Mesh>> sample_meshes() {
+  std::vector<std::unique_ptr<Mesh>> out;
+  const struct {
+    int du, dv;
+    Index nu, nv;
+    bool pu, pv, rational;
+  } cases[] = {{3, 3, 4, 4, false, false, false},  {2, 3, 5, 6, false, false, true},
+               {3, 2, 6, 5, true, false, false},   {2, 2, 6, 6, true, true, false},
+               {3, 3, 6, 7, false, false, false},  {1, 4, 9, 9, false, false, false},
+               {3, 3, 90, 91, false, false, false}, {3, 3, 92, 92, false, false, true},
+               {2, 3, 130, 129, false, true, false}};
+  unsigned seed = 300;
+  for (const auto& c : cases)
+    out.push_back(std::make_unique<Mesh>(surface_to_mesh(
+        random_surface(c.du, c.dv, c.nu, c.nv, c.pu, c.pv, c.rational, seed++))));
+  return out;
+}
+
+TEST(OmWriter, SameBytesAsOpenMesh) {
+  std::set<std::size_t> sizes;
+  for (const auto& m : sample_meshes()) {
+    const std::string ours = our_bytes(*m), theirs = openmesh_bytes(*m);
+    EXPECT_EQ(ours.size(), theirs.size()) << m->n_edges() << " edges";
+    EXPECT_TRUE(ours == theirs) << m->n_edges() << " edges";
+    sizes.insert(4 * m->n_edges() <= 256 ? 1 : 4 * m->n_edges() <= 65536 ? 2 : 4);
+  }
+  EXPECT_EQ(sizes.size(), 3u) << "the cases must cover 8-, 16- and 32-bit indices";
+}
+
+TEST(OmWriter, SameBytesAsOpenMesh_ForeignAndHiddenProperties) {
+  Mesh m = surface_to_mesh(random_surface(3, 3, 5, 5, false, false, false, 311));
+  OpenMesh::FPropHandleT<int> kept;
+  m.add_property(kept, "user:label");
+  m.property(kept).set_persistent(true);
+  for (auto f : m.faces()) m.property(kept, f) = f.idx() * 7 - 3;
+  OpenMesh::HPropHandleT<float> hidden;  // not persistent: not written
+  m.add_property(hidden, "user:scratch");
+  OpenMesh::VPropHandleT<double> own;  // OpenMesh's own naming ("x:..."): not written
+  m.add_property(own, "v:own");
+  m.property(own).set_persistent(true);
+  OpenMesh::MPropHandleT<std::string> note;
+  m.add_property(note, "user:note");
+  m.mproperty(note).set_persistent(true);
+  m.property(note) = "a note";
+  EXPECT_TRUE(our_bytes(m) == openmesh_bytes(m));
+}
+
+TEST(OmWriter, SameBytesAsOpenMesh_EmptyAndBoundaryCases) {
+  Mesh empty;
+  EXPECT_TRUE(our_bytes(empty) == openmesh_bytes(empty));
+  Mesh lonely;  // a face and an isolated vertex (no halfedge)
+  const VH a = lonely.add_vertex({0, 0, 0}), b = lonely.add_vertex({1, 0, 0}),
+           c = lonely.add_vertex({1, 1, 0});
+  lonely.add_vertex({5, 5, 5});
+  lonely.add_face(a, b, c);
+  EXPECT_TRUE(our_bytes(lonely) == openmesh_bytes(lonely));
+}
+
+class OmReader : public ::testing::Test {
+ protected:
+  TempDir dir_;
+  std::string path_ = dir_.file("m.om");
+
+  void write_openmesh(const Mesh& m, OpenMesh::IO::Options opt = OpenMesh::IO::Options::Default) {
+    write_text(path_, openmesh_bytes(m, opt));
+  }
+  std::string error_of(const std::string& bytes) {
+    write_text(path_, bytes);
+    try {
+      const Mesh m = read_mesh(path_);
+      // What reads must also survive recovery (which checks the links).
+      (void)mesh_to_surface(m);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+};
+
+TEST_F(OmReader, SameMeshAsOpenMesh) {
+  for (const auto& m : sample_meshes()) {
+    write_openmesh(*m);
+    const Mesh ours = read_mesh(path_);
+    const Mesh theirs = openmesh_read(path_);
+    EXPECT_TRUE(same_mesh(ours, theirs)) << m->n_edges() << " edges";
+    EXPECT_TRUE(same_mesh(ours, *m));
+    // The knot data stay persistent: writing again gives the same bytes.
+    EXPECT_TRUE(our_bytes(ours) == read_text(path_));
+  }
+}
+
+TEST_F(OmReader, ForeignPropertiesAsOpenMeshCreatesThem) {
+  Mesh m = surface_to_mesh(random_surface(2, 3, 5, 6, false, false, false, 312));
+  OpenMesh::FPropHandleT<int> label;
+  m.add_property(label, "user:label");
+  m.property(label).set_persistent(true);
+  for (auto f : m.faces()) m.property(label, f) = 1000 - f.idx();
+  OpenMesh::MPropHandleT<std::string> note;
+  m.add_property(note, "user:note");
+  m.mproperty(note).set_persistent(true);
+  m.property(note) = "kept";
+  write_openmesh(m);
+  const Mesh ours = read_mesh(path_), theirs = openmesh_read(path_);
+  EXPECT_TRUE(same_mesh(ours, theirs));
+  OpenMesh::FPropHandleT<int> a, b;
+  ASSERT_TRUE(ours.get_property_handle(a, "user:label"));
+  ASSERT_TRUE(theirs.get_property_handle(b, "user:label"));
+  for (auto f : ours.faces()) EXPECT_EQ(ours.property(a, f), theirs.property(b, f));
+  EXPECT_EQ(ours.property(a).persistent(), theirs.property(b).persistent());
+  OpenMesh::MPropHandleT<std::string> na, nb;
+  ASSERT_TRUE(ours.get_property_handle(na, "user:note"));
+  ASSERT_TRUE(theirs.get_property_handle(nb, "user:note"));
+  EXPECT_EQ(ours.property(na), "kept");
+  EXPECT_EQ(theirs.property(nb), "kept");
+}
+
+TEST_F(OmReader, SinglePrecisionPoints) {
+  OpenMesh::PolyMesh_ArrayKernelT<> f;  // OpenMesh's default traits: float points
+  std::vector<OpenMesh::PolyMesh_ArrayKernelT<>::VertexHandle> v;
+  for (int k = 0; k < 9; ++k) v.push_back(f.add_vertex({0.1f * float(k), 0.3f * float(k % 3), 1.0f / float(k + 1)}));
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 2; ++c)
+      f.add_face({v[3 * r + c], v[3 * r + c + 1], v[3 * r + c + 4], v[3 * r + c + 3]});
+  write_text(path_, openmesh_bytes(f));
+  EXPECT_TRUE(same_mesh(read_mesh(path_), openmesh_read(path_)));
+}
+
+TEST_F(OmReader, AttributesPassedOverAsOpenMeshDoes) {
+  using Opt = OpenMesh::IO::Options;
+  Mesh m = surface_to_mesh(random_surface(3, 3, 5, 5, false, false, false, 313));
+  m.request_vertex_normals();
+  m.request_face_normals();
+  m.update_normals();
+  m.request_vertex_colors();
+  m.request_face_colors();
+  m.request_vertex_texcoords2D();
+  m.request_vertex_status();
+  m.request_edge_status();
+  m.request_halfedge_status();
+  m.request_face_status();
+  for (auto v : m.vertices()) m.set_texcoord2D(v, {float(v.idx()), 0.5f});
+  const Opt::value_type all = Opt::VertexNormal | Opt::FaceNormal | Opt::VertexColor |
+                              Opt::FaceColor | Opt::VertexTexCoord | Opt::Status;
+  const std::vector<Opt::value_type> flag_sets = {
+      Opt::VertexNormal, Opt::FaceNormal, Opt::VertexColor, Opt::FaceColor,
+      Opt::VertexTexCoord, Opt::Status, all};
+  for (const Opt::value_type flags : flag_sets) {
+    write_openmesh(m, Opt(flags));
+    ASSERT_GT(read_text(path_).size(), our_bytes(m).size()) << "the attributes were written";
+    EXPECT_TRUE(same_mesh(read_mesh(path_), openmesh_read(path_))) << flags;
+  }
+}
+
+TEST_F(OmReader, OlderVersionsGoToOpenMesh) {
+  // Version 2.1 (no type names in property chunks): a mesh without properties reads the same.
+  Mesh plain = surface_to_mesh(random_surface(3, 3, 5, 5, false, false, false, 314));
+  for (const char* p : {kEdgeIntervalProperty}) {
+    OpenMesh::EPropHandleT<double> e;
+    if (plain.get_property_handle(e, p)) plain.remove_property(e);
+  }
+  OpenMesh::MPropHandleT<std::string> k;
+  if (plain.get_property_handle(k, kKnotsProperty)) plain.remove_property(k);
+  std::string bytes = openmesh_bytes(plain);
+  bytes[3] = char((2 << 5) | 1);
+  write_text(path_, bytes);
+  EXPECT_TRUE(same_mesh(read_mesh(path_), plain));
+}
+
+TEST_F(OmReader, Errors_NameTheFileAndTheCause) {
+  const Mesh m = surface_to_mesh(random_surface(3, 3, 5, 5, false, false, false, 315));
+  const std::string good = openmesh_bytes(m);
+  EXPECT_NE(error_of("this is not an OpenMesh file\n").find(path_ + ": not a .om file"),
+            std::string::npos);
+  std::string newer = good;
+  newer[3] = char((2 << 5) | 3);
+  EXPECT_NE(error_of(newer).find("uses .om version 2.3"), std::string::npos);
+  std::string huge = good;
+  const std::uint32_t many = 2000000000u;
+  std::memcpy(&huge[4], &many, 4);
+  EXPECT_NE(error_of(huge).find("need at least"), std::string::npos);
+  // Halfedge 0's next halfedge (the chunk's first entry, 8-bit for 40 edges) out of range.
+  ASSERT_LE(4 * m.n_edges(), 256u);
+  std::string wild = good;
+  wild[16 + 2 + 24 * m.n_vertices() + 2] = '\x7f';
+  EXPECT_EQ(error_of(wild), path_ + ": halfedge 0: its next halfedge 127 is out of range (the "
+                                    "file has " + std::to_string(m.n_halfedges()) + ")");
+  EXPECT_NE(error_of(good.substr(0, good.size() - 2)).find("before its end marker"),
+            std::string::npos);
+}
+
+TEST_F(OmReader, EveryTruncationIsAnInputError) {
+  const Mesh m = surface_to_mesh(random_surface(2, 3, 4, 5, false, false, false, 316));
+  const std::string good = openmesh_bytes(m);
+  for (std::size_t n = 0; n < good.size(); ++n)
+    EXPECT_NE(error_of(good.substr(0, n)), "") << "prefix of " << n << " bytes";
+  EXPECT_EQ(error_of(good), "");
+}
+
+// Random damage: every outcome must be a mesh or an InputError (the sanitizer build would
+// catch any out-of-bounds access, and ctest's timeout any endless walk).
+TEST_F(OmReader, RandomDamage_ErrorsOrMeshesNeverCrashes) {
+  const Mesh m = surface_to_mesh(random_surface(3, 2, 5, 5, false, false, true, 317));
+  const std::string good = openmesh_bytes(m);
+  std::mt19937 rng(318);
+  int errors = 0, meshes = 0;
+  for (int trial = 0; trial < 1500; ++trial) {
+    std::string bad = good;
+    const int flips = 1 + int(rng() % 4);
+    for (int k = 0; k < flips; ++k) bad[rng() % bad.size()] = char(rng());
+    (error_of(bad).empty() ? meshes : errors)++;
+  }
+  EXPECT_GT(errors, 100);
+  EXPECT_GT(meshes, 10);  // damaged coordinates or intervals still make a mesh
+}
+
+}  // namespace
+}  // namespace nurbsub::test
