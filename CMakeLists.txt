@@ -37,6 +37,19 @@ find_package(OpenMesh REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(CLI11 REQUIRED)
 
+# STEP and IGES (src/formats/cad_occt.cpp) need OCCT's data exchange (Debian's
+# libocct-data-exchange-dev); OCCT 7.6's CMake package lives in .../cmake/opencascade. On by
+# default when found; off, the STEP/IGES functions throw a UsageError saying so.
+find_package(OpenCASCADE CONFIG QUIET HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/opencascade)
+set(_nurbsub_occt_found OFF)
+if(OpenCASCADE_FOUND AND TARGET TKSTEP AND TARGET TKIGES)
+  set(_nurbsub_occt_found ON)
+endif()
+option(NURBSUB_WITH_OCCT "STEP and IGES input and output through OCCT" ${_nurbsub_occt_found})
+if(NURBSUB_WITH_OCCT AND NOT _nurbsub_occt_found)
+  message(FATAL_ERROR "NURBSUB_WITH_OCCT is on, but OCCT's data exchange (TKSTEP, TKIGES) was not found: install libocct-data-exchange-dev")
+endif()
+
 add_subdirectory(src)
 add_subdirectory(apps)
 

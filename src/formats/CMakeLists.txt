@@ -1,7 +1,21 @@
 # Every file format: the JSON model, OBJ (polygon meshes and free-form geometry), OFF, PLY,
-# OpenMesh's .om, SVG plots, and the one atomic writer they all write through.
+# OpenMesh's .om, SVG plots, STEP and IGES, and the one atomic writer they all write through.
+# OCCT (STEP and IGES) is optional and confined to cad_occt.cpp; without it cad_none.cpp
+# provides the same functions, which say that the build lacks them.
+if(NURBSUB_WITH_OCCT)
+  set(_nurbsub_cad_source cad_occt.cpp)
+else()
+  set(_nurbsub_cad_source cad_none.cpp)
+endif()
 nurbsub_layer(formats
   SOURCES documents.cpp model.cpp json_model.cpp obj_freeform.cpp svg.cpp atomic_file.cpp
           mesh_files.cpp mesh_text.cpp mesh_om.cpp mesh_ply.cpp mesh_writers.cpp
+          cad.cpp ${_nurbsub_cad_source}
   PUBLIC_DEPS nurbsub_mesh
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
+if(NURBSUB_WITH_OCCT)
+  # OCCT's headers are for cad_occt.cpp only (SYSTEM: their warnings are not ours).
+  set_source_files_properties(cad_occt.cpp PROPERTIES COMPILE_OPTIONS "-isystem;${OpenCASCADE_INCLUDE_DIR}")
+  target_link_libraries(nurbsub_formats PRIVATE
+    TKSTEP TKSTEPBase TKIGES TKXSBase TKTopAlgo TKBRep TKGeomBase TKG3d TKMath TKernel)
+endif()
