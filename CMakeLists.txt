@@ -49,6 +49,15 @@ option(NURBSUB_WITH_OCCT "STEP and IGES input and output through OCCT" ${_nurbsu
 if(NURBSUB_WITH_OCCT AND NOT _nurbsub_occt_found)
   message(FATAL_ERROR "NURBSUB_WITH_OCCT is on, but OCCT's data exchange (TKSTEP, TKIGES) was not found: install libocct-data-exchange-dev")
 endif()
+# PNG pictures (src/formats/png_cairo.cpp) through cairo (Debian's libcairo2-dev), on when found.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(NURBSUB_CAIRO QUIET IMPORTED_TARGET cairo)
+endif()
+option(NURBSUB_WITH_CAIRO "PNG pictures through cairo" ${NURBSUB_CAIRO_FOUND})
+if(NURBSUB_WITH_CAIRO AND NOT NURBSUB_CAIRO_FOUND)
+  message(FATAL_ERROR "NURBSUB_WITH_CAIRO is on, but cairo was not found: install libcairo2-dev")
+endif()
 
 add_subdirectory(src)
 add_subdirectory(apps)

@@ -129,3 +129,97 @@ TEST(CurveLevelsSvg, TooFewSamples_ThrowsUsageError) {
 
 }  // namespace
 }  // namespace nurbsub
+
+// ---- Surface and mesh pictures --------------------------------------------------------------
+
+namespace nurbsub {
+namespace {
+
+std::vector<Surface> surface_levels(const Surface& s, int count) {
+  std::vector<Surface> levels{s};
+  for (int l = 1; l < count; ++l) levels.push_back(subdivide(levels.back()));
+  return levels;
+}
+
+std::size_t faces_of(const Surface& s) {
+  const Index fu = s.u.periodic ? s.points.nu : s.points.nu - 1, fv = s.v.periodic ? s.points.nv : s.points.nv - 1;
+  return std::size_t(fu * fv);
+}
+
+TEST(SurfaceLevelsSvg, OneFacePerNetFaceAndIsolinesPerPanel) {
+  const Surface s = std::get<Surface>(load_json_model(std::string(NURBSUB_DATA_DIR) + "/surface-small.json"));
+  const auto levels = surface_levels(s, 3);
+  NetPictureOptions opt;
+  opt.isolines = 5;
+  opt.isoline_samples = 20;
+  const std::string svg = surface_levels_svg(levels, opt);
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_EQ(svg.substr(svg.size() - 7), "</svg>\n");
+  std::size_t faces = 0;
+  for (const Surface& l : levels) faces += faces_of(l);
+  EXPECT_EQ(test::count_of(svg, "<polygon class=\"face\""), faces);
+  EXPECT_EQ(test::count_of(svg, "<polyline class=\"isoline\""), levels.size() * 10);
+  for (std::size_t k = 0; k < levels.size(); ++k)
+    EXPECT_NE(svg.find("level " + std::to_string(k) + ": " + std::to_string(levels[k].points.nu) + " x " +
+                       std::to_string(levels[k].points.nv) + " points"),
+              std::string::npos);
+  // Clamped bicubic: the boundary strips have zero-length intervals, drawn in red and in the legend.
+  EXPECT_NE(svg.find("fill=\"#e41a1c\""), std::string::npos);
+  EXPECT_NE(svg.find("zero-length strip"), std::string::npos);
+  // Each isoline has its samples.
+  const auto at = svg.find("<polyline class=\"isoline\"");
+  const auto pts = svg.substr(svg.find("points=\"", at) + 8);
+  EXPECT_EQ(test::count_of(pts.substr(0, pts.find('"')), ","), 20u);
+}
+
+TEST(SurfaceLevelsSvg, PeriodicDirectionsCloseTheNet) {
+  std::mt19937_64 rng(3);
+  const Surface s = test::random_surface(rng, 3, 6, true, 2, 5, true, false, false);
+  const std::string svg = surface_levels_svg({s});
+  EXPECT_EQ(test::count_of(svg, "<polygon class=\"face\""), 30u);  // 6 x 5 faces, wrapping both ways
+  EXPECT_EQ(test::count_of(svg, "<polyline class=\"isoline\""), 0u);
+  // Uniform-free random intervals: no zero strip, so no red.
+  EXPECT_EQ(svg.find("#e41a1c"), std::string::npos);
+}
+
+TEST(SurfaceLevelsSvg, PlainFacesWithoutColours) {
+  const Surface s = std::get<Surface>(load_json_model(std::string(NURBSUB_DATA_DIR) + "/surface-small.json"));
+  NetPictureOptions opt;
+  opt.colour_by_interval = false;
+  const std::string svg = surface_levels_svg({s}, opt);
+  EXPECT_EQ(test::count_of(svg, "fill=\"#dcdcdc\""), faces_of(s));
+  EXPECT_EQ(svg.find("knot-interval area"), std::string::npos);
+}
+
+TEST(SurfaceLevelsSvg, BadRequestsAreUsageErrors) {
+  EXPECT_THROW(surface_levels_svg({}), UsageError);
+  const Surface s = std::get<Surface>(load_json_model(std::string(NURBSUB_DATA_DIR) + "/surface-small.json"));
+  NetPictureOptions opt;
+  opt.isolines = 3;
+  opt.isoline_samples = 1;
+  EXPECT_THROW(surface_levels_svg({s}, opt), UsageError);
+  if (png_available()) {
+    EXPECT_THROW(surface_levels_png({s}, 8), UsageError);
+  } else {
+    EXPECT_THROW(surface_levels_png({s}, 800), UsageError);
+  }
+}
+
+TEST(SurfaceLevelsPng, IsAPngOfTheAskedWidth) {
+  if (!png_available()) GTEST_SKIP() << "built without cairo";
+  const Surface s = std::get<Surface>(load_json_model(std::string(NURBSUB_DATA_DIR) + "/surface-small.json"));
+  const std::string png = surface_levels_png(surface_levels(s, 2), 640);
+  ASSERT_GT(png.size(), 33u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  const auto be32 = [&](std::size_t at) {
+    return (std::uint32_t(std::uint8_t(png[at])) << 24) | (std::uint32_t(std::uint8_t(png[at + 1])) << 16) |
+           (std::uint32_t(std::uint8_t(png[at + 2])) << 8) | std::uint32_t(std::uint8_t(png[at + 3]));
+  };
+  EXPECT_EQ(be32(16), 640u);
+  EXPECT_GT(be32(20), 50u);
+  EXPECT_EQ(png.substr(png.size() - 8, 4), "IEND");
+}
+
+}  // namespace
+}  // namespace nurbsub
