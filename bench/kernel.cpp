@@ -313,8 +313,8 @@ int selfcheck(Runner& r) {
     Direction u = random_dir(rng, du, pu, nu), v = random_dir(rng, dv, pv, nv);
     Stencil su, sv;
     try {
-      validate(u, "u", lo.multiplicity != Multiplicity::grow);
-      validate(v, "v", lo.multiplicity != Multiplicity::grow);
+      validate(u, "u", checks_multiplicity(lo.multiplicity));
+      validate(v, "v", checks_multiplicity(lo.multiplicity));
       su = compile_stencil(plan_level(u, lo));
       sv = compile_stencil(plan_level(v, lo));
     } catch (const InputError&) {

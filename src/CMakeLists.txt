@@ -2,6 +2,7 @@
 #
 #   kernel (Eigen) <- surface <- mesh (OpenMesh) <- formats (nlohmann-json)
 #                                             \  <- validate (CGAL)
+#   formats, validate <- pipeline (one subdivision job, document to document)
 #
 # Each layer keeps its public headers in <layer>/include/nurbsub/<layer>/ and exposes only that
 # folder; internal headers sit beside the sources. A layer can therefore include the public
@@ -24,6 +25,7 @@ function(nurbsub_layer name)
       list(APPEND layer_deps ${CMAKE_MATCH_1})
     endif()
   endforeach()
+  list(JOIN layer_deps "," layer_deps)
   set_property(GLOBAL APPEND PROPERTY NURBSUB_LAYERS "${name}:${layer_deps}")
 endfunction()
 
@@ -32,3 +34,4 @@ add_subdirectory(surface)
 add_subdirectory(mesh)
 add_subdirectory(formats)
 add_subdirectory(validate)
+add_subdirectory(pipeline)

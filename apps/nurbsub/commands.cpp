@@ -5,17 +5,19 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <memory>
-#include <sstream>
+#include <map>
 
 #include "nurbsub/formats/atomic_file.hpp"
+#include "nurbsub/formats/mesh_files.hpp"
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/evaluate.hpp"
+#include "nurbsub/kernel/numbers.hpp"
 #include "nurbsub/mesh/grid_mesh.hpp"
 #include "nurbsub/mesh/knot_properties.hpp"
-#include "nurbsub/formats/mesh_files.hpp"
 #include "nurbsub/mesh/sample.hpp"
+#include "nurbsub/pipeline/job.hpp"
 #include "nurbsub/validate/validate_mesh.hpp"
 
 namespace nurbsub::cli {
@@ -24,86 +26,90 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct Phases {
-  std::vector<std::pair<std::string, double>> times;
-  Clock::time_point start = Clock::now();
-  void mark(const std::string& name) {
-    auto now = Clock::now();
-    times.emplace_back(name, std::chrono::duration<double>(now - start).count());
-    start = now;
+bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
+
+// Phase times for --timings ("read", "subdivide", "validate", "write": nurbsub-bench reads these
+// names) and, on a terminal, a progress line over every phase.
+class Phases {
+ public:
+  explicit Phases(bool progress) : progress_(progress) {}
+  ~Phases() { clear_line(); }
+  void begin(const std::string& what) {
+    if (!progress_) return;
+    std::fprintf(stderr, "\r\033[K%s", what.c_str());
+    std::fflush(stderr);
+    shown_ = true;
   }
-  void print() const {
+  void end(const std::string& name) {
+    const auto now = Clock::now();
+    times_[name] += std::chrono::duration<double>(now - start_).count();
+    order_.push_back(name);
+    start_ = now;
+  }
+  void print() {
+    clear_line();
     double total = 0;
-    for (auto& [n, t] : times) {
-      std::fprintf(stderr, "%-10s %9.3f s\n", n.c_str(), t);
-      total += t;
+    std::vector<std::string> seen;
+    for (const auto& n : order_) {
+      if (std::find(seen.begin(), seen.end(), n) != seen.end()) continue;
+      seen.push_back(n);
+      std::fprintf(stderr, "%-10s %9.3f s\n", n.c_str(), times_[n]);
+      total += times_[n];
     }
     std::fprintf(stderr, "%-10s %9.3f s\n", "total", total);
   }
+
+ private:
+  void clear_line() {
+    if (shown_) std::fprintf(stderr, "\r\033[K");
+    shown_ = false;
+  }
+  bool progress_, shown_ = false;
+  Clock::time_point start_ = Clock::now();
+  std::map<std::string, double> times_;
+  std::vector<std::string> order_;
 };
 
-bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
+void note(const std::string& text) { std::fprintf(stderr, "nurbsub: note: %s\n", text.c_str()); }
 
-void refuse_overwriting_input(const std::string& in, const std::string& out, bool force) {
+void refuse_overwriting_input(const Files& f) {
   std::error_code ec;
-  if (!force && std::filesystem::exists(out, ec) && std::filesystem::equivalent(in, out, ec))
-    throw UsageError(out + ": the output would overwrite the input; pass --force to allow it");
+  if (!f.force && f.input != "-" && f.output != "-" && std::filesystem::exists(f.output, ec) &&
+      std::filesystem::equivalent(f.input, f.output, ec))
+    throw UsageError(f.output + ": the output would overwrite the input; pass --force to allow it");
 }
 
-// What the grid topology of a surface promises its mesh: rectangle, tube or torus.
-ValidationOptions expectations(const Surface& s) {
-  ValidationOptions v;
-  const int periodic = int(s.u.periodic) + int(s.v.periodic);
-  v.expect_closed = periodic == 2;
-  v.expect_euler = periodic == 0 ? 1 : 0;
-  v.expect_boundary_loops = periodic == 0 ? 1 : periodic == 1 ? 2 : 0;
-  return v;
+Document read_input(const Files& f) {
+  ReadOptions r;
+  r.format = f.input_format ? f.input_format : (f.input == "-" ? f.format : std::nullopt);
+  return read_document(f.input, r);
 }
 
-double available_memory_bytes() {
-  long pages = sysconf(_SC_AVPHYS_PAGES), page = sysconf(_SC_PAGESIZE);
-  return pages > 0 && page > 0 ? double(pages) * double(page) : 8e9;
+WriteOptions write_options(const Files& f) {
+  WriteOptions w;
+  w.format = f.format;
+  w.freeform = f.freeform;
+  w.polygon_mesh = f.polygon_mesh;
+  return w;
 }
 
-// Refuses, before allocating, a job whose output would not fit.
-void check_resources(const Model& m, int levels, std::optional<double> max_points) {
-  double points = 0, dim = 0;
-  if (is_curve(m)) {
-    const Curve& c = std::get<Curve>(m);
-    points = double(c.points.count + c.knots.degree) * std::ldexp(1.0, levels);
-    dim = c.points.dim + 1;
-  } else {
-    const Surface& s = std::get<Surface>(m);
-    points = double(s.points.nu + s.u.degree) * double(s.points.nv + s.v.degree) * std::ldexp(1.0, 2 * levels);
-    dim = s.points.dim + 1;
-  }
-  // Working set per output point: the grid, its homogeneous copy and the half-way grid, plus
-  // the output mesh (OpenMesh stores about 200 bytes per vertex with its quads).
-  const double bytes_per_point = 8 * dim * 3 + 200;
-  const double memory = available_memory_bytes();
-  const double limit = max_points ? *max_points : memory / bytes_per_point;
-  if (points > limit) {
-    std::ostringstream msg;
-    msg.precision(3);
-    msg << levels << " level" << (levels == 1 ? "" : "s") << " would make about " << points
-        << " control points (about " << points * bytes_per_point / 1e9 << " GB), above the limit of "
-        << limit << " points";
-    if (!max_points) msg << " set from the available memory (" << memory / 1e9 << " GB)";
-    msg << "; use --max-points to change it";
-    throw ResourceError(msg.str());
-  }
-}
-
-Mesh validated_mesh(const Surface& s, const SubdivideArgs& a, const std::string& what) {
-  Mesh mesh = surface_to_mesh(s);
-  ValidationOptions v = expectations(s);
-  v.check_self_intersections = a.check_self_intersections;
-  // grow and filter repeat control points on purpose, which makes zero-area faces.
-  v.allow_zero_area = a.level.multiplicity != Multiplicity::preserve;
-  ValidationReport r = validate_mesh(mesh, v);
-  for (auto& n : r.notes) std::fprintf(stderr, "nurbsub: note: %s: %s\n", what.c_str(), n.message.c_str());
-  if (!r.ok()) throw ValidationError(what + ": the subdivided mesh failed validation:\n" + r.summary());
-  return mesh;
+// The degrees for a mesh without knot data. --degree for an input that carries its own knots is
+// an error: the file's degrees are the ones used, and silently ignoring the option would mislead.
+MeshDefaults mesh_defaults(const Document& doc, const DegreeArgs& d, bool announce) {
+  MeshDefaults m;
+  const bool given = d.u || d.v;
+  const bool own_knots = !doc.is_mesh() || has_knot_data(doc.mesh());
+  if (given && own_knots)
+    throw UsageError(doc.source + " carries its own knot data (" +
+                     (doc.is_mesh() ? std::string("degrees included") : std::string("a ") + content_name(doc) + " model") +
+                     "): --degree, --degree-u and --degree-v are for meshes without knot data");
+  if (d.u) m.degree_u = *d.u;
+  if (d.v) m.degree_v = *d.v;
+  if (announce && !own_knots)
+    note(doc.source + " has no knot data: uniform intervals, degree " + std::to_string(m.degree_u) +
+         (m.degree_u == m.degree_v ? "" : " x " + std::to_string(m.degree_v)) +
+         (given ? "" : " (the default; --degree to change)") + ", clamped open sides");
+  return m;
 }
 
 std::string ends(const Direction& d) {
@@ -133,138 +139,216 @@ void print_direction(const char* name, const Direction& d) {
     hi = std::max(hi, h);
   }
   auto [a, b] = domain(d);
-  std::printf("%s: degree %d, %s, %ld points, %zu intervals (%ld zero-length; nonzero from %.17g to %.17g)\n",
-              name, d.degree, ends(d).c_str(), long(d.point_count()), d.intervals.size(), long(zeros), lo, hi);
-  std::printf("%*s  domain [%.17g, %.17g], largest interior multiplicity %d\n", int(std::strlen(name)), "", a, b,
-              max_interior_multiplicity(d));
+  std::printf("%s: degree %d, %s, %ld points, %zu intervals (%ld zero-length; nonzero from %s to %s)\n", name,
+              d.degree, ends(d).c_str(), long(d.point_count()), d.intervals.size(), long(zeros),
+              shortest(lo).c_str(), shortest(hi).c_str());
+  std::printf("%*s  domain [%s, %s], largest interior multiplicity %d\n", int(std::strlen(name)), "",
+              shortest(a).c_str(), shortest(b).c_str(), max_interior_multiplicity(d));
 }
 
-void print_bounds(const std::vector<double>& coords, int dim) {
+void print_bounds(const double* coords, std::size_t count, int dim) {
   std::vector<double> lo(std::size_t(dim), INFINITY), hi(std::size_t(dim), -INFINITY);
-  for (std::size_t i = 0; i < coords.size(); ++i) {
+  for (std::size_t i = 0; i < count; ++i) {
     lo[i % std::size_t(dim)] = std::min(lo[i % std::size_t(dim)], coords[i]);
     hi[i % std::size_t(dim)] = std::max(hi[i % std::size_t(dim)], coords[i]);
   }
   std::printf("bounds:");
-  for (int k = 0; k < dim; ++k) std::printf(" [%.17g, %.17g]", lo[std::size_t(k)], hi[std::size_t(k)]);
+  for (int k = 0; k < dim; ++k)
+    std::printf(" [%s, %s]", shortest(lo[std::size_t(k)]).c_str(), shortest(hi[std::size_t(k)]).c_str());
   std::printf("\n");
+}
+
+void print_surface(const Surface& s) {
+  std::printf("type: surface%s, grid %ld x %ld points (u x v), %dD\n", s.rational() ? ", rational" : "",
+              long(s.points.nu), long(s.points.nv), s.points.dim);
+  print_direction("u", s.u);
+  print_direction("v", s.v);
+  print_bounds(s.points.coords.data(), s.points.coords.size(), s.points.dim);
+}
+
+// Vertices, faces by size, valences, boundary loops and Euler characteristic of any mesh.
+void print_mesh_topology(const Mesh& m) {
+  std::map<std::size_t, long> sides, valences;
+  for (auto f : m.faces()) ++sides[m.valence(f)];
+  for (auto v : m.vertices()) ++valences[m.valence(v)];
+  std::printf("mesh: %zu vertices, %zu edges, %zu faces (", m.n_vertices(), m.n_edges(), m.n_faces());
+  bool first = true;
+  for (auto [n, c] : sides) {
+    std::printf("%s%ld with %zu sides", first ? "" : ", ", c, n);
+    first = false;
+  }
+  std::printf("), %d boundary loops, Euler characteristic %d\n", boundary_loop_count(m), euler_characteristic(m));
+  std::printf("valences:");
+  for (auto [n, c] : valences) std::printf(" %zu: %ld", n, c);
+  std::printf("\n");
+}
+
+// Sample counts as points along each direction: one number for a curve, one or two for a surface.
+std::pair<Index, Index> sample_counts(const std::vector<Index>& s, bool curve) {
+  if (s.empty()) return {33, 33};
+  if (curve && s.size() != 1) throw UsageError("--samples takes one number for a curve (its points)");
+  if (s.size() > 2) throw UsageError("--samples takes one or two numbers (points along u and v)");
+  return {s[0], s.size() == 2 ? s[1] : s[0]};
 }
 
 }  // namespace
 
 int run_subdivide(const SubdivideArgs& a) {
-  Phases ph;
-  refuse_overwriting_input(a.input, a.output, a.force);
-  if (a.levels < 0) throw UsageError("--levels must be 0 or more");
-  Document doc = read_document(a.input, a.read);
-  const Format out_format = format_for_output(a.output, doc.format, a.freeform);
-  ph.mark("read");
-  check_resources(doc.model, a.levels, a.max_points);
-  SubdivideOptions opt;
-  opt.level = a.level;
-  opt.levels = 1;
-  opt.threads = a.threads;
-  const bool progress = stderr_is_terminal() && a.levels > 1;
-  Model result = std::move(doc.model);  // the input is not needed again: no copy
-  std::vector<Curve> levels;
-  if (is_curve(result)) {
-    Curve c = std::move(std::get<Curve>(result));
-    validate(c, a.input, a.level.multiplicity != Multiplicity::grow);
-    levels.push_back(c);
-    for (int l = 0; l < a.levels; ++l) {
-      c = subdivide(c, opt);
-      opt.level.ratios.clear();
-      levels.push_back(c);
+  const bool terminal = stderr_is_terminal();
+  Phases ph(terminal);
+  refuse_overwriting_input(a.files);
+  ph.begin("reading " + a.files.input);
+  Document doc = read_input(a.files);
+  ph.end("read");
+  const WriteOptions w = write_options(a.files);
+  const Format out_format = output_format(a.files.output, doc, w);  // refuse before the work
+
+  JobOptions job;
+  job.levels = a.levels;
+  job.level = a.level;
+  job.threads = a.threads;
+  job.defaults = mesh_defaults(doc, a.degree, true);
+  job.validate = a.validate;
+  job.check_self_intersections = a.check_self_intersections;
+  job.max_points = a.max_points;
+  job.result_as_mesh = is_mesh_format(out_format);
+  job.progress = [&](const char* phase, int level, int levels) {
+    if (std::strcmp(phase, "validate") == 0) {
+      ph.end("subdivide");
+      ph.begin("validating");
+    } else {
+      ph.begin("subdividing: level " + std::to_string(level + 1) + " of " + std::to_string(levels));
     }
-    result = std::move(c);
-  } else {
-    Surface s = std::move(std::get<Surface>(result));
-    validate(s, a.input, a.level.multiplicity != Multiplicity::grow);
-    for (int l = 0; l < a.levels; ++l) {
-      if (progress) std::fprintf(stderr, "\rlevel %d/%d: %ld x %ld points", l + 1, a.levels, long(s.points.nu), long(s.points.nv));
-      s = subdivide(s, opt);
-    }
-    if (progress) std::fprintf(stderr, "\r%60s\r", "");
-    result = std::move(s);
-  }
-  ph.mark("subdivide");
-  // The validated mesh is the very mesh a mesh format writes (surface_to_mesh of the result):
-  // it is written as it is rather than made a second time. (A unique_ptr: OpenMesh meshes
-  // have no move, and the mesh is constructed in place.)
-  std::unique_ptr<Mesh> checked;
-  if (a.validate && is_surface(result)) {
-    checked.reset(new Mesh(validated_mesh(std::get<Surface>(result), a, a.output)));
-    ph.mark("validate");
-  }
-  if (checked && is_mesh_format(out_format))
-    write_mesh(a.output, *checked);
-  else
-    write_document(a.output, out_format, result, levels);
-  ph.mark("write");
+  };
+  JobResult r = run_job(std::move(doc), job);
+  ph.end(r.report ? "validate" : "subdivide");
+  if (r.report)
+    for (const auto& n : r.report->notes)
+      if (n.check != kCheckClosed && n.check != kCheckEuler && n.check != kCheckBoundaryLoops)
+        note(a.files.output + ": " + n.message);
+
+  ph.begin("writing " + a.files.output);
+  WriteOptions wo = w;
+  wo.levels = std::move(r.curve_levels);
+  write_document(a.files.output, r.result, wo);
+  ph.end("write");
   if (a.timings) ph.print();
   return 0;
 }
 
-int run_convert(const std::string& in, const std::string& out, const ReadOptions& r, bool force, bool freeform) {
-  refuse_overwriting_input(in, out, force);
-  Document doc = read_document(in, r);
-  write_document(out, format_for_output(out, doc.format, freeform), doc.model);
-  return 0;
-}
-
-int run_info(const std::string& in, const ReadOptions& r) {
-  Document doc = read_document(in, r);
-  std::printf("file: %s (%s)\n", in.c_str(), to_string(doc.format));
-  if (is_curve(doc.model)) {
-    const Curve& c = std::get<Curve>(doc.model);
-    std::printf("type: curve%s, %ld points, %dD\n", c.rational() ? ", rational" : "", long(c.points.count), c.points.dim);
-    print_direction("knots", c.knots);
-    print_bounds(c.points.coords, c.points.dim);
-  } else {
-    const Surface& s = std::get<Surface>(doc.model);
-    std::printf("type: surface%s, grid %ld x %ld points (u x v), %dD\n", s.rational() ? ", rational" : "",
-                long(s.points.nu), long(s.points.nv), s.points.dim);
-    print_direction("u", s.u);
-    print_direction("v", s.v);
-    print_bounds(s.points.coords, s.points.dim);
-  }
-  return 0;
-}
-
-int run_validate(const std::string& in, const ReadOptions& r, bool self_intersections) {
-  Document doc = read_document(in, r);  // reading checks the knots and points
-  if (is_curve(doc.model)) {
-    std::printf("ok   %s: %s\n", in.c_str(), describe(doc.model).c_str());
+int run_convert(const Files& f, const DegreeArgs& d) {
+  refuse_overwriting_input(f);
+  Document doc = read_input(f);
+  const WriteOptions w = write_options(f);
+  const Format out = output_format(f.output, doc, w);
+  if (doc.is_mesh() && !is_mesh_format(out)) {
+    // A grid mesh to a model format: its surface, with defaults if it has no knot data.
+    const MeshDefaults defaults = mesh_defaults(doc, d, true);
+    Document model{doc.format, document_surface(doc, defaults), doc.source};
+    write_document(f.output, model, w);
     return 0;
   }
-  const Surface& s = std::get<Surface>(doc.model);
-  ValidationOptions v = expectations(s);
-  v.check_self_intersections = self_intersections;
-  ValidationReport rep = validate_mesh(surface_to_mesh(s), v);
-  std::printf("%s", rep.summary().c_str());
-  if (!rep.ok()) throw ValidationError(in + ": the mesh failed validation");
+  mesh_defaults(doc, d, false);
+  write_document(f.output, doc, w);
   return 0;
 }
 
-int run_evaluate(const std::string& in, const std::string& out, Index su, Index sv, const ReadOptions& r,
-                 bool force) {
-  refuse_overwriting_input(in, out, force);
-  if (su < 2 || sv < 2) throw UsageError("--samples needs at least 2 samples in each direction");
-  Document doc = read_document(in, r);
-  if (is_curve(doc.model)) {
-    // A curve is sampled as an OBJ polyline.
-    const Curve& c = std::get<Curve>(doc.model);
-    auto [a, b] = domain(c.knots);
+int run_info(const Files& f, const DegreeArgs& d) {
+  Document doc = read_input(f);
+  std::printf("file: %s (%s)\n", doc.source.c_str(), to_string(doc.format));
+  if (doc.is_curve()) {
+    const Curve& c = std::get<Curve>(doc.content);
+    std::printf("type: curve%s, %ld points, %dD\n", c.rational() ? ", rational" : "", long(c.points.count), c.points.dim);
+    print_direction("knots", c.knots);
+    print_bounds(c.points.coords.data(), c.points.coords.size(), c.points.dim);
+    return 0;
+  }
+  if (doc.is_surface()) {
+    print_surface(std::get<Surface>(doc.content));
+    return 0;
+  }
+  const Mesh& mesh = doc.mesh();
+  print_mesh_topology(mesh);
+  const MeshDefaults defaults = mesh_defaults(doc, d, false);
+  const bool own = has_knot_data(mesh);
+  if (own)
+    std::printf("knots: from the file\n");
+  else
+    std::printf("knots: none in the file; defaults: uniform intervals, degree %d x %d, clamped open sides\n",
+                defaults.degree_u, defaults.degree_v);
+  GridTopology g;
+  try {
+    g = recover_grid(mesh, stored_orientation(mesh));
+  } catch (const InputError& e) {
+    std::printf("grid: not a structured grid (%s)\n", located(doc, e).what());
+    return 0;
+  }
+  const int origin = g.node(0, 0).idx(), u1 = g.node(1, 0).idx(), v1 = g.node(0, 1).idx();
+  std::printf("grid: node (0,0) is vertex %d; u runs from it to vertex %d (node (1,0)), v to vertex %d "
+              "(node (0,1))%s\n",
+              origin, u1, v1, g.faces_follow_uv ? "; face normals along du x dv" : "; face normals along dv x du");
+  print_surface(document_surface(doc, defaults));
+  return 0;
+}
+
+int run_validate(const Files& f, const DegreeArgs& d, bool self_intersections) {
+  Document doc = read_input(f);  // reading checks the knots and points
+  if (doc.is_curve()) {
+    std::printf("ok   %s: %s\n", doc.source.c_str(), describe(Model(std::get<Curve>(doc.content))).c_str());
+    return 0;
+  }
+  ValidationReport rep;
+  if (doc.is_surface()) {
+    const Surface& s = std::get<Surface>(doc.content);
+    const Mesh mesh = surface_to_mesh(s);
+    ValidationOptions v;
+    const int periodic = int(s.u.periodic) + int(s.v.periodic);
+    v.expect_closed = periodic == 2;
+    v.expect_euler = periodic == 0 ? 1 : 0;
+    v.expect_boundary_loops = periodic == 0 ? 1 : periodic == 1 ? 2 : 0;
+    v.check_self_intersections = self_intersections;
+    rep = validate_mesh(mesh, v);
+  } else {
+    // A mesh file: its own knot data (or the defaults) must describe it, and the mesh must be a
+    // valid quad mesh whose topology is that of its grid.
+    Surface s = document_surface(doc, mesh_defaults(doc, d, false));
+    ValidationOptions v;
+    const int periodic = int(s.u.periodic) + int(s.v.periodic);
+    v.expect_closed = periodic == 2;
+    v.expect_euler = periodic == 0 ? 1 : 0;
+    v.expect_boundary_loops = periodic == 0 ? 1 : periodic == 1 ? 2 : 0;
+    v.check_self_intersections = self_intersections;
+    rep = validate_mesh(doc.mesh(), v);
+  }
+  std::printf("%s", rep.summary().c_str());
+  if (!rep.ok()) throw ValidationError(doc.source + ": the mesh failed validation");
+  return 0;
+}
+
+int run_evaluate(const EvaluateArgs& a) {
+  refuse_overwriting_input(a.files);
+  Document doc = read_input(a.files);
+  const std::string out = a.files.output;
+  if (doc.is_curve()) {
+    const Curve& c = std::get<Curve>(doc.content);
+    const auto [n, unused] = sample_counts(a.samples, true);
+    (void)unused;
+    const std::string ext = a.files.format ? "." + *a.files.format
+                                           : out == "-" ? std::string() : std::filesystem::path(out).extension().string();
+    if (ext != ".obj" && ext != ".OBJ")
+      throw UsageError(out + ": the samples of a curve are written as an OBJ polyline (.obj)");
+    if (n < 2) throw UsageError("--samples needs at least 2 points for a curve");
+    // n points: over [a, b] inclusive for an open curve, over one period for a periodic one.
+    auto [lo, hi] = domain(c.knots);
+    const Index steps = c.knots.periodic ? n : n - 1;
     std::string text;
-    char buf[64];
-    const Index n = c.knots.periodic ? su : su + 1;
     for (Index i = 0; i < n; ++i) {
-      double t = a + (b - a) * double(i) / double(su);
-      auto p = evaluate(c, std::min(t, b));
+      const double t = lo + (hi - lo) * double(i) / double(steps);
+      auto p = evaluate(c, std::min(t, hi));
       text += "v";
       for (int k = 0; k < 3; ++k) {
-        std::snprintf(buf, sizeof buf, " %.17g", k < int(p.size()) ? p[std::size_t(k)] : 0.0);
-        text += buf;
+        text += ' ';
+        text += shortest(k < int(p.size()) ? p[std::size_t(k)] : 0.0);
       }
       text += "\n";
     }
@@ -275,12 +359,91 @@ int run_evaluate(const std::string& in, const std::string& out, Index su, Index 
     }
     if (c.knots.periodic) text += " 1";
     text += "\n";
-    write_file_atomic(out, text);
+    write_output(out, text);
     return 0;
   }
-  const Surface& s = std::get<Surface>(doc.model);
-  Grid g = sample_surface(s, su, sv);
-  write_mesh(out, grid_to_plain_mesh(g, s.u.periodic, s.v.periodic));
+  const Surface s = document_surface(doc, mesh_defaults(doc, a.degree, true));
+  const auto [su, sv] = sample_counts(a.samples, false);
+  if (su < 2 || sv < 2) throw UsageError("--samples needs at least 2 points in each direction");
+  Document samples{Format::ply, MeshPtr(new Mesh(grid_to_plain_mesh(sample_surface(s, su, sv), s.u.periodic, s.v.periodic))),
+                   doc.source};
+  WriteOptions w = write_options(a.files);
+  if (!is_mesh_format(output_format(out, samples, w)))
+    throw UsageError(out + ": the samples of a surface are a mesh: write them as .obj, .off, .om or .ply");
+  write_document(out, samples, w);
+  return 0;
+}
+
+int run_knots(const KnotsArgs& a) {
+  refuse_overwriting_input(a.files);
+  Document doc = read_input(a.files);
+  if (!doc.is_mesh()) throw UsageError(doc.source + ": `knots` works on mesh files (.obj, .off, .om, .ply)");
+  Mesh& mesh = *std::get<MeshPtr>(doc.content);
+  if (a.from) {
+    // The knot data of ORIGINAL on the points of the input: the same vertices, faces that are
+    // ORIGINAL's or a triangulation of them (MeshLab triangulates quads on import).
+    ReadOptions r;
+    Document orig = read_document(*a.from, r);
+    if (!orig.is_mesh()) throw UsageError(orig.source + ": --from takes a mesh file");
+    Mesh& knots = *std::get<MeshPtr>(orig.content);
+    if (knots.n_vertices() != mesh.n_vertices())
+      throw InputError(doc.source + ": " + std::to_string(mesh.n_vertices()) + " vertices, " + orig.source +
+                       " has " + std::to_string(knots.n_vertices()) + ": not the same mesh");
+    for (auto f : mesh.faces()) {
+      std::vector<Mesh::VertexHandle> vs(mesh.fv_begin(f), mesh.fv_end(f));
+      // Some face of ORIGINAL around the first vertex must hold all of this face's vertices.
+      bool inside = false;
+      for (auto g : knots.vf_range(vs[0])) {
+        std::vector<Mesh::VertexHandle> gs(knots.fv_begin(g), knots.fv_end(g));
+        inside = std::all_of(vs.begin(), vs.end(),
+                             [&](auto v) { return std::find(gs.begin(), gs.end(), v) != gs.end(); });
+        if (inside) break;
+      }
+      if (!inside)
+        throw InputError(located(doc, MeshElementError(MeshElementError::Element::face, f.idx(),
+                                                       "face " + std::to_string(f.idx()) + " is not a face of " +
+                                                           orig.source + " (nor part of one)")).what());
+    }
+    for (auto v : knots.vertices()) knots.set_point(v, mesh.point(v));
+    if (!has_knot_data(knots)) note(orig.source + " has no knot data: only the points were carried over");
+    Document result{orig.format, std::get<MeshPtr>(orig.content), doc.source};
+    doc = std::move(result);
+  }
+  Mesh& target = *std::get<MeshPtr>(doc.content);
+  if (!a.set_intervals.empty()) {
+    const MeshDefaults defaults = mesh_defaults(doc, a.degree, true);
+    Surface s = document_surface(doc, defaults);
+    const GridTopology g = recover_grid(target, stored_orientation(target));
+    std::vector<std::pair<Index, Index>> node_of(target.n_vertices(), {-1, -1});
+    for (Index i = 0; i < g.nu; ++i)
+      for (Index j = 0; j < g.nv; ++j) node_of[std::size_t(g.node(i, j).idx())] = {i, j};
+    for (const auto& [fi, fj, h] : a.set_intervals) {
+      const long vi = std::lround(fi), vj = std::lround(fj);
+      const auto n = long(target.n_vertices());
+      const std::string edge = "edge " + std::to_string(vi) + "-" + std::to_string(vj);
+      if (vi < 0 || vj < 0 || vi >= n || vj >= n || double(vi) != fi || double(vj) != fj)
+        throw UsageError("--set-interval: " + edge + ": vertices are numbered 0 to " + std::to_string(n - 1));
+      if (!std::isfinite(h) || h < 0) throw UsageError("--set-interval: " + edge + ": the interval must be 0 or more");
+      const auto he = target.find_halfedge(Mesh::VertexHandle(int(vi)), Mesh::VertexHandle(int(vj)));
+      if (!he.is_valid()) throw UsageError("--set-interval: " + edge + " is not an edge of the mesh");
+      const auto [ai, aj] = node_of[std::size_t(vi)];
+      const auto [bi, bj] = node_of[std::size_t(vj)];
+      const bool along_u = aj == bj;
+      Direction& d = along_u ? s.u : s.v;
+      if (d.degree % 2 == 0)
+        throw UsageError("--set-interval: " + edge + " runs along " + (along_u ? "u" : "v") + ", of even degree " +
+                         std::to_string(d.degree) + ": its intervals belong to the points, not the edges");
+      const Index count = along_u ? g.nu : g.nv;
+      const Index a0 = along_u ? ai : aj, b0 = along_u ? bi : bj;
+      // The edge from point k to k + 1 (cyclically when periodic).
+      const Index k = ((b0 - a0 + count) % count == 1) ? a0 : b0;
+      const Index c = d.periodic ? k : k + (d.degree - 1) / 2 + 1;
+      d.intervals[std::size_t(c)] = h;
+    }
+    validate(s, doc.source, true);
+    set_knot_data(target, g, s.u, s.v, s.weights);
+  }
+  write_document(a.files.output, doc, write_options(a.files));
   return 0;
 }
 

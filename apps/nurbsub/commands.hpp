@@ -1,33 +1,63 @@
 #pragma once
-// The subcommands of `nurbsub`, as functions the executable's argument parser calls.
+// The subcommands of `nurbsub`, as functions the executable's argument parser calls. Each reads
+// its input once through the formats layer and writes through it; `subdivide` runs the library's
+// job (nurbsub/pipeline/job.hpp).
+#include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "nurbsub/formats/documents.hpp"
 #include "nurbsub/kernel/level.hpp"
 
 namespace nurbsub::cli {
 
-struct SubdivideArgs {
+// Where a command reads and writes, and in which formats ("-" is standard input or output).
+struct Files {
   std::string input, output;
+  std::optional<std::string> input_format;  // --input-format, else --format for an input "-"
+  std::optional<std::string> format;        // --format: the output's
+  bool force = false;                       // the output may overwrite the input
+  bool freeform = false;                    // --freeform
+  bool polygon_mesh = false;                // --polygon-mesh
+};
+
+// --degree, --degree-u, --degree-v: for meshes without knot data only.
+struct DegreeArgs {
+  std::optional<int> u, v;
+};
+
+struct SubdivideArgs {
+  Files files;
+  DegreeArgs degree;
   int levels = 1;
   LevelOptions level;
-  ReadOptions read;
   bool validate = true;
   bool check_self_intersections = false;
-  bool force = false;
-  bool freeform = false;  // write .obj as free-form geometry
-  bool timings = false;   // print per-phase times on stderr
+  bool timings = false;  // print per-phase times on stderr
   std::optional<double> max_points;
-  int threads = 1;        // for surfaces: planning and the tensor pass
+  int threads = 1;
+};
+
+struct EvaluateArgs {
+  Files files;
+  DegreeArgs degree;
+  std::vector<Index> samples;  // curves: one number of points; surfaces: one or two
+};
+
+struct KnotsArgs {
+  Files files;
+  std::optional<std::string> from;  // --from ORIGINAL: knot data of ORIGINAL, points of the input
+  // --set-interval I J H: the strip through the edge between vertices I and J gets interval H.
+  std::vector<std::array<double, 3>> set_intervals;
+  DegreeArgs degree;
 };
 
 int run_subdivide(const SubdivideArgs& a);
-int run_convert(const std::string& in, const std::string& out, const ReadOptions& r, bool force,
-                bool freeform);
-int run_info(const std::string& in, const ReadOptions& r);
-int run_validate(const std::string& in, const ReadOptions& r, bool self_intersections);
-int run_evaluate(const std::string& in, const std::string& out, Index su, Index sv,
-                 const ReadOptions& r, bool force);
+int run_convert(const Files& f, const DegreeArgs& d);
+int run_info(const Files& f, const DegreeArgs& d);
+int run_validate(const Files& f, const DegreeArgs& d, bool self_intersections);
+int run_evaluate(const EvaluateArgs& a);
+int run_knots(const KnotsArgs& a);
 
 }  // namespace nurbsub::cli

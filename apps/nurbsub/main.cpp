@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/memory.hpp"
 
@@ -16,13 +17,34 @@ using namespace nurbsub::cli;
 
 namespace {
 
-void add_read_options(CLI::App* cmd, ReadOptions& r) {
+void add_degree_options(CLI::App* cmd, DegreeArgs& d) {
   cmd->add_option_function<int>(
-         "--degree", [&r](int d) { r.degree_u = r.degree_v = d; },
-         "Degree in both directions for meshes without knot data (default 3)")
+         "--degree", [&d](int x) { d.u = d.v = x; },
+         "Degree in both directions, for meshes without knot data (default 3)")
       ->check(CLI::Range(1, kMaxDegree));
-  cmd->add_option("--degree-u", r.degree_u, "Degree along u for meshes without knot data")->check(CLI::Range(1, kMaxDegree));
-  cmd->add_option("--degree-v", r.degree_v, "Degree along v for meshes without knot data")->check(CLI::Range(1, kMaxDegree));
+  cmd->add_option_function<int>("--degree-u", [&d](int x) { d.u = x; }, "Degree along u, for meshes without knot data")
+      ->check(CLI::Range(1, kMaxDegree));
+  cmd->add_option_function<int>("--degree-v", [&d](int x) { d.v = x; }, "Degree along v, for meshes without knot data")
+      ->check(CLI::Range(1, kMaxDegree));
+}
+
+const char* kFormats = "json, obj, off, om, ply or svg";
+
+void add_format_options(CLI::App* cmd, Files& f, bool output) {
+  if (output)
+    cmd->add_option_function<std::string>("--format", [&f](const std::string& x) { f.format = x; },
+                                          std::string("Output format (") + kFormats +
+                                              "); needed for -o -, otherwise it overrides the extension");
+  cmd->add_option_function<std::string>("--input-format", [&f](const std::string& x) { f.input_format = x; },
+                                        "Input format (json, obj, off, ply); needed for standard input (-) "
+                                        "unless --format names it");
+  cmd->add_flag("--force", f.force, "Allow the output to overwrite the input");
+}
+
+void add_obj_options(CLI::App* cmd, Files& f) {
+  cmd->add_flag("--freeform", f.freeform, "A mesh to .obj: write its grid surface as OBJ free-form geometry");
+  cmd->add_flag("--polygon-mesh", f.polygon_mesh,
+                "A surface model to .obj: write its control net as a polygon mesh (default: OBJ free-form)");
 }
 
 }  // namespace
@@ -41,8 +63,10 @@ int main(int argc, char** argv) {
   SubdivideArgs sub;
   std::string multiplicity = "preserve", variant = "three-point";
   auto* s = app.add_subcommand("subdivide", "Subdivide a curve, surface or quad-grid mesh");
-  s->add_option("input", sub.input, "Input file (.json, .obj, .off, .om, .ply)")->required();
-  s->add_option("-o,--output", sub.output, "Output file; format by extension (.json, .obj, .off, .om, .ply, .svg)")->required();
+  s->add_option("input", sub.files.input, "Input file (.json, .obj, .off, .om, .ply; - for standard input)")->required();
+  s->add_option("-o,--output", sub.files.output,
+                "Output file; format by extension (.json, .obj, .off, .om, .ply, .svg; - for standard output)")
+      ->required();
   s->add_option("-l,--levels", sub.levels, "Number of levels (default 1)")->check(CLI::Range(0, 30));
   s->add_option("-r,--ratio", sub.level.ratio, "Where the new knot sits in each interval, in (0, 1) (default 0.5)")
       ->check(CLI::Validator(
@@ -61,8 +85,6 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"three-point", "two-point", "in-place", "two-stage"}));
   s->add_flag("--no-validate", [&sub](std::int64_t) { sub.validate = false; }, "Skip the CGAL validation of the output mesh");
   s->add_flag("--check-self-intersections", sub.check_self_intersections, "Also check the output for self-intersections");
-  s->add_flag("--force", sub.force, "Allow the output to overwrite the input");
-  s->add_flag("--freeform", sub.freeform, "Write .obj as OBJ free-form geometry instead of a polygonal mesh");
   s->add_flag("--timings", sub.timings, "Print the time of each phase on stderr");
   s->add_option("-j,--threads", sub.threads,
                 "Threads for a surface's levels (default 1; the result is the same for any number)")
@@ -70,42 +92,78 @@ int main(int argc, char** argv) {
   s->add_option_function<double>("--max-points", [&sub](double n) { sub.max_points = n; },
                                  "Refuse jobs above this many output control points (default: from available memory)")
       ->check(CLI::PositiveNumber);
-  add_read_options(s, sub.read);
+  add_format_options(s, sub.files, true);
+  add_obj_options(s, sub.files);
+  add_degree_options(s, sub.degree);
 
-  std::string conv_in, conv_out;
-  bool conv_force = false, conv_freeform = false;
-  ReadOptions conv_read;
+  Files conv;
+  DegreeArgs conv_degree;
   auto* c = app.add_subcommand("convert", "Convert between formats, keeping the knot data");
-  c->add_option("input", conv_in, "Input file")->required();
-  c->add_option("output", conv_out, "Output file; format by extension")->required();
-  c->add_flag("--force", conv_force, "Allow the output to overwrite the input");
-  c->add_flag("--freeform", conv_freeform, "Write .obj as OBJ free-form geometry");
-  add_read_options(c, conv_read);
+  c->add_option("input", conv.input, "Input file (- for standard input)")->required();
+  c->add_option("output", conv.output, "Output file; format by extension (- for standard output)")->required();
+  add_format_options(c, conv, true);
+  add_obj_options(c, conv);
+  add_degree_options(c, conv_degree);
 
-  std::string info_in;
-  ReadOptions info_read;
-  auto* i = app.add_subcommand("info", "Describe a model: grid, degrees, ends, intervals, multiplicities, bounds");
-  i->add_option("input", info_in, "Input file")->required();
-  add_read_options(i, info_read);
+  Files info;
+  DegreeArgs info_degree;
+  auto* i = app.add_subcommand("info", "Describe a file: mesh topology, grid, knots and where they came from, bounds");
+  i->add_option("input", info.input, "Input file (- for standard input)")->required();
+  add_format_options(i, info, false);
+  add_degree_options(i, info_degree);
 
-  std::string val_in;
+  Files val;
+  DegreeArgs val_degree;
   bool val_self = false;
-  ReadOptions val_read;
   auto* v = app.add_subcommand("validate", "Check a model and its control mesh (CGAL)");
-  v->add_option("input", val_in, "Input file")->required();
+  v->add_option("input", val.input, "Input file (- for standard input)")->required();
   v->add_flag("--check-self-intersections", val_self, "Also check for self-intersections");
-  add_read_options(v, val_read);
+  add_format_options(v, val, false);
+  add_degree_options(v, val_degree);
 
-  std::string ev_in, ev_out;
-  std::vector<Index> samples{33, 33};
-  bool ev_force = false;
-  ReadOptions ev_read;
-  auto* e = app.add_subcommand("evaluate", "Sample the exact limit curve or surface on a parameter grid");
-  e->add_option("input", ev_in, "Input file")->required();
-  e->add_option("-o,--output", ev_out, "Output mesh (.ply, .obj, .off, .om; curves: .obj polyline)")->required();
-  e->add_option("--samples", samples, "Samples along u and v (default 33 33)")->expected(2);
-  e->add_flag("--force", ev_force, "Allow the output to overwrite the input");
-  add_read_options(e, ev_read);
+  EvaluateArgs ev;
+  auto* e = app.add_subcommand("evaluate", "Sample the exact limit curve or surface");
+  e->add_option("input", ev.files.input, "Input file (- for standard input)")->required();
+  e->add_option("-o,--output", ev.files.output,
+                "Output: a curve's samples as an .obj polyline, a surface's as a mesh (.obj, .off, .om, .ply)")
+      ->required();
+  e->add_option("--samples", ev.samples,
+                "Number of points: one for a curve, one or two (along u and v) for a surface (default 33)")
+      ->expected(1, 2);
+  add_format_options(e, ev.files, true);
+  add_degree_options(e, ev.degree);
+
+  KnotsArgs kn;
+  std::vector<double> set_values;
+  auto* k = app.add_subcommand("knots", "Re-attach or edit the knot data of a mesh");
+  k->add_option("input", kn.files.input, "Mesh file (with --from: the edited mesh, whose points are kept)")->required();
+  k->add_option("-o,--output", kn.files.output, "Output mesh file")->required();
+  k->add_option_function<std::string>("--from", [&kn](const std::string& x) { kn.from = x; },
+                                       "Take the knot data from this mesh (same vertices and faces; a "
+                                       "triangulation of its faces is accepted)");
+  k->add_option("--set-interval", set_values,
+                "I J H: the strip of quads through the edge between vertices I and J gets knot interval H "
+                "(0 makes a multiple knot); repeatable")
+      ->expected(3)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_format_options(k, kn.files, true);
+  add_degree_options(k, kn.degree);
+
+  // A mistyped subcommand: say which word was not recognised (CLI11 would call it an
+  // unexpected positional argument).
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    bool known = false;
+    for (const auto* sc : app.get_subcommands({})) known = known || sc->get_name() == word;
+    if (!known) {
+      std::string names;
+      for (const auto* sc : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sc->get_name();
+      std::fprintf(stderr, "nurbsub: error: unknown subcommand '%s' (the subcommands are %s; see nurbsub --help)\n",
+                   word.c_str(), names.c_str());
+      return int(ErrorKind::usage);
+    }
+  }
 
   try {
     app.parse(argc, argv);
@@ -121,6 +179,7 @@ int main(int argc, char** argv) {
     set_huge_pages(true);
   else if (!std::getenv("NURBSUB_HUGE_PAGES"))
     set_huge_pages(false);
+  remove_temporaries_on_signals();
 
   try {
     if (*s) {
@@ -128,10 +187,17 @@ int main(int argc, char** argv) {
       sub.level.variant = variant_from_string(variant);
       return run_subdivide(sub);
     }
-    if (*c) return run_convert(conv_in, conv_out, conv_read, conv_force, conv_freeform);
-    if (*i) return run_info(info_in, info_read);
-    if (*v) return run_validate(val_in, val_read, val_self);
-    if (*e) return run_evaluate(ev_in, ev_out, samples[0], samples[1], ev_read, ev_force);
+    if (*c) return run_convert(conv, conv_degree);
+    if (*i) return run_info(info, info_degree);
+    if (*v) return run_validate(val, val_degree, val_self);
+    if (*e) return run_evaluate(ev);
+    if (*k) {
+      for (std::size_t n = 0; n + 2 < set_values.size(); n += 3)
+        kn.set_intervals.push_back({set_values[n], set_values[n + 1], set_values[n + 2]});
+      if (!kn.from && kn.set_intervals.empty())
+        throw UsageError("knots: nothing to do: give --from ORIGINAL and/or --set-interval I J H");
+      return run_knots(kn);
+    }
   } catch (const Error& err) {
     std::fprintf(stderr, "nurbsub: error: %s\n", err.what());
     return err.exit_code();

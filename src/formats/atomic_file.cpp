@@ -1,10 +1,13 @@
 #include "nurbsub/formats/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -38,16 +41,44 @@ std::string directory_of(const std::string& path) {
   return path.substr(0, slash);
 }
 
-// A temporary file beside the target; removed on destruction unless committed.
+// The temporaries being written, for the signal handler: a fixed table of pointers to their
+// names (lock-free atomics, so that the handler may read them), a slot per live temporary.
+constexpr int kTempSlots = 16;
+std::atomic<const char*> live_temporaries[kTempSlots];
+
+int register_temporary(const char* name) {
+  for (int i = 0; i < kTempSlots; ++i) {
+    const char* expected = nullptr;
+    if (live_temporaries[i].compare_exchange_strong(expected, name)) return i;
+  }
+  return -1;  // more at once than the table holds: such a one is not cleaned up on a signal
+}
+
+void unregister_temporary(int slot) {
+  if (slot >= 0) live_temporaries[slot].store(nullptr);
+}
+
+extern "C" void remove_temporaries_and_reraise(int sig) {
+  for (auto& slot : live_temporaries)
+    if (const char* name = slot.load()) ::unlink(name);  // async-signal-safe
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+// A temporary file beside the target, named after it with a unique suffix (mkstemp, so no
+// existing file is ever opened); removed on destruction unless committed.
 class TempFile {
  public:
-  explicit TempFile(const std::string& target) : target_(target), name_(target + ".tmp-" + std::string(6, 'X')) {
+  explicit TempFile(const std::string& target)
+      : target_(target), name_(target + ".nurbsub-tmp-" + std::string(6, 'X')) {
     fd_ = ::mkstemp(name_.data());
     if (fd_ < 0) fail("write", target_, errno);
+    slot_ = register_temporary(name_.c_str());
     if (::fchmod(fd_, mode_for(target_)) != 0) {
       int err = errno;  // the destructor does not run for a throwing constructor
       ::close(fd_);
       ::unlink(name_.c_str());
+      unregister_temporary(slot_);
       fail("write", target_, err);
     }
   }
@@ -59,6 +90,7 @@ class TempFile {
     else if (fd_ >= 0)
       ::close(fd_);
     if (!committed_) ::unlink(name_.c_str());
+    unregister_temporary(slot_);
   }
 
   void write_all(std::string_view content) {
@@ -100,6 +132,8 @@ class TempFile {
     }
     if (std::rename(name_.c_str(), target_.c_str()) != 0) fail_here(errno);
     committed_ = true;
+    unregister_temporary(slot_);
+    slot_ = -1;
     // Best effort: without it a crash right after could forget the rename.
     int dir = ::open(directory_of(target_).c_str(), O_RDONLY | O_DIRECTORY);
     if (dir >= 0) {
@@ -116,9 +150,22 @@ class TempFile {
   std::FILE* file_ = nullptr;
   std::vector<char> buffer_;  // outlives file_: the destructor closes the stream first
   bool committed_ = false;
+  int slot_ = -1;
 };
 
 }  // namespace
+
+void remove_temporaries_on_signals() {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) != 0) continue;
+    if (old.sa_handler == SIG_IGN) continue;  // e.g. nohup: keep ignoring it
+    struct sigaction sa {};
+    sa.sa_handler = remove_temporaries_and_reraise;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(sig, &sa, nullptr);
+  }
+}
 
 void write_file_atomic(const std::string& path, std::string_view content) {
   TempFile tmp(path);
@@ -132,29 +179,64 @@ void write_file_atomic(const std::string& path, const std::function<void(std::FI
   tmp.commit();
 }
 
-std::string read_file(const std::string& path) {
-  int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) fail("read", path, errno);
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st;
-  if (::fstat(fd, &st) != 0) fail("read", path, errno);
-  if (S_ISDIR(st.st_mode)) fail("read", path, EISDIR);
-  std::string text;
-  if (S_ISREG(st.st_mode)) text.reserve(std::size_t(st.st_size));
-  char buf[1 << 16];
-  for (;;) {
-    ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("read", path, errno);
-    }
-    if (n == 0) break;
-    text.append(buf, std::size_t(n));
-  }
-  return text;
+void write_output(const std::string& path, std::string_view content) {
+  write_output(path, [&](std::FILE* f) {
+    if (std::fwrite(content.data(), 1, content.size(), f) != content.size())
+      fail("write", path == "-" ? "<stdout>" : path, errno);
+  });
 }
+
+void write_output(const std::string& path, const std::function<void(std::FILE*)>& writer) {
+  if (path != "-") return write_file_atomic(path, writer);
+  writer(stdout);
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) fail("write", "<stdout>", errno ? errno : EIO);
+}
+
+FileBytes::FileBytes(const std::string& path) {
+  const bool standard_input = path == "-";
+  const int fd = standard_input ? ::dup(STDIN_FILENO) : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail("open", path, errno);
+  struct stat st;
+  const bool stat_ok = ::fstat(fd, &st) == 0;
+  if (stat_ok && S_ISDIR(st.st_mode)) {
+    ::close(fd);
+    fail("read", path, EISDIR);
+  }
+  if (stat_ok && S_ISREG(st.st_mode) && st.st_size > 0) {
+    const std::size_t size = std::size_t(st.st_size);
+    void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (p != MAP_FAILED) {
+      ::madvise(p, size, MADV_SEQUENTIAL);  // read once, front to back: read ahead far
+      map_ = p;
+      size_ = size;
+      ::close(fd);
+      return;
+    }
+  }
+  char chunk[1 << 16];
+  for (;;) {
+    const ssize_t got = ::read(fd, chunk, sizeof chunk);
+    if (got > 0) {
+      data_.append(chunk, std::size_t(got));
+    } else if (got == 0) {
+      break;
+    } else if (errno != EINTR) {
+      const int err = errno;
+      ::close(fd);
+      fail("read", path, err);
+    }
+  }
+  ::close(fd);
+}
+
+FileBytes::~FileBytes() {
+  if (map_) ::munmap(map_, size_);
+}
+
+std::string_view FileBytes::text() const {
+  return map_ ? std::string_view(static_cast<const char*>(map_), size_) : std::string_view(data_);
+}
+
+std::string read_file(const std::string& path) { return std::string(FileBytes(path).text()); }
 
 }  // namespace nurbsub

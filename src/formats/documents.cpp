@@ -1,94 +1,261 @@
 #include "nurbsub/formats/documents.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 
 #include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/formats/json_model.hpp"
+#include "nurbsub/formats/mesh_files.hpp"
 #include "nurbsub/formats/obj_freeform.hpp"
 #include "nurbsub/formats/svg.hpp"
 #include "nurbsub/kernel/errors.hpp"
-#include "nurbsub/mesh/grid_mesh.hpp"
-#include "nurbsub/mesh/knot_properties.hpp"
-#include "nurbsub/formats/mesh_files.hpp"
+#include "mesh_text.hpp"
 
 namespace nurbsub {
 
 namespace {
-std::string extension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return e;
+
+constexpr std::array<FormatInfo, 7> kFormats{{
+    {Format::json, "json", ".json", "JSON model", true, true, true, true},
+    {Format::obj_mesh, "obj", ".obj", "OBJ mesh", true, false, true, true},
+    {Format::obj_freeform, "obj", ".obj", "OBJ free-form", true, true, true, true},
+    {Format::off, "off", ".off", "OFF mesh", true, false, true, true},
+    {Format::om, "om", ".om", "OpenMesh .om", true, false, true, true},
+    {Format::ply, "ply", ".ply", "PLY mesh", true, false, true, true},
+    {Format::svg, "svg", ".svg", "SVG drawing", false, true, false, false},
+}};
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
 }
+
+std::string extension(const std::string& path) {
+  return lower(std::filesystem::path(path).extension().string());
+}
+
+std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
+// The format named by --format or by the extension: the first row with that name (for "obj" the
+// mesh row; which OBJ it is comes from the content or the document).
+const FormatInfo* find_format(const std::string& path, const std::optional<std::string>& name,
+                              const char* direction) {
+  std::string key;
+  if (name) {
+    key = lower(*name);
+    if (!key.empty() && key[0] == '.') key.erase(0, 1);
+  } else if (path == "-") {
+    throw UsageError(std::string("standard ") + direction + " needs --format (json, obj, off, om, ply" +
+                     (std::strcmp(direction, "output") == 0 ? ", svg)" : ")"));
+  } else {
+    key = extension(path);
+    if (!key.empty()) key.erase(0, 1);
+  }
+  for (const FormatInfo& f : kFormats)
+    if (key == f.name) return &f;
+  return nullptr;
+}
+
+// What the first bytes of a file say it is, when they plainly say so; empty when they do not.
+std::string looks_like(std::string_view bytes) {
+  auto starts = [&](std::string_view p) { return bytes.substr(0, p.size()) == p; };
+  std::string_view head = bytes.substr(0, 4096);
+  if (starts("\xEF\xBB\xBF")) head.remove_prefix(3);
+  const std::size_t first = head.find_first_not_of(" \t\r\n");
+  const std::string_view text = first == std::string_view::npos ? std::string_view() : head.substr(first);
+  if (starts("ply\n") || starts("ply\r")) return "a PLY file";
+  if (starts("OM") && bytes.size() >= 4 && (bytes[2] == 'T' || bytes[2] == 'Q' || bytes[2] == 'P'))
+    return "an OpenMesh .om file";
+  if (text.substr(0, 10) == "OFF BINARY" || text.substr(0, 11) == "COFF BINARY" ||
+      text.substr(0, 11) == "NOFF BINARY")
+    return "a binary OFF file (nurbsub reads ASCII OFF; convert it to ASCII OFF or PLY)";
+  if (starts("\x89PNG")) return "a PNG image";
+  if (text.substr(0, 12) == "ISO-10303-21") return "a STEP file";
+  if (text.substr(0, 5) == "solid" && head.find("facet") != std::string_view::npos) return "an STL file";
+  if (!text.empty() && (text[0] == '{' || text[0] == '[')) return "a JSON document";
+  if (text.substr(0, 5) == "<?xml" || text.substr(0, 4) == "<svg") return "an XML/SVG document";
+  if (head.find('\0') != std::string_view::npos) return "binary data";
+  return {};
+}
+
+// Refuses, with what the file looks like, content that is plainly not `f`.
+void check_looks_like(std::string_view bytes, Format f, const std::string& name) {
+  const std::string seen = looks_like(bytes);
+  if (seen.empty()) return;
+  const bool fits = (f == Format::ply && seen == "a PLY file") ||
+                    (f == Format::json && seen == "a JSON document") ||
+                    (f == Format::om && seen == "an OpenMesh .om file");
+  if (!fits)
+    throw InputError(name + ": this looks like " + seen + ", not " + to_string(f) +
+                     " text; give the file the extension of its format or name it with --format");
+}
+
+MeshFormat mesh_format_of(Format f) {
+  switch (f) {
+    case Format::obj_mesh: return MeshFormat::obj;
+    case Format::off: return MeshFormat::off;
+    case Format::om: return MeshFormat::om;
+    default: return MeshFormat::ply;
+  }
+}
+
+std::string names_that_write(bool curve, bool surface, bool mesh) {
+  std::string out;
+  for (const FormatInfo& f : kFormats) {
+    if (f.format == Format::obj_freeform) continue;  // .obj is listed once
+    const bool ok = (curve && f.writes_curves) || (surface && f.writes_surfaces) || (mesh && f.writes_meshes) ||
+                    (f.format == Format::obj_mesh && curve);
+    if (!ok) continue;
+    if (!out.empty()) out += ", ";
+    out += f.extension;
+  }
+  return out;
+}
+
 }  // namespace
 
-const char* to_string(Format f) {
-  switch (f) {
-    case Format::json: return "JSON model";
-    case Format::obj_mesh: return "OBJ mesh";
-    case Format::obj_freeform: return "OBJ free-form";
-    case Format::off: return "OFF mesh";
-    case Format::om: return "OpenMesh .om";
-    case Format::ply: return "PLY mesh";
-    case Format::svg: return "SVG drawing";
-  }
-  return "?";
+std::span<const FormatInfo> format_table() { return kFormats; }
+
+const FormatInfo& format_info(Format f) {
+  for (const FormatInfo& i : kFormats)
+    if (i.format == f) return i;
+  return kFormats[0];
 }
 
-Format format_for_output(const std::string& path, Format input, bool freeform) {
-  const std::string e = extension(path);
-  if (e == ".json") return Format::json;
-  if (e == ".obj") return freeform || input == Format::obj_freeform ? Format::obj_freeform : Format::obj_mesh;
-  if (e == ".off") return Format::off;
-  if (e == ".om") return Format::om;
-  if (e == ".ply") return Format::ply;
-  if (e == ".svg") return Format::svg;
-  throw UsageError(path + ": unknown output format '" + e +
-                   "' (use .json, .obj, .off, .om, .ply or .svg)");
+const char* to_string(Format f) { return format_info(f).description; }
+
+const char* content_name(const Document& d) {
+  return d.is_curve() ? "curve" : d.is_surface() ? "surface" : "mesh";
 }
 
 Document read_document(const std::string& path, const ReadOptions& opt) {
-  const std::string e = extension(path);
-  MeshDefaults defaults;
-  defaults.degree_u = opt.degree_u;
-  defaults.degree_v = opt.degree_v;
-  if (e == ".json") return {load_json_model(path), Format::json};
-  if (e == ".obj") {
-    std::string text = read_file(path);
-    if (looks_like_obj_freeform(text)) return {read_obj_freeform(text, path), Format::obj_freeform};
-    return {load_mesh_surface(path, defaults), Format::obj_mesh};
+  const std::string name = display_name(path);
+  const FormatInfo* f = find_format(path, opt.format, "input");
+  if (!f || !f->readable) {
+    if (path != "-" && !opt.format && !std::filesystem::exists(path)) throw IoError(path + ": no such file");
+    throw UsageError(name + ": unknown input format '" + (opt.format ? *opt.format : extension(path)) +
+                     "' (nurbsub reads .json, .obj, .off, .om and .ply)");
   }
-  if (e == ".off") return {load_mesh_surface(path, defaults), Format::off};
-  if (e == ".om") return {load_mesh_surface(path, defaults), Format::om};
-  if (e == ".ply") return {load_mesh_surface(path, defaults), Format::ply};
-  if (!std::filesystem::exists(path)) throw IoError(path + ": no such file");
-  throw UsageError(path + ": unknown input format '" + e + "' (use .json, .obj, .off, .om or .ply)");
+  if (f->format == Format::om) {
+    if (path == "-") throw UsageError("<stdin>: .om is read from a file, not from standard input");
+    return {Format::om, MeshPtr(new Mesh(read_mesh(path))), name};
+  }
+  const FileBytes file(path);
+  const std::string_view bytes = file.text();
+  if (f->format == Format::json) {
+    check_looks_like(bytes, Format::json, name);
+    Model m = read_json_model(std::string(bytes), name);
+    if (is_curve(m)) return {Format::json, std::move(std::get<Curve>(m)), name};
+    return {Format::json, std::move(std::get<Surface>(m)), name};
+  }
+  if (f->format == Format::obj_mesh) {
+    check_looks_like(bytes, Format::obj_mesh, name);
+    const std::string text(bytes);
+    if (looks_like_obj_freeform(text)) {
+      Model m = read_obj_freeform(text, name);
+      if (is_curve(m)) return {Format::obj_freeform, std::move(std::get<Curve>(m)), name};
+      return {Format::obj_freeform, std::move(std::get<Surface>(m)), name};
+    }
+  } else {
+    check_looks_like(bytes, f->format, name);
+  }
+  auto text = std::make_shared<MeshText>(f->format == Format::obj_mesh ? parse_obj(bytes, name)
+                                          : f->format == Format::off    ? parse_off(bytes, name)
+                                                                        : parse_ply(bytes, name));
+  Document d{f->format, MeshPtr(new Mesh(build_mesh(*text, name))), name};
+  d.element_line = [text](MeshElementError::Element e, int index) {
+    const LineTable& lines = e == MeshElementError::Element::vertex ? text->vertex_lines : text->face_lines;
+    return index >= 0 && std::size_t(index) < lines.size() ? lines[std::size_t(index)] : 0;
+  };
+  return d;
 }
 
-void write_document(const std::string& path, Format format, const Model& model,
-                    const std::vector<Curve>& levels) {
+Format output_format(const std::string& path, const Document& doc, const WriteOptions& opt) {
+  const FormatInfo* f = find_format(path, opt.format, "output");
+  const std::string name = path == "-" ? "<stdout>" : path;
+  const std::string can = names_that_write(doc.is_curve(), doc.is_surface(), doc.is_mesh());
+  if (!f)
+    throw UsageError(name + ": unknown output format '" + (opt.format ? *opt.format : extension(path)) +
+                     "' (a " + content_name(doc) + " can be written as " + can + ")");
+  Format out = f->format;
+  if (out == Format::obj_mesh) {
+    if (doc.is_curve()) {
+      if (opt.polygon_mesh)
+        throw UsageError(name + ": a curve has no polygon mesh; without --polygon-mesh, .obj holds it as OBJ free-form");
+      out = Format::obj_freeform;
+    } else if (doc.is_surface()) {
+      if (!opt.polygon_mesh) out = Format::obj_freeform;
+    } else if (opt.freeform) {
+      out = Format::obj_freeform;
+    }
+  }
+  const FormatInfo& i = format_info(out);
+  const bool ok = (doc.is_curve() && i.writes_curves) || (doc.is_surface() && i.writes_surfaces) ||
+                  (doc.is_mesh() && i.writes_meshes);
+  if (!ok)
+    throw UsageError(name + ": " + i.description + " cannot hold a " + content_name(doc) + "; a " +
+                     content_name(doc) + " can be written as " + can);
+  return out;
+}
+
+void write_document(const std::string& path, const Document& doc, const WriteOptions& opt) {
+  const Format format = output_format(path, doc, opt);
   switch (format) {
     case Format::json:
-      write_file_atomic(path, write_json_model(model));
+    case Format::obj_freeform: {
+      Model m;
+      if (doc.is_curve()) m = std::get<Curve>(doc.content);
+      else m = document_surface(doc);
+      write_output(path, format == Format::json ? write_json_model(m) : write_obj_freeform(m));
       return;
-    case Format::obj_freeform:
-      write_file_atomic(path, write_obj_freeform(model));
-      return;
+    }
     case Format::svg: {
-      if (!is_curve(model)) throw UsageError(path + ": SVG output is for curves; write surfaces as .obj, .off, .om, .ply or .json");
-      const Curve& c = std::get<Curve>(model);
-      std::vector<Curve> all = levels.empty() ? std::vector<Curve>{c} : levels;
-      write_file_atomic(path, curve_levels_svg(all, all.front(), 400));
+      const Curve& c = std::get<Curve>(doc.content);
+      const std::vector<Curve> all = opt.levels.empty() ? std::vector<Curve>{c} : opt.levels;
+      write_output(path, curve_levels_svg(all, all.front(), 400));
       return;
     }
     case Format::obj_mesh:
     case Format::off:
     case Format::om:
     case Format::ply:
-      if (!is_surface(model))
-        throw UsageError(path + ": a curve cannot be written as a mesh; use .json, .obj (free-form) or .svg");
-      save_mesh_surface(path, std::get<Surface>(model));
+      if (doc.is_mesh()) {
+        write_output(path, [&](std::FILE* f) { write_mesh(f, mesh_format_of(format), doc.mesh()); });
+      } else {
+        const Mesh mesh = surface_to_mesh(std::get<Surface>(doc.content));
+        write_output(path, [&](std::FILE* f) { write_mesh(f, mesh_format_of(format), mesh); });
+      }
       return;
+  }
+}
+
+InputError located(const Document& d, const InputError& e) {
+  std::string where = d.source;
+  if (const auto* m = dynamic_cast<const MeshElementError*>(&e)) {
+    const int line = d.element_line ? d.element_line(m->element, m->index) : 0;
+    if (line > 0) {
+      where += ':';
+      where += std::to_string(line);
+    }
+    where += ": ";
+    where += e.what();
+    return MeshElementError(m->element, m->index, where);
+  }
+  where += ": ";
+  where += e.what();
+  return InputError(where);
+}
+
+Surface document_surface(const Document& doc, const MeshDefaults& defaults) {
+  if (doc.is_surface()) return std::get<Surface>(doc.content);
+  if (doc.is_curve()) throw InputError(doc.source + ": a curve, not a surface");
+  try {
+    return mesh_to_surface(doc.mesh(), defaults);
+  } catch (const InputError& e) {
+    throw located(doc, e);
   }
 }
 

@@ -7,19 +7,13 @@
 
 #include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/kernel/numbers.hpp"
 
 namespace nurbsub {
 
 namespace {
 
 using json = nlohmann::json;
-
-// Shortest text that reads back as the same double (std::to_chars guarantees the round trip).
-std::string number_text(double x) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
 
 // Locations are written the way a reader looks them up in the file: u.knots[7], points[3][1].
 std::string member(const std::string& parent, std::string_view key) {
@@ -112,7 +106,7 @@ class Reader {
   std::vector<double> intervals(const json& j, const std::string& where) const {
     std::vector<double> h = numbers(j, where);
     for (std::size_t i = 0; i < h.size(); ++i)
-      if (h[i] < 0) fail(element(where, i), "interval " + number_text(h[i]) + " is negative");
+      if (h[i] < 0) fail(element(where, i), "interval " + shortest(h[i]) + " is negative");
     return h;
   }
 
@@ -147,8 +141,8 @@ class Reader {
     if (!given) {
       for (std::size_t i = 1; i < k.size(); ++i)
         if (k[i] < k[i - 1])
-          fail(element(kw, i), "knot " + number_text(k[i]) + " is less than the knot before it (" +
-                                   number_text(k[i - 1]) + "): knots must not decrease");
+          fail(element(kw, i), "knot " + shortest(k[i]) + " is less than the knot before it (" +
+                                   shortest(k[i - 1]) + "): knots must not decrease");
       int degree = dir.degree;
       dir = Direction::open_from_knots(degree, k);
       return r;
@@ -165,8 +159,8 @@ class Reader {
     for (std::size_t i = 0; i < k.size(); ++i) {
       double tolerance = 1e-9 * std::max(std::abs(k[i]), span);
       if (!(std::abs(from_intervals[i] - k[i]) <= tolerance))
-        fail(element(kw, i), "knot " + number_text(k[i]) + " disagrees with knots[0] + intervals = " +
-                                 number_text(from_intervals[i]) +
+        fail(element(kw, i), "knot " + shortest(k[i]) + " disagrees with knots[0] + intervals = " +
+                                 shortest(from_intervals[i]) +
                                  " (relative tolerance 1e-9); the intervals are authoritative, "
                                  "correct or remove the knots");
     }
@@ -249,7 +243,7 @@ class Reader {
 
   double weight(const json& j, const std::string& where) const {
     double w = number(j, where);
-    if (!(w > 0)) fail(where, "weight " + number_text(w) + " is not positive");
+    if (!(w > 0)) fail(where, "weight " + shortest(w) + " is not positive");
     return w;
   }
 
@@ -423,9 +417,8 @@ class Writer {
 
  private:
   void number(double x) {
-    char buf[32];
-    auto r = std::to_chars(buf, buf + sizeof buf, x);
-    std::string_view s(buf, std::size_t(r.ptr - buf));
+    char buf[kShortestChars];
+    std::string_view s(buf, std::size_t(write_shortest(buf, buf + sizeof buf, x) - buf));
     out_ += s;
     // Keep doubles recognisable as such ("1.0", not "1"); the value is the same either way.
     if (s.find_first_of(".e") == std::string_view::npos) out_ += ".0";

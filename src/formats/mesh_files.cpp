@@ -17,6 +17,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/formats/mesh_om.hpp"
 #include "mesh_text.hpp"
 
@@ -35,60 +36,6 @@ std::string lower_extension(const std::string& path) {
 }
 
 std::string system_reason() { return std::strerror(errno); }
-
-// A whole file's bytes. A regular file is mapped read-only instead of copied: a large mesh
-// file then costs no second copy and no fresh memory (which the kernel would have to zero):
-// its pages are those of the page cache. Anything else (an empty file, a pipe, a directory, a
-// file that cannot be mapped) is read into a string. (As with any mapping, a file that another
-// process truncates while it is read, or a disk error, ends the program with SIGBUS instead of
-// an error.)
-class FileBytes {
- public:
-  explicit FileBytes(const std::string& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) throw IoError("cannot open '" + path + "': " + system_reason());
-    struct stat st;
-    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-      const std::size_t size = std::size_t(st.st_size);
-      void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
-      if (p != MAP_FAILED) {
-        ::madvise(p, size, MADV_SEQUENTIAL);  // read once, front to back: read ahead far
-        map_ = p;
-        size_ = size;
-        ::close(fd);
-        return;
-      }
-    }
-    const bool ok = read_all(fd);
-    const std::string reason = ok ? std::string() : system_reason();
-    ::close(fd);
-    if (!ok) throw IoError("cannot read '" + path + "': " + reason);
-  }
-  ~FileBytes() {
-    if (map_) ::munmap(map_, size_);
-  }
-  FileBytes(const FileBytes&) = delete;
-  FileBytes& operator=(const FileBytes&) = delete;
-
-  std::string_view text() const {
-    return map_ ? std::string_view(static_cast<const char*>(map_), size_) : std::string_view(data_);
-  }
-
- private:
-  bool read_all(int fd) {
-    char chunk[1 << 16];
-    for (;;) {
-      const ssize_t got = ::read(fd, chunk, sizeof chunk);
-      if (got > 0) data_.append(chunk, std::size_t(got));
-      else if (got == 0) return true;
-      else if (errno != EINTR) return false;
-    }
-  }
-
-  void* map_ = nullptr;
-  std::size_t size_ = 0;
-  std::string data_;
-};
 
 // OBJ, OFF and PLY go through our own parsers.
 MeshText parse_file(const std::string& path, MeshFormat format) {
@@ -191,26 +138,7 @@ Mesh read_mesh(const std::string& path) {
 
 void write_mesh(const std::string& path, const Mesh& mesh) {
   const MeshFormat format = mesh_format(path);
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw IoError("cannot write '" + tmp + "': " + system_reason());
-  try {
-    write_mesh(f, format, mesh);
-  } catch (...) {
-    std::fclose(f);
-    std::remove(tmp.c_str());
-    throw;
-  }
-  if (std::fclose(f) != 0) {
-    const std::string reason = system_reason();
-    std::remove(tmp.c_str());
-    throw IoError("cannot write '" + tmp + "': " + reason);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string reason = system_reason();
-    std::remove(tmp.c_str());
-    throw IoError("cannot rename '" + tmp + "' to '" + path + "': " + reason);
-  }
+  write_file_atomic(path, [&](std::FILE* f) { write_mesh(f, format, mesh); });
 }
 
 Surface load_mesh_surface(const std::string& path, const MeshDefaults& defaults) {

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/kernel/numbers.hpp"
 #include "nurbsub/kernel/evaluate.hpp"
 
 namespace nurbsub {
@@ -18,12 +19,6 @@ struct Statement {
   std::size_t line = 0;
   std::vector<std::string_view> words;
 };
-
-std::string number_text(double x) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
@@ -265,7 +260,7 @@ class ObjReader {
                        std::to_string(vertices_.size()) + " vertices)");
     const auto& v = vertices_[std::size_t(idx)];
     if (e.rational && !(v[3] > 0))
-      fail(vertex_lines_[std::size_t(idx)], "weight " + number_text(v[3]) +
+      fail(vertex_lines_[std::size_t(idx)], "weight " + shortest(v[3]) +
                                                  " of a rational control point is not positive");
     return v;
   }
@@ -331,7 +326,7 @@ class ObjReader {
 
 // ---- Writing ----------------------------------------------------------------------------------
 
-void append_number(std::string& out, double x) { out += number_text(x); }
+void append_number(std::string& out, double x) { out += shortest(x); }
 
 // An open direction to write, with the periodic point each open point copies.
 struct OpenForm {

@@ -1,6 +1,7 @@
 #pragma once
 // Output through one big buffer (internal to the mesh layer): numbers are formatted in place,
 // the stream sees few large writes.
+#include "nurbsub/kernel/numbers.hpp"
 #include <algorithm>
 #include <bit>
 #include <cerrno>
@@ -34,9 +35,8 @@ class OutBuffer {
     buf_[used_++] = c;
   }
   void number(double x) {
-    room(32);
-    auto r = std::to_chars(buf_.data() + used_, buf_.data() + buf_.size(), x);
-    used_ = std::size_t(r.ptr - buf_.data());
+    room(kShortestChars);
+    used_ = std::size_t(write_shortest(buf_.data() + used_, buf_.data() + buf_.size(), x) - buf_.data());
   }
   void integer(long long x) {
     room(24);

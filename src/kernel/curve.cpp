@@ -82,13 +82,12 @@ PointArray apply_plan(const LevelPlan& plan, const PointArray& in) {
 }
 
 Curve subdivide(const Curve& c, const SubdivideOptions& opt) {
-  validate(c, "curve", opt.level.multiplicity != Multiplicity::grow);
+  validate(c, "curve", checks_multiplicity(opt.level.multiplicity));
   if (opt.levels < 0) throw InputError("the number of levels is negative");
   Curve cur = c;
   PointArray pts = c.rational() ? to_homogeneous(c.points, c.weights) : c.points;
   for (int l = 0; l < opt.levels; ++l) {
-    LevelOptions lo = opt.level;
-    if (l > 0) lo.ratios.clear();  // per-interval ratios refer to the input's intervals
+    const LevelOptions lo = l == 0 ? opt.level : later_level_options(opt.level);
     LevelPlan plan = plan_level(cur.knots, lo);
     pts = apply_plan(plan, pts);
     cur.knots = plan.output;

@@ -507,7 +507,7 @@ void check_options(const Direction& dir, const LevelOptions& opt) {
 }  // namespace
 
 LevelPlan plan_level(const Direction& dir, const LevelOptions& opt) {
-  validate(dir, "knots", opt.multiplicity != Multiplicity::grow);
+  validate(dir, "knots", checks_multiplicity(opt.multiplicity));
   check_options(dir, opt);
   LevelPlan plan;
   plan.input = dir;

@@ -1,5 +1,7 @@
 #include "nurbsub/mesh/knot_properties.hpp"
 
+#include "nurbsub/kernel/numbers.hpp"
+
 #include <bit>
 #include <charconv>
 #include <cstdint>
@@ -21,13 +23,6 @@ std::string cat(const T&... parts) {
   std::ostringstream s;
   (s << ... << parts);
   return s.str();
-}
-
-// Shortest text that reads back as the same double.
-std::string shortest(double x) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
 }
 
 bool same_bits(double a, double b) {
@@ -546,11 +541,10 @@ Mesh subdivide_in_place(const Mesh& mesh, const GridSurface& gs, const Subdivide
   const ConstGridView in = points_view(mesh, gs.grid);
   // The points were checked as they were read; what subdivide() adds is its policy's check of
   // the multiplicities.
-  const bool check_multiplicity = opt.level.multiplicity != Multiplicity::grow;
+  const bool check_multiplicity = checks_multiplicity(opt.level.multiplicity);
   validate(s.u, "surface (u)", check_multiplicity);
   validate(s.v, "surface (v)", check_multiplicity);
-  LevelOptions lo = opt.level;
-  lo.ratios.clear();  // as subdivide(): per-interval ratios are a curve option
+  const LevelOptions lo = later_level_options(opt.level);  // as subdivide(): one ratio
   const TensorLevel t = plan_tensor_level(s.u, s.v, lo);
   const Stencil &su = t.su, &sv = t.sv;
   const Direction &u = t.u.output, &v = t.v.output;

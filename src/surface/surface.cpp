@@ -104,7 +104,7 @@ TensorLevel plan_tensor_level(const Direction& u, const Direction& v, const Leve
 }
 
 Surface subdivide(const Surface& s, const SubdivideOptions& opt) {
-  validate(s, "surface", opt.level.multiplicity != Multiplicity::grow);
+  validate(s, "surface", checks_multiplicity(opt.level.multiplicity));
   if (opt.levels < 0) throw InputError("the number of levels is negative");
   if (opt.levels == 0) return s;
   Surface cur;
@@ -114,8 +114,8 @@ Surface subdivide(const Surface& s, const SubdivideOptions& opt) {
   // input, which would cost as much as the level itself.
   Grid g = s.rational() ? to_homogeneous(s.points, s.weights) : Grid();
   const Grid* in = s.rational() ? &g : &s.points;
-  LevelOptions lo = opt.level;
-  lo.ratios.clear();  // per-interval ratios are a curve option; surfaces use one ratio
+  // Per-interval ratios are a curve option: a surface uses the single ratio at every level.
+  const LevelOptions lo = later_level_options(opt.level);
   for (int l = 0; l < opt.levels; ++l) {
     TensorLevel t = plan_tensor_level(cur.u, cur.v, lo, opt.threads);
     g = apply_tensor(t.su, t.sv, *in, opt.threads);

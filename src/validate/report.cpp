@@ -55,7 +55,11 @@ std::string ValidationReport::summary() const {
 
   std::ostringstream s;
   for (const auto& name : order) {
-    if (std::find(passed.begin(), passed.end(), name) != passed.end()) s << "ok   " << name << '\n';
+    if (std::find(passed.begin(), passed.end(), name) != passed.end()) {
+      s << "ok   " << name;
+      if (auto d = details.find(name); d != details.end()) s << ": " << d->second;
+      s << '\n';
+    }
     for (const auto& i : failures)
       if (i.check == name) s << "FAIL " << name << ": " << i.message << format_elements(i) << '\n';
     for (const auto& i : notes)

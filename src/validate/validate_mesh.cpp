@@ -62,6 +62,10 @@ std::string count_of(std::size_t n, const char* singular, const char* plural) {
 class ReportBuilder {
  public:
   void pass(const char* check) { r_.passed.emplace_back(check); }
+  void pass(const char* check, std::string detail) {
+    r_.passed.emplace_back(check);
+    r_.details[check] = std::move(detail);
+  }
   void fail(const char* check, std::string msg, std::vector<int> ids = {}, std::string kind = {}) {
     r_.failures.push_back({check, std::move(msg), std::move(ids), std::move(kind)});
   }
@@ -205,7 +209,7 @@ void check_closed(const Mesh& mesh, const ValidationOptions& opt, ReportBuilder&
   if (!opt.expect_closed) {
     rb.note(kCheckClosed, "not compared (no expectation): " + state, std::move(border), "edge");
   } else if (*opt.expect_closed == closed) {
-    rb.pass(kCheckClosed);
+    rb.pass(kCheckClosed, closed ? "closed, as expected" : "open, as expected");
   } else if (*opt.expect_closed) {
     rb.fail(kCheckClosed, "expected a closed mesh, but " + state, std::move(border), "edge");
   } else {
@@ -221,7 +225,7 @@ void check_euler(const Mesh& mesh, const ValidationOptions& opt, ReportBuilder& 
   if (!opt.expect_euler)
     rb.note(kCheckEuler, "not compared (no expectation): " + state);
   else if (*opt.expect_euler == chi)
-    rb.pass(kCheckEuler);
+    rb.pass(kCheckEuler, std::to_string(chi) + ", as expected");
   else
     rb.fail(kCheckEuler, "expected " + std::to_string(*opt.expect_euler) + ", got " + state);
 }
@@ -234,7 +238,7 @@ void check_boundary_loops(const Mesh& mesh, const ValidationOptions& opt, Report
   if (!opt.expect_boundary_loops)
     rb.note(kCheckBoundaryLoops, "not compared (no expectation): " + state, std::move(reps), "edge");
   else if (*opt.expect_boundary_loops == n)
-    rb.pass(kCheckBoundaryLoops);
+    rb.pass(kCheckBoundaryLoops, std::to_string(n) + ", as expected");
   else
     rb.fail(kCheckBoundaryLoops, "expected " + std::to_string(*opt.expect_boundary_loops) + ", got " + state,
             std::move(reps), "edge");

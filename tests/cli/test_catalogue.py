@@ -12,7 +12,9 @@ CASES = json.loads((HERE / "catalogue.json").read_text())
 
 @pytest.mark.parametrize("case", CASES, ids=[c["file"] for c in CASES])
 def test_catalogue(run, case):
-    p = run("info", HERE / case["file"])
+    # `validate` reads the file as the main job does (a mesh as the grid surface it describes);
+    # `info` describes any mesh, grid or not.
+    p = run("validate", HERE / case["file"])
     assert p.returncode == case["exit"], p.stderr
     for w in case["words"]:
         assert w.lower() in p.stderr.lower(), f"'{w}' not in: {p.stderr}"

@@ -49,7 +49,7 @@ def test_rational_circle_stays_a_circle(run, tmp_path):
     out = tmp_path / "circle.json"
     run("subdivide", DATA / "curve-rational-circle.json", "-o", out, "--levels", "3", check=0)
     samples = tmp_path / "circle.obj"
-    run("evaluate", out, "-o", samples, "--samples", "400", "2", check=0)
+    run("evaluate", out, "-o", samples, "--samples", "401", check=0)
     for line in samples.read_text().splitlines():
         if line.startswith("v "):
             x, y, _ = map(float, line.split()[1:4])
@@ -70,7 +70,7 @@ def test_round_trip_through_mesh_formats_is_bit_exact(run, tmp_path, ext):
     first = tmp_path / "a.json"
     run("subdivide", DATA / "surface-small.json", "-o", first, check=0)
     mid, back = tmp_path / f"b.{ext}", tmp_path / "c.json"
-    run("convert", first, mid, check=0)
+    run("convert", first, mid, "--polygon-mesh", check=0)
     run("convert", mid, back, check=0)
     a, c = load_json(first), load_json(back)
     assert a["points"] == c["points"]

@@ -31,7 +31,8 @@ def test_meshlab_opens_the_output(run, tmp_path, sample, ext):
     ref = tmp_path / "ref.json"
     run("subdivide", DATA / sample, "-o", ref, check=0)
     out = tmp_path / f"out.{ext}"
-    run("subdivide", DATA / sample, "-o", out, check=0)
+    # A surface model to .obj is OBJ free-form unless --polygon-mesh asks for its control net.
+    run("subdivide", DATA / sample, "-o", out, "--polygon-mesh", check=0)
     verts, quads, lo, hi = expected(load_json(ref))
     ms = pymeshlab.MeshSet()
     ms.load_new_mesh(str(out))

@@ -65,18 +65,18 @@ TEST(TextRead, MissingFileDirectoryAndUnreadableFile_Messages) {
   TempDir dir;
   const std::string missing = dir.file("missing.obj");
   EXPECT_EQ(io_error([&] { read_mesh(missing); }),
-            "cannot open '" + missing + "': No such file or directory");
+            "cannot open " + missing + ": No such file or directory");
   EXPECT_EQ(io_error([&] { load_mesh_surface(missing, {}); }),
-            "cannot open '" + missing + "': No such file or directory");
+            "cannot open " + missing + ": No such file or directory");
   const std::string folder = dir.file("folder.off");
   ASSERT_EQ(::mkdir(folder.c_str(), 0755), 0);
-  EXPECT_EQ(io_error([&] { read_mesh(folder); }), "cannot read '" + folder + "': Is a directory");
+  EXPECT_EQ(io_error([&] { read_mesh(folder); }), "cannot read " + folder + ": Is a directory");
   if (::geteuid() != 0) {  // (root reads it anyway)
     const std::string locked = dir.file("locked.obj");
     write_text(locked, kTriangles);
     ASSERT_EQ(::chmod(locked.c_str(), 0), 0);
     EXPECT_EQ(io_error([&] { read_mesh(locked); }),
-              "cannot open '" + locked + "': Permission denied");
+              "cannot open " + locked + ": Permission denied");
   }
 }
 

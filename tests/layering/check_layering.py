@@ -1,7 +1,7 @@
 """Checks that no source of a layer includes a header of a layer it does not link.
 
 Usage: check_layering.py SRC_DIR LAYERS_FILE, where LAYERS_FILE has one line per layer,
-"name:dep;dep;...", as src/CMakeLists.txt records the links. Rules:
+"name:dep,dep,...", as src/CMakeLists.txt records the links. Rules:
 - "nurbsub/L/x.hpp" is allowed in layer K when L is K or K links L (directly or transitively),
   and the header exists as src/L/include/nurbsub/L/x.hpp;
 - any other quoted include must name an internal header beside the including file;
@@ -19,7 +19,7 @@ def main() -> int:
     for line in pathlib.Path(sys.argv[2]).read_text().split("\n"):
         if line.strip():
             name, _, rest = line.partition(":")
-            deps[name] = [d for d in rest.split(";") if d]
+            deps[name] = [d for d in rest.split(",") if d]
 
     def reach(layer, seen=None):
         seen = set() if seen is None else seen
@@ -83,7 +83,7 @@ def self_test() -> int:
         put("src/low/a.cpp", '#include "nurbsub/low/a.hpp"\n#include "inner.hpp"\n')
         put("src/high/include/nurbsub/high/b.hpp", '#include "nurbsub/low/a.hpp"\n')
         put("src/high/b.cpp", '#include "nurbsub/high/b.hpp"\n')
-        put("layers.txt", "low:\nhigh:low\n")
+        put("layers.txt", "low:\nhigh:low,other\nother:\n")
         run = lambda: subprocess.run([sys.executable, __file__, str(root / "src"), str(root / "layers.txt")],
                                      capture_output=True, text=True)
         clean = run()

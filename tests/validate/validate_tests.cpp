@@ -508,9 +508,9 @@ TEST(ValidationReport_Summary_OneLinePerOutcome, InCheckOrder) {
             "ok   finite coordinates\n"
             "ok   all quads\n"
             "ok   manifold\n"
-            "ok   closed\n"
-            "ok   euler\n"
-            "ok   boundary loops\n"
+            "ok   closed: open, as expected\n"
+            "ok   euler: 1, as expected\n"
+            "ok   boundary loops: 1, as expected\n"
             "FAIL zero-area faces: 1 face has zero area (|vector area| == 0 or < 1e-13 = 1e-14 * bbox "
             "diagonal^2) [faces 1]\n");
 }

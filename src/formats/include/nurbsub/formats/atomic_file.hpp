@@ -1,7 +1,11 @@
 #pragma once
 // Files written so that a reader never sees a half-written result: the content goes to a
-// temporary file in the target's directory, is flushed to disk and then renamed over the target.
+// temporary file in the target's directory (created by mkstemp, named TARGET.nurbsub-tmp-XXXXXX,
+// so no existing file is ever opened and concurrent writers never share one), is flushed to disk
+// and then renamed over the target, keeping the target's permission bits. This is the one writer
+// every output of the library goes through.
 #include <cstdio>
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -16,7 +20,38 @@ void write_file_atomic(const std::string& path, std::string_view content);
 // throws, the temporary is removed and the exception is passed on unchanged.
 void write_file_atomic(const std::string& path, const std::function<void(std::FILE*)>& writer);
 
-// The whole content of a file. Throws IoError naming the path.
+// An output by name: write_file_atomic to a file, or straight to standard output for "-"
+// (flushed; IoError names "<stdout>").
+void write_output(const std::string& path, std::string_view content);
+void write_output(const std::string& path, const std::function<void(std::FILE*)>& writer);
+
+// Makes SIGINT, SIGTERM and SIGHUP remove the temporaries being written before the process ends
+// as the signal would end it (signals that are ignored stay ignored). For programs: a library
+// does not install signal handlers on its own. The target of an interrupted write is untouched.
+void remove_temporaries_on_signals();
+
+// A whole file's bytes, the one whole-file reader. A regular file is mapped read-only instead of
+// copied: a large mesh file then costs no second copy and no fresh memory (which the kernel
+// would have to zero): its pages are those of the page cache. Anything else (an empty file, a
+// pipe such as standard input, a file that cannot be mapped) is read into memory. (As with any
+// mapping, a file that another process truncates while it is read, or a disk error, ends the
+// program with SIGBUS instead of an error.) "-" is standard input. Throws IoError naming the
+// path (a directory included).
+class FileBytes {
+ public:
+  explicit FileBytes(const std::string& path);
+  ~FileBytes();
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  std::string_view text() const;
+
+ private:
+  void* map_ = nullptr;
+  std::size_t size_ = 0;
+  std::string data_;
+};
+
+// The whole content of a file as a string (FileBytes, copied). Throws IoError naming the path.
 std::string read_file(const std::string& path);
 
 }  // namespace nurbsub

@@ -11,6 +11,7 @@
 //   binary), as OpenMesh's PLY reader goes through single precision.
 #include <cstdio>
 #include <string>
+#include <string_view>
 
 #include "nurbsub/mesh/knot_properties.hpp"
 

@@ -29,6 +29,19 @@ struct LevelOptions {
   Variant variant = Variant::three_point;
 };
 
+// The policy rules that every multi-level driver follows, in one place:
+// - whether the input's multiplicities are checked against the degree (the `grow` policy makes
+//   higher ones on purpose, so its output may be subdivided again);
+inline bool checks_multiplicity(Multiplicity m) { return m != Multiplicity::grow; }
+// - whether the output may repeat control points on purpose (zero-area faces on a mesh);
+inline bool may_repeat_points(Multiplicity m) { return m != Multiplicity::preserve; }
+// - the options of the levels after the first: per-interval ratios name the input's intervals,
+//   which the first level refines, so the later levels use the single ratio.
+inline LevelOptions later_level_options(LevelOptions opt) {
+  opt.ratios.clear();
+  return opt;
+}
+
 struct LevelPlan {
   Direction input;
   Direction output;

@@ -8,6 +8,7 @@
 //
 // validate_mesh() reads the mesh only, but the manifold check (CGAL PMP) attaches a temporary
 // property to it while it runs: do not validate the same Mesh object from two threads at once.
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,7 @@ struct ValidationIssue {
 
 struct ValidationReport {
   std::vector<std::string> passed;         // names of checks that passed
+  std::map<std::string, std::string> details;  // what a passed check found, e.g. "open, as expected"
   std::vector<ValidationIssue> failures;
   std::vector<ValidationIssue> notes;      // e.g. zero-area faces allowed by the policy
   bool ok() const;                         // no failures

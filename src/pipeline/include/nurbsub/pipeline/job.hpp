@@ -1,0 +1,59 @@
+#pragma once
+// One subdivision job, document to document, as the CLI runs it: the resource check before
+// anything is allocated, the levels (meshes through the mesh path, subdivide_mesh, models through
+// the curve and surface kernels), and validation of the result against what the input's topology
+// promises (closed where the input is closed, the same Euler characteristic and boundary loops).
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "nurbsub/formats/documents.hpp"
+#include "nurbsub/kernel/level.hpp"
+#include "nurbsub/validate/validate_mesh.hpp"
+
+namespace nurbsub {
+
+struct JobOptions {
+  int levels = 1;
+  LevelOptions level;
+  int threads = 1;        // surfaces and grid meshes: the result is the same for any number
+  MeshDefaults defaults;  // meshes without knot data: these degrees, uniform intervals
+  bool validate = true;   // surfaces and meshes: validate the result's mesh (CGAL)
+  bool check_self_intersections = false;
+  // Refuse jobs whose output has more control points than this; default: what fits in the
+  // memory available when the job starts.
+  std::optional<double> max_points;
+  // A surface model's result handed back as its mesh (the one validated, so that a mesh output
+  // does not build it twice).
+  bool result_as_mesh = false;
+  // Called as each phase starts ("subdivide" once per level, then "validate").
+  std::function<void(const char* phase, int level, int levels)> progress;
+};
+
+struct JobResult {
+  Document result;
+  std::vector<Curve> curve_levels;          // a curve's control polygon at levels 0 .. levels
+  std::optional<ValidationReport> report;   // when validated (notes included)
+};
+
+struct ResourceEstimate {
+  double points = 0;  // control points of the output
+  double bytes = 0;   // memory of the job at its peak, about
+};
+
+// What the job will need, from the input's size alone.
+ResourceEstimate estimate_resources(const Document& input, int levels);
+
+// Throws ResourceError, before anything is allocated, when the output would exceed
+// `opt.max_points` (or the available memory); the message says how to change the limit.
+void check_resources(const Document& input, const JobOptions& opt);
+
+// What the topology of a mesh promises every subdivision of it: closed exactly where it is
+// closed, the same Euler characteristic and number of boundary loops.
+ValidationOptions topology_expectations(const Mesh& input);
+
+// Runs the job. Throws InputError (located in the input file), ResourceError, ValidationError
+// (the report's summary) as the CLI reports them.
+JobResult run_job(Document input, const JobOptions& opt);
+
+}  // namespace nurbsub

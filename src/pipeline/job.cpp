@@ -1,0 +1,166 @@
+#include "nurbsub/pipeline/job.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "nurbsub/kernel/errors.hpp"
+
+namespace nurbsub {
+
+namespace {
+
+double available_memory_bytes() {
+  const long pages = sysconf(_SC_AVPHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 8e9;
+}
+
+// OpenMesh holds about 200 bytes per vertex of a quad mesh (points, connectivity, status and the
+// knot properties); the kernels keep about three arrays of homogeneous points besides.
+constexpr double kMeshBytesPerVertex = 200;
+
+// What a grid's topology (open, tube, torus) promises its mesh.
+ValidationOptions grid_expectations(const Surface& s) {
+  ValidationOptions v;
+  const int periodic = int(s.u.periodic) + int(s.v.periodic);
+  v.expect_closed = periodic == 2;
+  v.expect_euler = periodic == 0 ? 1 : 0;
+  v.expect_boundary_loops = periodic == 0 ? 1 : periodic == 1 ? 2 : 0;
+  return v;
+}
+
+ValidationReport checked(const Mesh& mesh, ValidationOptions v, const JobOptions& opt,
+                         const std::string& source) {
+  if (opt.progress) opt.progress("validate", opt.levels, opt.levels);
+  v.check_self_intersections = opt.check_self_intersections;
+  // grow and filter repeat control points on purpose, which makes zero-area faces.
+  v.allow_zero_area = may_repeat_points(opt.level.multiplicity);
+  ValidationReport r = validate_mesh(mesh, v);
+  if (!r.ok())
+    throw ValidationError("the subdivided mesh of " + source + " failed validation:\n" + r.summary());
+  return r;
+}
+
+SubdivideOptions level_options(const JobOptions& opt, int level) {
+  SubdivideOptions s;
+  s.levels = 1;
+  s.level = level == 0 ? opt.level : later_level_options(opt.level);
+  s.threads = opt.threads;
+  return s;
+}
+
+JobResult curve_job(Document in, const JobOptions& opt) {
+  JobResult r;
+  Curve c = std::move(std::get<Curve>(in.content));
+  validate(c, in.source, checks_multiplicity(opt.level.multiplicity));
+  r.curve_levels.push_back(c);
+  for (int l = 0; l < opt.levels; ++l) {
+    if (opt.progress) opt.progress("subdivide", l, opt.levels);
+    c = subdivide(c, level_options(opt, l));
+    r.curve_levels.push_back(c);
+  }
+  r.result = Document{in.format, std::move(c), in.source};
+  return r;
+}
+
+JobResult surface_job(Document in, const JobOptions& opt) {
+  JobResult r;
+  Surface s = std::move(std::get<Surface>(in.content));
+  validate(s, in.source, checks_multiplicity(opt.level.multiplicity));
+  const ValidationOptions expect = grid_expectations(s);
+  for (int l = 0; l < opt.levels; ++l) {
+    if (opt.progress) opt.progress("subdivide", l, opt.levels);
+    s = subdivide(s, level_options(opt, l));
+  }
+  if (!opt.validate && !opt.result_as_mesh) {
+    r.result = Document{in.format, std::move(s), in.source};
+    return r;
+  }
+  MeshPtr mesh(new Mesh(surface_to_mesh(s)));
+  if (opt.validate) r.report = checked(*mesh, expect, opt, in.source);
+  if (opt.result_as_mesh)
+    r.result = Document{Format::om, std::move(mesh), in.source};
+  else
+    r.result = Document{in.format, std::move(s), in.source};
+  return r;
+}
+
+JobResult mesh_job(Document in, const JobOptions& opt) {
+  JobResult r;
+  const ValidationOptions expect = topology_expectations(in.mesh());
+  MeshPtr cur = std::get<MeshPtr>(in.content);
+  for (int l = 0; l < opt.levels; ++l) {
+    if (opt.progress) opt.progress("subdivide", l, opt.levels);
+    try {
+      cur.reset(new Mesh(subdivide_mesh(*cur, level_options(opt, l), opt.defaults)));
+    } catch (const InputError& e) {
+      if (l == 0) throw located(in, e);  // the input's own elements: name the file and line
+      throw;
+    }
+  }
+  if (opt.levels == 0) {
+    // The input as the grid surface it describes: checked as a level would check it.
+    (void)document_surface(in, opt.defaults);
+  }
+  if (opt.validate) r.report = checked(*cur, expect, opt, in.source);
+  r.result = Document{in.format, std::move(cur), in.source};
+  return r;
+}
+
+}  // namespace
+
+ResourceEstimate estimate_resources(const Document& input, int levels) {
+  ResourceEstimate e;
+  const double growth = std::ldexp(1.0, levels);
+  if (input.is_curve()) {
+    const Curve& c = std::get<Curve>(input.content);
+    e.points = double(c.points.count + c.knots.degree) * growth;
+    e.bytes = e.points * 8 * (c.points.dim + 1) * 3;
+  } else if (input.is_surface()) {
+    const Surface& s = std::get<Surface>(input.content);
+    e.points = double(s.points.nu + s.u.degree) * double(s.points.nv + s.v.degree) * growth * growth;
+    e.bytes = e.points * (8 * (s.points.dim + 1) * 3 + kMeshBytesPerVertex);
+  } else {
+    // Each level splits every quad into four: about four times the vertices.
+    const Mesh& m = input.mesh();
+    e.points = double(m.n_vertices() + m.n_faces() + m.n_edges()) * growth * growth / 4 +
+               double(m.n_vertices());
+    e.bytes = e.points * (8 * 3 + kMeshBytesPerVertex) + double(m.n_vertices()) * kMeshBytesPerVertex;
+  }
+  return e;
+}
+
+void check_resources(const Document& input, const JobOptions& opt) {
+  if (opt.levels < 0) throw UsageError("the number of levels must be 0 or more");
+  const ResourceEstimate e = estimate_resources(input, opt.levels);
+  const double memory = available_memory_bytes();
+  const double bytes_per_point = e.points > 0 ? e.bytes / e.points : 1;
+  const double limit = opt.max_points ? *opt.max_points : memory / bytes_per_point;
+  if (e.points <= limit) return;
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << opt.levels << " level" << (opt.levels == 1 ? "" : "s") << " would make about " << e.points
+      << " control points (about " << e.bytes / 1e9 << " GB), above the limit of " << limit << " points";
+  if (!opt.max_points) msg << " set from the available memory (" << memory / 1e9 << " GB)";
+  msg << "; use --max-points to change it";
+  throw ResourceError(msg.str());
+}
+
+ValidationOptions topology_expectations(const Mesh& input) {
+  ValidationOptions v;
+  const int loops = boundary_loop_count(input);
+  v.expect_closed = loops == 0;
+  v.expect_euler = euler_characteristic(input);
+  v.expect_boundary_loops = loops;
+  return v;
+}
+
+JobResult run_job(Document input, const JobOptions& opt) {
+  check_resources(input, opt);
+  if (input.is_curve()) return curve_job(std::move(input), opt);
+  if (input.is_surface()) return surface_job(std::move(input), opt);
+  return mesh_job(std::move(input), opt);
+}
+
+}  // namespace nurbsub
