@@ -10,6 +10,7 @@
 #include <map>
 
 #include "nurbsub/formats/atomic_file.hpp"
+#include "nurbsub/formats/cad.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/evaluate.hpp"
@@ -82,6 +83,7 @@ void refuse_overwriting_input(const Files& f) {
 Document read_input(const Files& f) {
   ReadOptions r;
   r.format = f.input_format ? f.input_format : (f.input == "-" ? f.format : std::nullopt);
+  r.entity = f.entity;
   return read_document(f.input, r);
 }
 
@@ -90,6 +92,8 @@ WriteOptions write_options(const Files& f) {
   w.format = f.format;
   w.freeform = f.freeform;
   w.polygon_mesh = f.polygon_mesh;
+  w.picture = f.picture;
+  w.png_width = f.png_width;
   return w;
 }
 
@@ -212,6 +216,8 @@ int run_subdivide(const SubdivideArgs& a) {
   job.check_self_intersections = a.check_self_intersections;
   job.max_points = a.max_points;
   job.result_as_mesh = is_mesh_format(out_format);
+  // Pictures of a surface or mesh show every level side by side.
+  job.keep_surface_levels = out_format == Format::svg || out_format == Format::png;
   job.progress = [&](const char* phase, int level, int levels) {
     if (std::strcmp(phase, "validate") == 0) {
       ph.end("subdivide");
@@ -230,6 +236,7 @@ int run_subdivide(const SubdivideArgs& a) {
   ph.begin("writing " + a.files.output);
   WriteOptions wo = w;
   wo.levels = std::move(r.curve_levels);
+  wo.surface_levels = std::move(r.surface_levels);
   write_document(a.files.output, r.result, wo);
   ph.end("write");
   if (a.timings) ph.print();
@@ -253,7 +260,32 @@ int run_convert(const Files& f, const DegreeArgs& d) {
   return 0;
 }
 
+namespace {
+
+// A STEP or IGES input's entities, one line each, for `info`. Returns false when no entity is to
+// be described further: none was chosen with --entity and the file has no single one to read.
+bool print_cad_entities(const Files& f) {
+  const std::vector<CadEntity> list = list_cad_entities(f.input);
+  std::printf("file: %s (%s), %zu curve and surface entities\n", f.input.c_str(),
+              cad_format_of(f.input) == CadFormat::step ? "STEP" : "IGES", list.size());
+  for (const CadEntity& e : list)
+    std::printf("entity %d: %s %s: %s%s\n", e.index, e.label.c_str(), e.type.c_str(), e.supported ? "" : "refused: ",
+                e.detail.c_str());
+  if (f.entity != 0) return true;
+  try {
+    (void)read_cad_model(f.input, 0);
+    return true;
+  } catch (const InputError& e) {
+    std::printf("not described further: %s\n", e.what());
+    return false;
+  }
+}
+
+}  // namespace
+
 int run_info(const Files& f, const DegreeArgs& d) {
+  const bool cad = !f.input_format && f.input != "-" && cad_format_of(f.input);
+  if (cad && !print_cad_entities(f)) return 0;
   Document doc = read_input(f);
   std::printf("file: %s (%s)\n", doc.source.c_str(), to_string(doc.format));
   if (doc.is_curve()) {

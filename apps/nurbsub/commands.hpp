@@ -20,6 +20,9 @@ struct Files {
   bool force = false;                       // the output may overwrite the input
   bool freeform = false;                    // --freeform
   bool polygon_mesh = false;                // --polygon-mesh
+  int entity = 0;                           // --entity: of a STEP or IGES input (0: automatic)
+  NetPictureOptions picture;                // --isolines, --plain-faces: .svg/.png of a surface or mesh
+  int png_width = 1600;                     // --png-width
 };
 
 // --degree, --degree-u, --degree-v: for meshes without knot data only.

@@ -28,7 +28,7 @@ void add_degree_options(CLI::App* cmd, DegreeArgs& d) {
       ->check(CLI::Range(1, kMaxDegree));
 }
 
-const char* kFormats = "json, obj, off, om, ply or svg";
+const char* kFormats = "json, obj, off, om, ply, svg, png, step or iges";
 
 void add_format_options(CLI::App* cmd, Files& f, bool output) {
   if (output)
@@ -39,6 +39,22 @@ void add_format_options(CLI::App* cmd, Files& f, bool output) {
                                         "Input format (json, obj, off, ply); needed for standard input (-) "
                                         "unless --format names it");
   cmd->add_flag("--force", f.force, "Allow the output to overwrite the input");
+  cmd->add_option("--entity", f.entity,
+                  "STEP or IGES input: the curve or surface entity to read, as `nurbsub info` numbers them "
+                  "(default: the file's only B-spline surface, else its only B-spline curve)")
+      ->check(CLI::Range(1, 1 << 30));
+}
+
+// Pictures (.svg, .png) of surfaces and meshes.
+void add_picture_options(CLI::App* cmd, Files& f) {
+  cmd->add_option("--isolines", f.picture.isolines,
+                  "Picture of a surface or mesh: draw this many isolines of the exact surface per direction "
+                  "over every level (default 0)")
+      ->check(CLI::Range(0, 1000));
+  cmd->add_flag("--plain-faces", [&f](std::int64_t) { f.picture.colour_by_interval = false; },
+                "Picture of a surface or mesh: grey faces instead of colours by knot-interval area");
+  cmd->add_option("--png-width", f.png_width, "Width of a .png picture in pixels (default 1600)")
+      ->check(CLI::Range(16, 16384));
 }
 
 void add_obj_options(CLI::App* cmd, Files& f) {
@@ -63,9 +79,9 @@ int main(int argc, char** argv) {
   SubdivideArgs sub;
   std::string multiplicity = "preserve", variant = "three-point";
   auto* s = app.add_subcommand("subdivide", "Subdivide a curve, surface or quad-grid mesh");
-  s->add_option("input", sub.files.input, "Input file (.json, .obj, .off, .om, .ply; - for standard input)")->required();
+  s->add_option("input", sub.files.input, "Input file (.json, .obj, .off, .om, .ply, .step/.stp, .iges/.igs; - for standard input)")->required();
   s->add_option("-o,--output", sub.files.output,
-                "Output file; format by extension (.json, .obj, .off, .om, .ply, .svg; - for standard output)")
+                "Output file; format by extension (.json, .obj, .off, .om, .ply, .svg, .png, .step/.stp, .iges/.igs; - for standard output)")
       ->required();
   s->add_option("-l,--levels", sub.levels, "Number of levels (default 1)")->check(CLI::Range(0, 30));
   s->add_option("-r,--ratio", sub.level.ratio, "Where the new knot sits in each interval, in (0, 1) (default 0.5)")
@@ -94,6 +110,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   add_format_options(s, sub.files, true);
   add_obj_options(s, sub.files);
+  add_picture_options(s, sub.files);
   add_degree_options(s, sub.degree);
 
   Files conv;
@@ -103,6 +120,7 @@ int main(int argc, char** argv) {
   c->add_option("output", conv.output, "Output file; format by extension (- for standard output)")->required();
   add_format_options(c, conv, true);
   add_obj_options(c, conv);
+  add_picture_options(c, conv);
   add_degree_options(c, conv_degree);
 
   Files info;

@@ -892,8 +892,7 @@ Model read_cad_model(const std::string& path, int entity) {
                    std::to_string(curves.size()) + " B-spline curves; choose one with --entity N" + hint);
 }
 
-void write_cad_model(const std::string& path, const Model& model) {
-  const CadFormat format = format_of(path);
+std::string cad_text(const Model& model, CadFormat format, const std::string& path) {
   validate(model, path + ": model", true);
   if (dimension(model) > 3)
     throw InputError(path + ": the model has " + std::to_string(dimension(model)) +
@@ -920,7 +919,11 @@ void write_cad_model(const std::string& path, const Model& model) {
     throw InputError(path + ": OCCT cannot hold this model: " + e.GetMessageString());
   }
   collector().take();
-  write_file_atomic(path, text);
+  return text;
+}
+
+void write_cad_model(const std::string& path, const Model& model) {
+  write_file_atomic(path, cad_text(model, format_of(path), path));
 }
 
 }  // namespace nurbsub

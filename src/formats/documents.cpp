@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "nurbsub/formats/atomic_file.hpp"
+#include "nurbsub/formats/cad.hpp"
 #include "nurbsub/formats/json_model.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
 #include "nurbsub/formats/obj_freeform.hpp"
@@ -18,15 +19,27 @@ namespace nurbsub {
 
 namespace {
 
-constexpr std::array<FormatInfo, 7> kFormats{{
+constexpr std::array<FormatInfo, 10> kFormats{{
     {Format::json, "json", ".json", "JSON model", true, true, true, true},
     {Format::obj_mesh, "obj", ".obj", "OBJ mesh", true, false, true, true},
     {Format::obj_freeform, "obj", ".obj", "OBJ free-form", true, true, true, true},
     {Format::off, "off", ".off", "OFF mesh", true, false, true, true},
     {Format::om, "om", ".om", "OpenMesh .om", true, false, true, true},
     {Format::ply, "ply", ".ply", "PLY mesh", true, false, true, true},
-    {Format::svg, "svg", ".svg", "SVG drawing", false, true, false, false},
+    {Format::svg, "svg", ".svg", "SVG drawing", false, true, true, true},
+    {Format::png, "png", ".png", "PNG picture", false, false, true, true},
+    {Format::step, "step", ".step", "STEP (AP214) B-spline geometry", true, true, true, true},
+    {Format::iges, "iges", ".iges", "IGES B-spline geometry", true, true, true, true},
 }};
+
+// Other extensions of a format: the key find_format looks up instead.
+std::string canonical(const std::string& key) {
+  if (key == "stp") return "step";
+  if (key == "igs") return "iges";
+  return key;
+}
+
+CadFormat cad_of(Format f) { return f == Format::step ? CadFormat::step : CadFormat::iges; }
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -49,11 +62,12 @@ const FormatInfo* find_format(const std::string& path, const std::optional<std::
     if (!key.empty() && key[0] == '.') key.erase(0, 1);
   } else if (path == "-") {
     throw UsageError(std::string("standard ") + direction + " needs --format (json, obj, off, om, ply" +
-                     (std::strcmp(direction, "output") == 0 ? ", svg)" : ")"));
+                     (std::strcmp(direction, "output") == 0 ? ", svg, png, step, iges)" : ")"));
   } else {
     key = extension(path);
     if (!key.empty()) key.erase(0, 1);
   }
+  key = canonical(key);
   for (const FormatInfo& f : kFormats)
     if (key == f.name) return &f;
   return nullptr;
@@ -137,7 +151,16 @@ Document read_document(const std::string& path, const ReadOptions& opt) {
   if (!f || !f->readable) {
     if (path != "-" && !opt.format && !std::filesystem::exists(path)) throw IoError(path + ": no such file");
     throw UsageError(name + ": unknown input format '" + (opt.format ? *opt.format : extension(path)) +
-                     "' (nurbsub reads .json, .obj, .off, .om and .ply)");
+                     "' (nurbsub reads .json, .obj, .off, .om, .ply, .step/.stp and .iges/.igs)");
+  }
+  if (opt.entity != 0 && f->format != Format::step && f->format != Format::iges)
+    throw UsageError(name + ": --entity chooses an entity of a STEP or IGES file, not of " + to_string(f->format));
+  if (f->format == Format::step || f->format == Format::iges) {
+    // OCCT's readers read files by name.
+    if (path == "-") throw UsageError(std::string("<stdin>: ") + f->description + " is read from a file, not from standard input");
+    Model m = read_cad_model(path, opt.entity);
+    if (is_curve(m)) return {f->format, std::move(std::get<Curve>(m)), name};
+    return {f->format, std::move(std::get<Surface>(m)), name};
   }
   if (f->format == Format::om) {
     if (path == "-") throw UsageError("<stdin>: .om is read from a file, not from standard input");
@@ -212,10 +235,26 @@ void write_document(const std::string& path, const Document& doc, const WriteOpt
       write_output(path, format == Format::json ? write_json_model(m) : write_obj_freeform(m));
       return;
     }
-    case Format::svg: {
-      const Curve& c = std::get<Curve>(doc.content);
-      const std::vector<Curve> all = opt.levels.empty() ? std::vector<Curve>{c} : opt.levels;
-      write_output(path, curve_levels_svg(all, all.front(), 400));
+    case Format::svg:
+    case Format::png: {
+      if (doc.is_curve()) {  // SVG only: the table has no PNG for curves
+        const Curve& c = std::get<Curve>(doc.content);
+        const std::vector<Curve> all = opt.levels.empty() ? std::vector<Curve>{c} : opt.levels;
+        write_output(path, curve_levels_svg(all, all.front(), 400));
+        return;
+      }
+      const std::vector<Surface> all =
+          opt.surface_levels.empty() ? std::vector<Surface>{document_surface(doc)} : opt.surface_levels;
+      write_output(path, format == Format::svg ? surface_levels_svg(all, opt.picture)
+                                               : surface_levels_png(all, opt.png_width, opt.picture));
+      return;
+    }
+    case Format::step:
+    case Format::iges: {
+      Model m;
+      if (doc.is_curve()) m = std::get<Curve>(doc.content);
+      else m = document_surface(doc);
+      write_output(path, cad_text(m, cad_of(format), path == "-" ? "<stdout>" : path));
       return;
     }
     case Format::obj_mesh:

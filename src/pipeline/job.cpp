@@ -69,9 +69,11 @@ JobResult surface_job(Document in, const JobOptions& opt) {
   Surface s = std::move(std::get<Surface>(in.content));
   validate(s, in.source, checks_multiplicity(opt.level.multiplicity));
   const ValidationOptions expect = grid_expectations(s);
+  if (opt.keep_surface_levels) r.surface_levels.push_back(s);
   for (int l = 0; l < opt.levels; ++l) {
     if (opt.progress) opt.progress("subdivide", l, opt.levels);
     s = subdivide(s, level_options(opt, l));
+    if (opt.keep_surface_levels) r.surface_levels.push_back(s);
   }
   if (!opt.validate && !opt.result_as_mesh) {
     r.result = Document{in.format, std::move(s), in.source};
@@ -90,6 +92,7 @@ JobResult mesh_job(Document in, const JobOptions& opt) {
   JobResult r;
   const ValidationOptions expect = topology_expectations(in.mesh());
   MeshPtr cur = std::get<MeshPtr>(in.content);
+  if (opt.keep_surface_levels) r.surface_levels.push_back(document_surface(in, opt.defaults));
   for (int l = 0; l < opt.levels; ++l) {
     if (opt.progress) opt.progress("subdivide", l, opt.levels);
     try {
@@ -98,6 +101,7 @@ JobResult mesh_job(Document in, const JobOptions& opt) {
       if (l == 0) throw located(in, e);  // the input's own elements: name the file and line
       throw;
     }
+    if (opt.keep_surface_levels) r.surface_levels.push_back(mesh_to_surface(*cur, opt.defaults));
   }
   if (opt.levels == 0) {
     // The input as the grid surface it describes: checked as a level would check it.

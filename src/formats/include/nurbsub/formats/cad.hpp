@@ -49,4 +49,8 @@ Model read_cad_model(const std::string& path, int entity = 0);
 // more, or knots OCCT cannot hold (multiplicity above the degree inside), throw InputError.
 void write_cad_model(const std::string& path, const Model& model);
 
+// The text write_cad_model writes, for a file of `format` (`name` goes into errors and the STEP
+// header's file name); for writers that choose their own destination (standard output).
+std::string cad_text(const Model& model, CadFormat format, const std::string& name);
+
 }  // namespace nurbsub

@@ -1,8 +1,8 @@
 #pragma once
 // Every file format, in one table, and one reader and one writer for all of them. A document is
-// what a file holds: a curve or a surface model (JSON, OBJ free-form), or a mesh with its knot
-// properties (OBJ polygons, OFF, PLY, .om). A file is read once; `-` is standard input or output,
-// with the format named explicitly.
+// what a file holds: a curve or a surface model (JSON, OBJ free-form, STEP, IGES), or a mesh with
+// its knot properties (OBJ polygons, OFF, PLY, .om). SVG and PNG are pictures, written only. A
+// file is read once; `-` is standard input or output, with the format named explicitly.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -13,16 +13,17 @@
 #include <vector>
 
 #include "nurbsub/formats/model.hpp"
+#include "nurbsub/formats/svg.hpp"
 #include "nurbsub/mesh/knot_properties.hpp"
 
 namespace nurbsub {
 
-enum class Format { json, obj_mesh, obj_freeform, off, om, ply, svg };
+enum class Format { json, obj_mesh, obj_freeform, off, om, ply, svg, png, step, iges };
 
 struct FormatInfo {
   Format format;
-  const char* name;         // as given to --format: "json", "obj", "off", "om", "ply", "svg"
-  const char* extension;    // ".json", ...: the two OBJ formats share ".obj"
+  const char* name;         // as given to --format: "json", "obj", "off", "om", "ply", "svg", "png", "step", "iges"
+  const char* extension;    // ".json", ...: the two OBJ formats share ".obj"; .stp and .igs are aliases
   const char* description;  // "JSON model", "OBJ mesh", ...
   bool readable;
   bool writes_curves, writes_surfaces, writes_meshes;
@@ -64,6 +65,9 @@ struct ReadOptions {
   // The format by name (as --format takes it); required for "-", otherwise it overrides the
   // extension.
   std::optional<std::string> format;
+  // STEP and IGES: the entity to read (read_cad_model's index); 0: the file's only B-spline
+  // surface, else its only B-spline curve.
+  int entity = 0;
 };
 
 // Reads a whole file (or standard input for "-"). The format comes from `opt.format` or the
@@ -79,6 +83,11 @@ struct WriteOptions {
   bool freeform = false;      // .obj of a mesh document: OBJ free-form geometry of its grid surface
   bool polygon_mesh = false;  // .obj of a surface model: its control net as a polygon mesh
   std::vector<Curve> levels;  // .svg of a curve: the control polygons to draw with the exact curve
+  // .svg or .png of a surface or grid mesh: the levels to draw side by side (default: the
+  // document alone), and how (surface_levels_svg in svg.hpp).
+  std::vector<Surface> surface_levels;
+  NetPictureOptions picture;
+  int png_width = 1600;  // pixels
 };
 
 // The format a document is written in to `path`: from the options or the extension. A curve or

@@ -26,6 +26,9 @@ struct JobOptions {
   // A surface model's result handed back as its mesh (the one validated, so that a mesh output
   // does not build it twice).
   bool result_as_mesh = false;
+  // Surfaces and grid meshes: also hand back the grid surface of every level (levels 0 ..
+  // levels), for pictures that show the levels side by side.
+  bool keep_surface_levels = false;
   // Called as each phase starts ("subdivide" once per level, then "validate").
   std::function<void(const char* phase, int level, int levels)> progress;
 };
@@ -33,6 +36,7 @@ struct JobOptions {
 struct JobResult {
   Document result;
   std::vector<Curve> curve_levels;          // a curve's control polygon at levels 0 .. levels
+  std::vector<Surface> surface_levels;      // with keep_surface_levels: the grids at levels 0 .. levels
   std::optional<ValidationReport> report;   // when validated (notes included)
 };
 
