@@ -27,7 +27,7 @@ constexpr std::array<FormatInfo, 10> kFormats{{
     {Format::om, "om", ".om", "OpenMesh .om", true, false, true, true},
     {Format::ply, "ply", ".ply", "PLY mesh", true, false, true, true},
     {Format::svg, "svg", ".svg", "SVG drawing", false, true, true, true},
-    {Format::png, "png", ".png", "PNG picture", false, false, true, true},
+    {Format::png, "png", ".png", "PNG picture", false, true, true, true},
     {Format::step, "step", ".step", "STEP (AP214) B-spline geometry", true, true, true, true},
     {Format::iges, "iges", ".iges", "IGES B-spline geometry", true, true, true, true},
 }};
@@ -237,10 +237,11 @@ void write_document(const std::string& path, const Document& doc, const WriteOpt
     }
     case Format::svg:
     case Format::png: {
-      if (doc.is_curve()) {  // SVG only: the table has no PNG for curves
+      if (doc.is_curve()) {
         const Curve& c = std::get<Curve>(doc.content);
         const std::vector<Curve> all = opt.levels.empty() ? std::vector<Curve>{c} : opt.levels;
-        write_output(path, curve_levels_svg(all, all.front(), 400));
+        write_output(path, format == Format::svg ? curve_levels_svg(all, all.front(), 400)
+                                                 : curve_levels_png(all, all.front(), 400, opt.png_width));
         return;
       }
       const std::vector<Surface> all =

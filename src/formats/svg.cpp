@@ -480,6 +480,88 @@ Scene surface_scene(const std::vector<Surface>& levels, const NetPictureOptions&
 
 }  // namespace
 
+// The curve plot of curve_levels_svg as a drawing, for PNG: the same layout, colours and legend.
+Scene curve_scene(const std::vector<Curve>& levels, const Curve& exact, int samples) {
+  if (samples < 2) throw UsageError("the picture needs at least 2 samples of the curve, got " + std::to_string(samples));
+  validate(exact, "exact curve", false);
+  for (std::size_t k = 0; k < levels.size(); ++k) validate(levels[k], "level " + std::to_string(k), false);
+  std::vector<std::vector<XY>> polys;
+  for (const Curve& c : levels) polys.push_back(polygon(c));
+  const std::vector<XY> curve = sample(exact, samples);
+  double min_x = std::numeric_limits<double>::infinity(), max_x = -min_x, min_y = min_x, max_y = -min_x;
+  const auto grow = [&](const std::vector<XY>& ps) {
+    for (const XY& p : ps) {
+      min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x);
+      min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
+    }
+  };
+  grow(curve);
+  for (const auto& ps : polys) grow(ps);
+  double extent = std::max(max_x - min_x, max_y - min_y);
+  if (!(extent > 0) || !std::isfinite(extent)) extent = 1.0;
+  const double scale = kExtent / extent;
+  std::vector<std::string> labels{"exact curve (" + std::to_string(samples + 1) + " samples)"};
+  for (std::size_t k = 0; k < levels.size(); ++k) labels.push_back(level_label(k, levels[k]));
+  std::size_t longest = 0;
+  for (const auto& l : labels) longest = std::max(longest, l.size());
+  const double legend_w = 60.0 + 0.6 * kFont * double(longest);
+  const double legend_h = kRow * double(labels.size()) + kPad / 2;
+  const Canvas cv(min_x, max_y, scale, legend_h);
+  const auto at = [&](const XY& p) { return drawing::XY{cv.X(p.x), cv.Y(p.y)}; };
+
+  Scene scene;
+  scene.title = "nurbsub: control polygons by level and the exact curve";
+  scene.width = std::max((max_x - min_x) * scale, legend_w) + 2 * kPad;
+  scene.height = (max_y - min_y) * scale + 2 * kPad + legend_h;
+  Shape exact_line;
+  exact_line.role = "exact";
+  for (const XY& p : curve) exact_line.points.push_back(at(p));
+  exact_line.stroke = "#222222";
+  exact_line.stroke_width = 5;
+  exact_line.opacity = 0.55;
+  scene.shapes.push_back(std::move(exact_line));
+  for (std::size_t k = 0; k < polys.size(); ++k) {
+    const char* colour = kPalette[k % kPalette.size()];
+    const double stroke = std::max(1.0, 2.6 - 0.4 * double(k));
+    Shape line;
+    line.role = "level";
+    for (const XY& p : polys[k]) line.points.push_back(at(p));
+    line.stroke = colour;
+    line.stroke_width = stroke;
+    line.opacity = 0.9;
+    scene.shapes.push_back(std::move(line));
+    if (levels[k].points.count <= 400)
+      for (Index i = 0; i < levels[k].points.count; ++i) {
+        Shape dot;
+        dot.kind = Shape::circle;
+        dot.points = {at(polys[k][std::size_t(i)])};
+        dot.fill = colour;
+        dot.radius = 1.6 * stroke;
+        dot.opacity = 0.9;
+        scene.shapes.push_back(std::move(dot));
+      }
+  }
+  for (std::size_t r = 0; r < labels.size(); ++r) {
+    const double y = kPad / 2 + kRow * double(r) + kRow / 2;
+    Shape key;
+    key.role = "legend";
+    key.points = {{kPad, y}, {kPad + 40, y}};
+    key.stroke = r == 0 ? "#222222" : kPalette[(r - 1) % kPalette.size()];
+    key.stroke_width = r == 0 ? 5 : 3;
+    key.opacity = r == 0 ? 0.55 : 1.0;
+    scene.shapes.push_back(std::move(key));
+    Shape text;
+    text.kind = Shape::text;
+    text.role = "legend";
+    text.points = {{kPad + 52, y}};
+    text.fill = "#222222";
+    text.font_size = kFont;
+    text.label = labels[r];
+    scene.shapes.push_back(std::move(text));
+  }
+  return scene;
+}
+
 std::string surface_levels_svg(const std::vector<Surface>& levels, const NetPictureOptions& opt) {
   return drawing::to_svg(surface_scene(levels, opt));
 }
@@ -487,6 +569,11 @@ std::string surface_levels_svg(const std::vector<Surface>& levels, const NetPict
 std::string surface_levels_png(const std::vector<Surface>& levels, int pixels, const NetPictureOptions& opt) {
   if (!drawing::png_supported()) return drawing::to_png({}, pixels);  // throws, saying why
   return drawing::to_png(surface_scene(levels, opt), pixels);
+}
+
+std::string curve_levels_png(const std::vector<Curve>& levels, const Curve& exact, int samples, int pixels) {
+  if (!drawing::png_supported()) return drawing::to_png({}, pixels);  // throws, saying why
+  return drawing::to_png(curve_scene(levels, exact, samples), pixels);
 }
 
 bool png_available() { return drawing::png_supported(); }

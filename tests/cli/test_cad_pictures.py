@@ -207,7 +207,13 @@ def test_convert_surface_to_png_plain(run, tmp_path):
     assert {f.get("fill") for f in faces} == {"#dcdcdc"}
 
 
-def test_curve_png_is_refused_and_writes_nothing(run, tmp_path):
-    p = run("subdivide", DATA / "curve-cubic-nonuniform.json", "-o", tmp_path / "c.png")
-    assert p.returncode == USAGE and "PNG" in p.stderr and ".svg" in p.stderr
+def test_curve_levels_png(run, tmp_path):
+    out = tmp_path / "c.png"
+    run("subdivide", DATA / "curve-cubic-nonuniform.json", "-o", out, "--levels", "2", "--png-width", "500", check=0)
+    assert png_facts(out)[0] == 500
+
+
+def test_bad_png_width_is_refused_and_writes_nothing(run, tmp_path):
+    p = run("subdivide", DATA / "curve-cubic-nonuniform.json", "-o", tmp_path / "c.png", "--png-width", "5")
+    assert p.returncode == USAGE and "png-width" in p.stderr
     assert list(tmp_path.iterdir()) == []

@@ -47,6 +47,10 @@ std::string surface_levels_svg(const std::vector<Surface>& levels, const NetPict
 // a build without cairo (png_available() false) or for a width outside 16..16384.
 std::string surface_levels_png(const std::vector<Surface>& levels, int pixels,
                                const NetPictureOptions& opt = {});
+// The curve plot of curve_levels_svg as a PNG file (its bytes), `pixels` wide; the same
+// errors as surface_levels_png.
+std::string curve_levels_png(const std::vector<Curve>& levels, const Curve& exact, int samples, int pixels);
+
 bool png_available();
 
 }  // namespace nurbsub
