@@ -72,14 +72,16 @@ def faces_of(model):
 @pytest.mark.parametrize("ext", [".step", ".stp", ".iges", ".igs"])
 def test_convert_round_trips_a_surface_exactly(run, cad, tmp_path, ext):
     out, back = tmp_path / ("s" + ext), tmp_path / "back.json"
-    run("convert", DATA / "surface-small.json", out, check=0)
+    p = run("convert", DATA / "surface-small.json", out, check=0)
+    assert p.stdout == "" and p.stderr == ""  # OCCT's transfer statistics stay off the console
     text = out.read_text()
     if "st" in ext:
         assert text.startswith("ISO-10303-21;")
     else:  # IGES: 80-column records, the first of the start section (S in column 73)
         first = text.splitlines()[0]
         assert len(first) == 80 and first[72] == "S"
-    run("convert", out, back, check=0)
+    p = run("convert", out, back, check=0)
+    assert p.stdout == "" and p.stderr == ""
     src, res = load_json(DATA / "surface-small.json"), load_json(back)
     assert res["points"] == src["points"]
     assert res["u"]["knots"] == src["u"]["knots"] and res["v"]["knots"] == src["v"]["knots"]
