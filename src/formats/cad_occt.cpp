@@ -893,7 +893,12 @@ Model read_cad_model(const std::string& path, int entity) {
 }
 
 std::string cad_text(const Model& model, CadFormat format, const std::string& path) {
-  validate(model, path + ": model", true);
+  try {
+    validate(model, "model", true);
+  } catch (const InputError& e) {
+    // Typically multiplicities above the degree (--multiplicity grow), which B-spline entities cannot hold.
+    throw InputError(path + ": cannot be written as " + format_name(format) + ": " + e.what());
+  }
   if (dimension(model) > 3)
     throw InputError(path + ": the model has " + std::to_string(dimension(model)) +
                      " coordinates per point; STEP and IGES hold at most 3");
