@@ -60,6 +60,13 @@ bool is_freeform_keyword(std::string_view kw) {
   return std::find(std::begin(words), std::end(words), kw) != std::end(words);
 }
 
+// An OBJ statement that goes on on the next line: its last character (before trailing white space)
+// is a backslash. Comments do not continue.
+bool ends_with_continuation(std::string_view line) {
+  const std::string_view t = trim(line);
+  return !t.empty() && t.back() == '\\' && t.front() != '#';
+}
+
 // The vertex index of an OBJ face corner that is not a number alone: v/vt, v//vn or v/vt/vn.
 // Only v matters, the others must still be numbers.
 long long slashed_index(std::string_view tok, const std::string& name, int line) {
@@ -103,8 +110,24 @@ MeshText parse_obj(std::string_view text, const std::string& name) {
   std::string_view line, body, tok;
   int largest = -1;  // corner
   std::size_t first_vertex_end = 0, first_face_end = 0;  // text offsets, for estimated_total
+  std::string joined;  // a statement continued over several lines by a trailing backslash
   while (lines.next(line)) {
-    const int ln = lines.number();
+    const int ln = lines.number();  // a continued statement is named by its first line
+    if (ends_with_continuation(line)) {
+      const std::string_view first = trim(line);
+      joined.assign(first.substr(0, first.size() - 1));  // without the backslash
+      std::string_view more;
+      while (lines.next(more)) {
+        joined += ' ';
+        if (!ends_with_continuation(more)) {
+          joined += more;
+          break;
+        }
+        const std::string_view m = trim(more);
+        joined.append(m.substr(0, m.size() - 1));
+      }
+      line = joined;
+    }
     if (skip_line(line, ln, t, name, body)) continue;
     Tokens tokens(body);
     tokens.next(tok);

@@ -4,6 +4,8 @@
 // comment (PLY), persistent properties (.om).
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <bit>
 #include <cerrno>
 #include <charconv>
@@ -96,6 +98,25 @@ void write_mesh_off(std::FILE* f, const Mesh& m) {
   out.flush();
 }
 
+namespace {
+
+// A colour for a face of parameter area `area` (the largest being `largest`): zero-length strips
+// (multiple knots) in magenta, the rest from dark blue (small) through green to yellow (largest),
+// on a logarithmic scale over three decades.
+std::array<unsigned char, 3> area_colour(double area, double largest) {
+  if (!(area > 0) || !(largest > 0)) return {255, 0, 255};
+  const double t = std::clamp(1.0 + std::log10(area / largest) / 3.0, 0.0, 1.0);
+  constexpr double stops[4][3] = {{40, 30, 120}, {30, 130, 140}, {90, 190, 80}, {250, 230, 40}};
+  const double x = t * 3;
+  const int i = std::min(int(x), 2);
+  const double f = x - i;
+  std::array<unsigned char, 3> c;
+  for (int k = 0; k < 3; ++k) c[std::size_t(k)] = static_cast<unsigned char>(std::lround(stops[i][k] * (1 - f) + stops[i + 1][k] * f));
+  return c;
+}
+
+}  // namespace
+
 void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary) {
   require_compact(m);
   for (auto face : m.faces())
@@ -117,21 +138,64 @@ void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary) {
       out.ch('\n');
     }
   }
+  // What MeshLab keeps of a PLY file's attributes: per-face quality (the face's parameter area
+  // h_u x h_v) and colour (a map of that area), per-vertex quality (for even degrees).
+  const KnotAreas areas = knot_areas(m);
+  const bool face_quality = !areas.face.empty(), vertex_quality = !areas.vertex.empty();
+  const double largest = face_quality ? *std::max_element(areas.face.begin(), areas.face.end()) : 0.0;
   out.text("element vertex ");
   out.integer(static_cast<long long>(m.n_vertices()));
-  out.text("\nproperty double x\nproperty double y\nproperty double z\nelement face ");
+  out.text("\nproperty double x\nproperty double y\nproperty double z\n");
+  if (vertex_quality) out.text("property double quality\n");
+  out.text("element face ");
   out.integer(static_cast<long long>(m.n_faces()));
-  out.text("\nproperty list uchar int vertex_indices\nend_header\n");
-  if (binary) {
-    for (auto v : m.vertices())
-      for (int c = 0; c < 3; ++c) out.little_endian(m.point(v)[c]);
-    for (auto face : m.faces()) {
+  out.text("\nproperty list uchar int vertex_indices\n");
+  if (face_quality) out.text("property double quality\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n");
+  out.text("end_header\n");
+  for (auto v : m.vertices()) {
+    const auto& p = m.point(v);
+    if (binary) {
+      for (int c = 0; c < 3; ++c) out.little_endian(p[c]);
+      if (vertex_quality) out.little_endian(areas.vertex[std::size_t(v.idx())]);
+    } else {
+      for (int c = 0; c < 3; ++c) {
+        if (c) out.ch(' ');
+        out.number(p[c]);
+      }
+      if (vertex_quality) {
+        out.ch(' ');
+        out.number(areas.vertex[std::size_t(v.idx())]);
+      }
+      out.ch('\n');
+    }
+  }
+  for (auto face : m.faces()) {
+    const std::size_t k = std::size_t(face.idx());
+    const std::array<unsigned char, 3> rgb = face_quality ? area_colour(areas.face[k], largest)
+                                                          : std::array<unsigned char, 3>{};
+    if (binary) {
       out.little_endian(static_cast<unsigned char>(m.valence(face)));
       for (auto v : m.fv_range(face)) out.little_endian(std::int32_t(v.idx()));
+      if (face_quality) {
+        out.little_endian(areas.face[k]);
+        for (unsigned char c : rgb) out.little_endian(c);
+      }
+    } else {
+      out.integer(static_cast<long long>(m.valence(face)));
+      for (auto v : m.fv_range(face)) {
+        out.ch(' ');
+        out.integer(v.idx());
+      }
+      if (face_quality) {
+        out.ch(' ');
+        out.number(areas.face[k]);
+        for (unsigned char c : rgb) {
+          out.ch(' ');
+          out.integer(c);
+        }
+      }
+      out.ch('\n');
     }
-  } else {
-    points_as_text(out, m, "");
-    faces_counted_as_text(out, m);
   }
   out.flush();
 }

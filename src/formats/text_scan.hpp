@@ -44,14 +44,18 @@ inline std::string_view trim(std::string_view s) {
 }
 
 // Lines of a text, numbered from 1, without their "\n" or "\r\n", a leading UTF-8 BOM skipped.
+// A text with carriage returns and no line feed at all (old Mac OS line endings) is split at
+// the carriage returns.
 class Lines {
  public:
   explicit Lines(std::string_view text) : rest_(text), begin_(text.data()) {
     if (rest_.size() >= 3 && std::memcmp(rest_.data(), "\xEF\xBB\xBF", 3) == 0) rest_.remove_prefix(3);
+    if (!std::memchr(rest_.data(), '\n', rest_.size()) && std::memchr(rest_.data(), '\r', rest_.size()))
+      end_ = '\r';
   }
   bool next(std::string_view& line) {
     if (rest_.empty()) return false;
-    const void* nl = std::memchr(rest_.data(), '\n', rest_.size());
+    const void* nl = std::memchr(rest_.data(), end_, rest_.size());
     const std::size_t len = nl ? std::size_t(static_cast<const char*>(nl) - rest_.data()) : rest_.size();
     line = rest_.substr(0, len);
     rest_.remove_prefix(nl ? len + 1 : len);
@@ -67,6 +71,7 @@ class Lines {
   std::string_view rest_;
   const char* begin_;
   int number_ = 0;
+  char end_ = '\n';  // the character that ends a line
 };
 
 enum class Number { ok, not_a_number, out_of_range };

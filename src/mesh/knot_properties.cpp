@@ -383,6 +383,49 @@ GridSurface read_grid_surface(const Mesh& mesh, const MeshDefaults& defaults,
 
 bool has_knot_data(const Mesh& mesh) { return knot_text(mesh).has_value(); }
 
+KnotAreas knot_areas(const Mesh& mesh) {
+  KnotAreas a;
+  if (!has_knot_data(mesh)) return a;
+  OpenMesh::EPropHandleT<double> e;
+  OpenMesh::VPropHandleT<double> pu, pv;
+  const bool edges = find_property(mesh, e, kEdgeIntervalProperty);
+  const bool has_u = find_property(mesh, pu, kUIntervalProperty);
+  const bool has_v = find_property(mesh, pv, kVIntervalProperty);
+  auto edge_h = [&](Mesh::EdgeHandle h) { return edges ? mesh.property(e, h) : std::nan(""); };
+  if (has_u || has_v) {
+    a.vertex.resize(mesh.n_vertices());
+    for (auto v : mesh.vertices()) {
+      double odd = 0;
+      int n = 0;
+      for (auto h : mesh.ve_range(v))
+        if (std::isfinite(edge_h(h))) {
+          odd += edge_h(h);
+          ++n;
+        }
+      const double mean_odd = n ? odd / n : 1.0;
+      a.vertex[std::size_t(v.idx())] =
+          (has_u ? mesh.property(pu, v) : mean_odd) * (has_v ? mesh.property(pv, v) : mean_odd);
+    }
+  }
+  a.face.resize(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    auto he = mesh.halfedge_handle(f);
+    const double h0 = edge_h(mesh.edge_handle(he)), h1 = edge_h(mesh.edge_handle(mesh.next_halfedge_handle(he)));
+    if (std::isfinite(h0) && std::isfinite(h1)) {
+      a.face[std::size_t(f.idx())] = h0 * h1;
+      continue;
+    }
+    double sum = 0;
+    int n = 0;
+    for (auto v : mesh.fv_range(f)) {
+      sum += a.vertex.empty() ? 0.0 : a.vertex[std::size_t(v.idx())];
+      ++n;
+    }
+    a.face[std::size_t(f.idx())] = n ? sum / n : 0.0;
+  }
+  return a;
+}
+
 std::optional<GridOrientation> stored_orientation(const Mesh& mesh) {
   const std::optional<std::string> text = knot_text(mesh);
   if (!text) return std::nullopt;

@@ -52,6 +52,18 @@ Surface mesh_to_surface(const Mesh& mesh, const MeshDefaults& defaults = {});
 Mesh subdivide_mesh(const Mesh& mesh, const SubdivideOptions& opt = {},
                     const MeshDefaults& defaults = {});
 
+// The parameter area of each face and vertex, for viewers (PLY quality and colour). An odd-degree
+// direction's interval belongs to edges, an even one's to points:
+// - face: the product of the intervals of two adjacent edges of the quad when both are odd, else
+//   the mean of its corners' vertex areas;
+// - vertex (only when some degree is even, else empty): the product of its u and v point
+//   intervals, an odd direction contributing the mean interval of the vertex's edges that carry one.
+// Empty when the mesh has no knot data.
+struct KnotAreas {
+  std::vector<double> face, vertex;
+};
+KnotAreas knot_areas(const Mesh& mesh);
+
 // Whether the mesh carries the "nurbsub:knots" mesh property.
 bool has_knot_data(const Mesh& mesh);
 
