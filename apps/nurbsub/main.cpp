@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/memory.hpp"
+#include "nurbsub/kernel/version.hpp"
 
 using namespace nurbsub;
 using namespace nurbsub::cli;
@@ -30,7 +31,7 @@ void add_read_options(CLI::App* cmd, ReadOptions& r) {
 int main(int argc, char** argv) {
   CLI::App app{"nurbsub: non-uniform B-spline subdivision (Cashman, Dodgson and Sabin's refine and smooth)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "nurbsub 0.1.0");
+  app.set_version_flag("--version", "nurbsub " NURBSUB_VERSION_STRING);
   app.fallthrough();  // so that --huge-pages may also follow the subcommand
   bool huge = false;
   app.add_flag("--huge-pages", huge,

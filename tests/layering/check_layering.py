@@ -3,7 +3,7 @@
 Usage: check_layering.py SRC_DIR LAYERS_FILE, where LAYERS_FILE has one line per layer,
 "name:dep;dep;...", as src/CMakeLists.txt records the links. Rules:
 - "nurbsub/L/x.hpp" is allowed in layer K when L is K or K links L (directly or transitively),
-  and the header exists as src/L/include/nurbsub/L/x.hpp;
+  and the header exists as src/L/include/nurbsub/L/x.hpp (or is configured from x.hpp.in there);
 - any other quoted include must name an internal header beside the including file;
 - public headers must not include internal ones (an installed header could not find them).
 Exits 1 and lists every violation.
@@ -53,7 +53,9 @@ def main() -> int:
                     if target not in allowed:
                         problems.append(f"{where}: includes {name}, but layer '{layer}' does not link "
                                         f"'{target}' (it links: {', '.join(sorted(reach(layer))) or 'none'})")
-                    elif not (src / target / "include" / name).is_file():
+                    elif not ((src / target / "include" / name).is_file() or
+                              (src / target / "include" / (name + ".in")).is_file()):
+                        # (a header configured by CMake from a template beside the public ones)
                         problems.append(f"{where}: {name} is not a public header of '{target}'")
                 elif "/" in name:
                     problems.append(f"{where}: includes {name}: neither a public header "
