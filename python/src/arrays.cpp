@@ -53,12 +53,14 @@ InArray<T> request(py::object arr, const std::string& what, int ndim, const char
 InArray<double> in_float64(py::handle obj, const std::string& what, int ndim) {
   py::module_ np = py::module_::import("numpy");
   py::object arr;
+  int given_ndim = -1;
   try {
+    given_ndim = np.attr("ndim")(obj).cast<int>();
     arr = np.attr("ascontiguousarray")(obj, py::arg("dtype") = np.attr("float64"));
   } catch (py::error_already_set& e) {
     throw py::value_error(what + ": not convertible to an array of numbers (" + std::string(e.what()) + ")");
   }
-  if (ndim == 0 || (ndim < 0 && py::int_(arr.attr("ndim")).cast<int>() == 0))
+  if (given_ndim == 0)
     arr = arr.attr("reshape")(py::make_tuple());  // ascontiguousarray makes 0-d arrays 1-d
   return request<double>(arr, what, ndim, "numbers");
 }

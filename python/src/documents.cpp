@@ -8,10 +8,18 @@
 
 namespace nurbsub::python {
 
+namespace {
+// A path given as str or os.PathLike (pathlib.Path), as a string.
+std::string path_string(const py::object& path) {
+  return py::str(py::module_::import("os").attr("fspath")(path));
+}
+}  // namespace
+
 void bind_documents(py::module_& m) {
   m.def(
       "read",
-      [](const std::string& path, int degree, std::optional<int> degree_u, std::optional<int> degree_v) {
+      [](const py::object& path_obj, int degree, std::optional<int> degree_u, std::optional<int> degree_v) {
+        const std::string path = path_string(path_obj);
         ReadOptions opt;
         opt.degree_u = degree_u.value_or(degree);
         opt.degree_v = degree_v.value_or(degree);
@@ -31,8 +39,9 @@ intervals of `degree` (or degree_u / degree_v) with clamped open sides. Returns 
 Surface. Raises OSError if the file cannot be read, ValueError if it is malformed.)");
   m.def(
       "write",
-      [](const py::object& model, const std::string& path, std::optional<bool> freeform,
+      [](const py::object& model, const py::object& path_obj, std::optional<bool> freeform,
          const std::vector<Curve>& levels) {
+        const std::string path = path_string(path_obj);
         Model mdl;
         if (py::isinstance<Curve>(model))
           mdl = model.cast<Curve>();
