@@ -20,16 +20,20 @@ void bind_documents(py::module_& m) {
       "read",
       [](const py::object& path_obj, int degree, std::optional<int> degree_u, std::optional<int> degree_v) {
         const std::string path = path_string(path_obj);
-        ReadOptions opt;
-        opt.degree_u = degree_u.value_or(degree);
-        opt.degree_v = degree_v.value_or(degree);
-        Document doc;
+        MeshDefaults defaults;
+        defaults.degree_u = degree_u.value_or(degree);
+        defaults.degree_v = degree_v.value_or(degree);
+        Surface surface;
         {
           py::gil_scoped_release release;
-          doc = read_document(path, opt);
+          Document doc = read_document(path);
+          if (doc.is_curve()) {
+            py::gil_scoped_acquire hold;
+            return py::cast(std::get<Curve>(std::move(doc.content)));
+          }
+          surface = document_surface(doc, defaults);
         }
-        if (is_curve(doc.model)) return py::cast(std::get<Curve>(std::move(doc.model)));
-        return py::cast(std::get<Surface>(std::move(doc.model)));
+        return py::cast(std::move(surface));
       },
       py::arg("path"), py::arg("degree") = 3, py::kw_only(), py::arg("degree_u") = py::none(),
       py::arg("degree_v") = py::none(),
@@ -42,27 +46,29 @@ Surface. Raises OSError if the file cannot be read, ValueError if it is malforme
       [](const py::object& model, const py::object& path_obj, std::optional<bool> freeform,
          const std::vector<Curve>& levels) {
         const std::string path = path_string(path_obj);
-        Model mdl;
+        Document doc;
+        doc.source = path;
         if (py::isinstance<Curve>(model))
-          mdl = model.cast<Curve>();
+          doc.content = model.cast<Curve>();
         else if (py::isinstance<Surface>(model))
-          mdl = model.cast<Surface>();
+          doc.content = model.cast<Surface>();
         else
           throw py::type_error("write: the model must be a nurbsub.Curve or nurbsub.Surface");
-        // .obj: free-form geometry for curves (they have no mesh), a polygonal mesh for surfaces
-        // unless freeform=True; the same rule as the CLI's --freeform.
-        const bool ff = freeform.value_or(is_curve(mdl));
-        const Format f = format_for_output(path, ff ? Format::obj_freeform : Format::json, ff);
+        // .obj: OBJ free-form geometry, as the CLI writes models; freeform=False writes a
+        // surface's control net as a polygon mesh (the CLI's --polygon-mesh).
+        WriteOptions opt;
+        opt.polygon_mesh = freeform.has_value() && !*freeform;
+        opt.levels = levels;
         py::gil_scoped_release release;
-        write_document(path, f, mdl, levels);
+        write_document(path, doc, opt);
       },
       py::arg("model"), py::arg("path"), py::kw_only(), py::arg("freeform") = py::none(),
       py::arg("levels") = std::vector<Curve>{},
       R"(Writes a Curve or Surface, the format chosen by the extension as the CLI chooses it: .json,
 .obj, .off, .om, .ply (surfaces as grid meshes with their knot data), .svg (curves: the control
-polygons of `levels`, a list of Curves, with the exact curve). freeform: for .obj, True writes
-OBJ free-form geometry (the default for curves), False a polygonal mesh (the default for
-surfaces). Written atomically: a temporary file renamed into place.)");
+polygons of `levels`, a list of Curves, with the exact curve). freeform: for .obj, free-form
+geometry is the default (as in the CLI); False writes a surface's control net as a polygon mesh
+(the CLI's --polygon-mesh). Written atomically: a temporary file renamed into place.)");
 }
 
 }  // namespace nurbsub::python

@@ -54,12 +54,11 @@ def test_write_matches_cli_convert(tmp, src, ext):
     ours, theirs = tmp / f"py{ext}", tmp / f"cli{ext}"
     model = nurbsub.read(DATA / src)
     nurbsub.write(model, ours)
-    # A curve has no mesh: write() makes .obj free-form for it, which the CLI is told with
-    # --freeform (without it the CLI refuses, as the next lines check).
-    flags = ["--freeform"] if isinstance(model, nurbsub.Curve) and ext == ".obj" else []
-    if flags:
-        assert run_cli("convert", DATA / src, theirs, check=False).returncode == 2
-        with pytest.raises(ValueError, match="a curve cannot be written as a mesh"):
+    # Models go to .obj as free-form geometry, as in the CLI; read() makes a grid mesh a Surface,
+    # so the CLI, which keeps a mesh a mesh, is told with --freeform.
+    flags = ["--freeform"] if src == "grid-crease.obj" and ext == ".obj" else []
+    if isinstance(model, nurbsub.Curve) and ext == ".obj":
+        with pytest.raises(ValueError, match="a curve has no polygon mesh"):
             nurbsub.write(model, tmp / "mesh.obj", freeform=False)
     run_cli("convert", DATA / src, theirs, *flags)
     assert ours.read_bytes() == theirs.read_bytes()
