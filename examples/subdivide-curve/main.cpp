@@ -35,6 +35,6 @@ int main(int argc, char** argv) {
   }
   std::printf("nurbsub %s: %ld -> %ld control points, %zu knots, largest deviation %.3g\n", kVersion,
               long(c.points.count), long(fine.points.count), fine.knots.knots().size(), worst);
-  if (argc > 1) write_document(argv[1], Format::json, Model(fine));
+  if (argc > 1) write_document(argv[1], Document{Format::json, fine, "subdivided curve"});
   return worst < 1e-12 && fine.points.count == 19 ? 0 : 1;
 }

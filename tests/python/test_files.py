@@ -56,12 +56,21 @@ def test_write_matches_cli_convert(tmp, src, ext):
     nurbsub.write(model, ours)
     # Models go to .obj as free-form geometry, as in the CLI; read() makes a grid mesh a Surface,
     # so the CLI, which keeps a mesh a mesh, is told with --freeform.
-    flags = ["--freeform"] if src == "grid-crease.obj" and ext == ".obj" else []
+    mesh_source = "cstype" not in (DATA / src).read_text(errors="replace")
+    flags = ["--freeform"] if ext == ".obj" and src.endswith(".obj") and mesh_source else []
     if isinstance(model, nurbsub.Curve) and ext == ".obj":
         with pytest.raises(ValueError, match="a curve has no polygon mesh"):
             nurbsub.write(model, tmp / "mesh.obj", freeform=False)
     run_cli("convert", DATA / src, theirs, *flags)
-    assert ours.read_bytes() == theirs.read_bytes()
+    if ext == ".om" and mesh_source:
+        # The CLI writes the mesh it read, its properties in the order they were read; write()
+        # the Surface's mesh: the same model, not the same bytes.
+        a, b = nurbsub.read(ours), nurbsub.read(theirs)
+        np.testing.assert_array_equal(a.points, b.points)
+        np.testing.assert_array_equal(a.knots_u, b.knots_u)
+        np.testing.assert_array_equal(a.knots_v, b.knots_v)
+    else:
+        assert ours.read_bytes() == theirs.read_bytes()
     # and what was written reads back to the same model
     if ext != ".svg":
         a, b = nurbsub.read(DATA / src), nurbsub.read(ours)
