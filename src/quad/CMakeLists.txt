@@ -1,0 +1,6 @@
+# Arbitrary closed quad (and, for the first level, polygon) meshes with extraordinary vertices:
+# flat topology, strips and knot data from OpenMesh properties, per-face refine-and-smooth
+# stages, pluggable rules at extraordinary vertices. Depends on the kernel and mesh layers.
+nurbsub_layer(quad
+  SOURCES topology.cpp quad_mesh.cpp ev_rules.cpp quad_level.cpp
+  PUBLIC_DEPS nurbsub_kernel nurbsub_mesh)

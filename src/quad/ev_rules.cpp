@@ -1,0 +1,120 @@
+// The shipped rules at extraordinary vertices.
+#include <array>
+#include <sstream>
+
+#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/quad/ev_rule.hpp"
+
+namespace nurbsub {
+namespace {
+
+class Unmodified final : public EvRule {
+ public:
+  std::string name() const override { return "unmodified"; }
+};
+
+class CatmullClark final : public EvRule {
+ public:
+  std::string name() const override { return "catmull-clark"; }
+  void check(int degree, int /*valence*/) const override {
+    if (degree != 3)
+      throw InputError("the catmull-clark rule is for degree 3 only (got degree " +
+                       std::to_string(degree) + "); use unmodified or bounded-curvature");
+  }
+  double multiplier(const EvTerm& t) const override {
+    return t.relation == EvRelation::self ? double(t.source_valence - 3) : 1.0;
+  }
+};
+
+// Table 1 of Cashman et al. 2009, by valence row and degree column (3, 5, 7, 9).
+struct Table1Row {
+  int valence;
+  std::array<double, 4> alpha, beta, gamma;
+};
+constexpr std::array<Table1Row, 5> kTable1{{
+    {3, {4.0 / 3, 4.0 / 3, 4.0 / 3, 4.0 / 3}, {1.2560, 1.1370, 1.1204, 1.1172},
+     {1.4012, 1.1003, 1.0758, 1.0608}},
+    {5, {2.6079, 8.0641, 13.574, 19.510}, {0.6499, 0.7919, 0.8152, 0.8339},
+     {0.6224, 0.7727, 0.8228, 0.8466}},
+    {6, {4.6412, 15.560, 29.347, 45.446}, {0.4364, 0.6048, 0.6417, 0.6770},
+     {0.4115, 0.5638, 0.6420, 0.6813}},
+    {8, {9.9085, 34.571, 68.153, 108.89}, {0.2321, 0.3604, 0.3979, 0.4421},
+     {0.2164, 0.3098, 0.3870, 0.4289}},
+    {20, {73.691, 269.09, 536.37, 866.17}, {0.0343, 0.0578, 0.0664, 0.0790},
+     {0.0317, 0.0430, 0.0605, 0.0695}},
+}};
+// Table 2: zeta for degrees 3, 5, ..., 13.
+constexpr std::array<double, 6> kZeta{0.0013, 0.0813, 0.1915, 0.3537, 0.5732, 0.8550};
+
+class BoundedCurvature final : public EvRule {
+ public:
+  std::string name() const override { return "bounded-curvature"; }
+  void check(int degree, int valence) const override {
+    if (degree < 3 || degree > 9 || degree % 2 == 0)
+      throw InputError("the bounded-curvature rule has published multipliers for degrees 3, 5, "
+                       "7 and 9 only (got degree " + std::to_string(degree) + ")");
+    if (!row(valence)) {
+      std::ostringstream m;
+      m << "the bounded-curvature rule has published multipliers for valences 3, 5, 6, 8 and "
+           "20 only (Cashman et al. 2009, Table 1): a vertex of valence "
+        << valence << " needs values from the paper's auxiliary material, which are not "
+                      "available here (see docs/quad-meshes.md)";
+      throw InputError(m.str());
+    }
+  }
+  double multiplier(const EvTerm& t) const override {
+    const Table1Row* r = row(t.source_valence);
+    if (!r) return 1.0;  // check() refuses these before planning
+    const std::size_t c = std::size_t((t.degree - 3) / 2);
+    switch (t.relation) {
+      case EvRelation::self: return r->alpha[c];
+      case EvRelation::edge: return r->beta[c];
+      case EvRelation::diagonal: return r->gamma[c];
+    }
+    return 1.0;
+  }
+  bool has_final_stage(int /*degree*/) const override { return true; }
+  void final_row(const EvRowContext& ctx, Row& row) const override {
+    if (ctx.target_valence != 3) return;
+    const double zeta = kZeta[std::size_t((ctx.degree - 3) / 2)];
+    const double th = ctx.theta;
+    row.clear();
+    row.push_back({ctx.target, th});
+    for (Index e : ctx.edge_neighbours) row.push_back({e, (1 - th) * (1 - zeta) / 3});
+    for (Index f : ctx.diagonal_neighbours) row.push_back({f, (1 - th) * zeta / 3});
+  }
+
+ private:
+  static const Table1Row* row(int valence) {
+    for (const auto& r : kTable1)
+      if (r.valence == valence) return &r;
+    return nullptr;
+  }
+};
+
+}  // namespace
+
+std::shared_ptr<const EvRule> unmodified_rule() { return std::make_shared<Unmodified>(); }
+std::shared_ptr<const EvRule> catmull_clark_rule() { return std::make_shared<CatmullClark>(); }
+std::shared_ptr<const EvRule> bounded_curvature_rule() {
+  return std::make_shared<BoundedCurvature>();
+}
+
+std::vector<std::string> ev_rule_names() {
+  return {"unmodified", "catmull-clark", "bounded-curvature"};
+}
+
+std::shared_ptr<const EvRule> ev_rule_from_string(const std::string& name) {
+  if (name == "unmodified") return unmodified_rule();
+  if (name == "catmull-clark") return catmull_clark_rule();
+  if (name == "bounded-curvature") return bounded_curvature_rule();
+  std::string m = "unknown EV rule '" + name + "' (choose one of:";
+  for (const auto& n : ev_rule_names()) m += " " + n;
+  throw UsageError(m + ")");
+}
+
+std::shared_ptr<const EvRule> default_ev_rule(int degree) {
+  return degree == 3 ? catmull_clark_rule() : unmodified_rule();
+}
+
+}  // namespace nurbsub

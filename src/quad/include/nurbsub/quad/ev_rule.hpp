@@ -1,0 +1,81 @@
+#pragma once
+// Rules at extraordinary vertices (EVs) as policies. A rule sees neighbourhoods and knots,
+// never points or the mesh type (as OpenSubdiv's Sdc): the level planner asks it for
+// multipliers while it builds each stage's weight table, lets it rewrite the rows it wants, and
+// asks it for an optional final stage. docs/quad-meshes.md explains the hooks, and
+// tests/quad/custom_rule_test.cpp is a worked example of a rule written outside the library.
+#include <memory>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "nurbsub/kernel/knots.hpp"
+
+namespace nurbsub {
+
+// How the target of a contribution relates to its source within one quad.
+enum class EvRelation { self, edge, diagonal };
+
+// One contribution of a quad to a target point, whose source is an EV (a vertex of valence
+// other than 4 in the array the stage reads).
+struct EvTerm {
+  int degree = 3;
+  int stage = 0;           // 0: refine, 1 .. (degree - 1) / 2: smoothing
+  int source_valence = 4;  // valence of the EV the contribution comes from
+  EvRelation relation = EvRelation::self;
+  // The quad's knot windows for the target point (refined intervals, nearest first, up to
+  // `degree` of them): along the quad's two directions, x forward (towards the quad), y back.
+  std::span<const double> x_u, y_u, x_v, y_v;
+};
+
+// A normalised row (source index, weight) of a smoothing stage or of the final stage, with the
+// target's neighbourhood in the refined mesh: its edge neighbours e[k] and diagonal
+// neighbours f[k] in order around it (f[k] between e[k] and e[k + 1]).
+struct EvRowContext {
+  int degree = 3;
+  int stage = 1;
+  Index target = 0;
+  int target_valence = 4;
+  std::span<const Index> edge_neighbours, diagonal_neighbours;
+  // Final stage only: the product over the level's stages of the target's normalised weight
+  // on itself.
+  double theta = 1.0;
+};
+using Row = std::vector<std::pair<Index, double>>;
+
+class EvRule {
+ public:
+  virtual ~EvRule() = default;
+  virtual std::string name() const = 0;
+  // Called once per level for every EV valence present; throws InputError when the rule has
+  // nothing for it (degree, valence).
+  virtual void check(int /*degree*/, int /*valence*/) const {}
+  // Scales a contribution from an EV before the row is normalised (1: the unmodified rule).
+  virtual double multiplier(const EvTerm& /*term*/) const { return 1.0; }
+  // Whether override_row is called (for rows of smoothing stages whose target is an EV or has
+  // an EV among its sources).
+  virtual bool overrides_rows() const { return false; }
+  virtual void override_row(const EvRowContext& /*ctx*/, Row& /*row*/) const {}
+  // A final stage after the smoothing stages: final_row is called for every EV of the refined
+  // mesh (its row starts as a copy); every other point is copied.
+  virtual bool has_final_stage(int /*degree*/) const { return false; }
+  virtual void final_row(const EvRowContext& /*ctx*/, Row& /*row*/) const {}
+};
+
+// All multipliers 1: the per-face rules of Cashman et al. as they stand.
+std::shared_ptr<const EvRule> unmodified_rule();
+// Degree 3 only: alpha = n - 3, beta = gamma = 1, which is exactly Catmull-Clark.
+std::shared_ptr<const EvRule> catmull_clark_rule();
+// Cashman et al. 2009 Table 1 (alpha, beta, gamma for n = 3, 5, 6, 8, 20 and d = 3, 5, 7, 9)
+// and Table 2 (zeta for the valence-3 final stage, d = 3 .. 13); other valences and degrees
+// are refused (their numbers are in the paper's auxiliary material, not available here).
+std::shared_ptr<const EvRule> bounded_curvature_rule();
+
+// "unmodified", "catmull-clark", "bounded-curvature"; UsageError naming the choices otherwise.
+std::shared_ptr<const EvRule> ev_rule_from_string(const std::string& name);
+std::vector<std::string> ev_rule_names();
+// The default: catmull-clark at degree 3, unmodified otherwise.
+std::shared_ptr<const EvRule> default_ev_rule(int degree);
+
+}  // namespace nurbsub

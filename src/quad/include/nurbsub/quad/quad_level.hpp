@@ -1,0 +1,58 @@
+#pragma once
+// One level of non-uniform refine-and-smooth on a closed polygon mesh with extraordinary
+// vertices (Cashman, Augsdoerfer, Dodgson, Sabin 2009, as restated in EXTRAORDINARY.md
+// Section 2): linear subdivision, then per stage and per refined point a normalised sum of
+// per-quad contributions whose weights come from knot windows walked around the mesh. The
+// stages are weight tables (Stage) built from topology and knots alone, applied to any point
+// type with apply_stages.
+#include <Eigen/SparseCore>
+#include <memory>
+
+#include "nurbsub/kernel/stage.hpp"
+#include "nurbsub/mesh/mesh_types.hpp"
+#include "nurbsub/quad/ev_rule.hpp"
+#include "nurbsub/quad/quad_mesh.hpp"
+#include "nurbsub/quad/topology.hpp"
+
+namespace nurbsub {
+
+struct QuadOptions {
+  int levels = 1;
+  int degree = 0;                         // 0: the mesh's "nurbsub:degree", else 3
+  std::shared_ptr<const EvRule> ev_rule;  // null: default_ev_rule(degree)
+  double ratio = 0.5;                     // new knot of strips without a "nurbsub:ratio"
+};
+
+struct QuadLevel {
+  int degree = 3;
+  PolyTopology output;                  // refine_topology of the input: all quads
+  std::vector<double> output_intervals;  // per output edge
+  // Applied in order to the input's points (one per input vertex) give one point per output
+  // vertex: "refine" (reads the input points), "smooth 1" .. "smooth m", and the rule's
+  // "final" stage if it has one.
+  std::vector<Stage> stages;
+};
+
+// Plans one level. Odd degree only (even degree at extraordinary vertices: not published for
+// non-uniform knots, EXTRAORDINARY.md Section 5). Throws InputError for a mesh with boundary,
+// an even degree, or what the rule refuses.
+QuadLevel plan_quad_level(const PolyTopology& input, const EdgeKnots& knots, int degree,
+                          const EvRule& rule);
+
+// The same from a mesh and its knot properties (read_edge_knots, with the options' degree,
+// rule and ratio).
+QuadLevel plan_quad_level(const Mesh& mesh, const QuadOptions& opt = {});
+
+// The whole level as one sparse matrix: output points = M * input points.
+Eigen::SparseMatrix<double, Eigen::RowMajor> quad_level_matrix(const QuadLevel& level);
+
+// opt.levels levels; the result carries its intervals ("nurbsub:interval"), its degree and,
+// for rational input, its weights, so it can be subdivided again. Rational data (a
+// "nurbsub:weight" property) are subdivided as (w x, w y, w z, w). Throws InputError naming
+// the element for unusable input.
+Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt = {});
+
+// A mesh on `t` (all quads) with the given points, faces in order, vertex i = point i.
+Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<double, 3>>& points);
+
+}  // namespace nurbsub

@@ -1,0 +1,88 @@
+#pragma once
+// Quad meshes with knot data as OpenMesh properties, read into flat topology and per-edge knots.
+//
+// Properties (all persistent, so OpenMesh's .om format stores them):
+// - EDGE "nurbsub:interval" (double): the knot interval of the edge's strip (absent: 1);
+// - HALFEDGE "nurbsub:ratio" (double): where the strip's new knot sits, as a fraction of the
+//   interval measured from the halfedge's first vertex (absent or NaN: the options' ratio,
+//   0.5 by default); the two halfedges of an edge hold r and 1 - r;
+// - MESH "nurbsub:degree" (int): the degree (odd for meshes with extraordinary vertices);
+// - VERTEX "nurbsub:weight" (double): rational weights (absent: polynomial).
+// Every edge of a strip must carry the bit-identical interval.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nurbsub/mesh/mesh_types.hpp"
+#include "nurbsub/quad/topology.hpp"
+
+namespace nurbsub {
+
+inline constexpr const char* kQuadIntervalProperty = "nurbsub:interval";
+inline constexpr const char* kQuadRatioProperty = "nurbsub:ratio";
+inline constexpr const char* kQuadDegreeProperty = "nurbsub:degree";
+inline constexpr const char* kQuadWeightProperty = "nurbsub:weight";
+
+// The mesh's connectivity with OpenMesh's vertex and edge indices; halfedges face by face,
+// each face starting at OpenMesh's face halfedge. Throws InputError naming the element for an
+// empty mesh, an isolated or non-manifold vertex, a boundary edge (meshes with boundary are
+// not handled yet), or a face with fewer than 3 sides.
+PolyTopology topology_from_mesh(const Mesh& mesh);
+
+// Knot data per edge: the interval and its split at the new knot. `left[e]` is the part at the
+// first vertex of the edge's canonical halfedge, `right[e]` the rest (interval - left, as the
+// curve kernel splits), so near(h) and far(h) below give the two parts seen from a halfedge.
+struct EdgeKnots {
+  std::vector<double> interval, left, right;
+  double near(const PolyTopology& t, Index h) const {
+    return t.canonical(h) ? left[t.edge[h]] : right[t.edge[h]];
+  }
+  double far(const PolyTopology& t, Index h) const {
+    return t.canonical(h) ? right[t.edge[h]] : left[t.edge[h]];
+  }
+};
+
+// Splits strip-constant intervals at a ratio per strip (measured along the strip's
+// orientation; `strip_ratio` empty: `ratio` everywhere). A strip that is not orientable only
+// takes 0.5. Throws InputError naming the strip's first edge otherwise.
+EdgeKnots split_intervals(const PolyTopology& t, const Strips& s, std::vector<double> interval,
+                          double ratio, const std::vector<double>& strip_ratio = {});
+
+// Reads and checks the mesh's knot data: intervals finite, positive and equal along every
+// strip (the error names the face and both edges), ratios inside (0, 1), consistent along each
+// strip and 0.5 on a non-orientable one. A face that is not a quad needs all its edges to have
+// one interval and the midpoint. Zero intervals (multiple knots) are refused for now.
+EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, const Strips& s,
+                          double default_ratio = 0.5);
+
+// The degree stored on the mesh, if any.
+std::optional<int> stored_degree(const Mesh& mesh);
+
+// Setters for the formats layer and for tests. Intervals: one per edge (OpenMesh index).
+// Strip intervals: every edge of the strip through `edge` gets `h`.
+void set_edge_intervals(Mesh& mesh, const std::vector<double>& per_edge);
+void set_strip_interval(Mesh& mesh, Mesh::EdgeHandle edge, double h);
+// Sets the ratio r on the halfedge (from its first vertex) and 1 - r on its opposite, for every
+// edge of its strip, following the strip's orientation.
+void set_strip_ratio(Mesh& mesh, Mesh::HalfedgeHandle halfedge, double r);
+void set_degree(Mesh& mesh, int degree);
+void set_weights(Mesh& mesh, const std::vector<double>& per_vertex);
+// Per-edge intervals as stored (1 where absent), per-halfedge ratios (NaN where absent),
+// weights (empty where absent).
+std::vector<double> edge_intervals(const Mesh& mesh);
+std::vector<double> halfedge_ratios(const Mesh& mesh);
+std::vector<double> vertex_weights(const Mesh& mesh);
+// Removes the quad knot properties (interval, ratio, degree, weight).
+void remove_quad_knot_data(Mesh& mesh);
+
+// Builds a mesh from plain polygons (vertex indices, 0-based), checking what OpenMesh's
+// add_face would silently drop or reject: an index out of range, a repeated corner, an edge
+// used by more than two faces (non-manifold edge), two faces running the same way along an
+// edge (named, with a note when the surface is not orientable at all), a vertex whose faces
+// form more than one fan (non-manifold vertex). Throws InputError naming the face, edge
+// (as its two vertex indices) or vertex.
+Mesh mesh_from_polygons(const std::vector<std::array<double, 3>>& points,
+                        const std::vector<std::vector<int>>& faces);
+
+}  // namespace nurbsub

@@ -1,0 +1,422 @@
+// Reading a mesh's connectivity and knot data into flat arrays, with every refusal naming the
+// element; setters and getters of the knot properties.
+#include "nurbsub/quad/quad_mesh.hpp"
+
+#include <OpenMesh/Core/Utils/PropertyManager.hh>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include "nurbsub/kernel/errors.hpp"
+
+namespace nurbsub {
+namespace {
+
+using VH = Mesh::VertexHandle;
+using EH = Mesh::EdgeHandle;
+using HH = Mesh::HalfedgeHandle;
+
+std::string edge_name(const Mesh& mesh, EH e) {
+  std::ostringstream m;
+  const HH h = mesh.halfedge_handle(e, 0);
+  m << "edge " << e.idx() << " (vertices " << mesh.from_vertex_handle(h).idx() << " - "
+    << mesh.to_vertex_handle(h).idx() << ")";
+  return m.str();
+}
+
+std::string edge_name(const PolyTopology& t, Index e) {
+  std::ostringstream m;
+  const Index h = t.edge_halfedge[e];
+  m << "edge " << e << " (vertices " << t.from[h] << " - " << t.to(h) << ")";
+  return m.str();
+}
+
+std::string num(double x) {
+  std::ostringstream m;
+  m.precision(17);
+  m << x;
+  return m.str();
+}
+
+// The OpenMesh halfedge that topology_from_mesh makes canonical: the one with a face, halfedge 0
+// of the edge when both have one.
+HH om_canonical(const Mesh& mesh, EH e) {
+  HH h = mesh.halfedge_handle(e, 0);
+  return mesh.is_boundary(h) ? mesh.halfedge_handle(e, 1) : h;
+}
+
+}  // namespace
+
+PolyTopology topology_from_mesh(const Mesh& mesh) {
+  if (mesh.n_faces() == 0) throw InputError("the mesh has no faces");
+  for (auto v : mesh.vertices()) {
+    if (mesh.is_isolated(v))
+      throw InputError("vertex " + std::to_string(v.idx()) + " is isolated (in no face)");
+    if (!mesh.is_manifold(v))
+      throw InputError("vertex " + std::to_string(v.idx()) +
+                       " is not manifold (its faces form more than one fan)");
+  }
+  PolyTopology t;
+  t.vertex_count = Index(mesh.n_vertices());
+  t.edge_count = Index(mesh.n_edges());
+  std::vector<Index> om2q(mesh.n_halfedges(), -1);
+  bool quads = true;
+  t.face_start.push_back(0);
+  for (auto f : mesh.faces()) {
+    Index n = 0;
+    for (HH h = mesh.halfedge_handle(f);; h = mesh.next_halfedge_handle(h)) {
+      om2q[std::size_t(h.idx())] = Index(t.from.size());
+      t.from.push_back(mesh.from_vertex_handle(h).idx());
+      t.edge.push_back(mesh.edge_handle(h).idx());
+      t.face_of.push_back(f.idx());
+      ++n;
+      if (mesh.next_halfedge_handle(h) == mesh.halfedge_handle(f)) break;
+    }
+    if (n < 3) throw InputError("face " + std::to_string(f.idx()) + " has fewer than 3 sides");
+    if (n != 4) quads = false;
+    t.face_start.push_back(Index(t.from.size()));
+  }
+  t.twin.resize(t.from.size());
+  for (auto f : mesh.faces())
+    for (HH h : mesh.fh_range(f))
+      t.twin[om2q[h.idx()]] = om2q[std::size_t(mesh.opposite_halfedge_handle(h).idx())];
+  t.edge_halfedge.resize(std::size_t(t.edge_count));
+  for (auto e : mesh.edges()) t.edge_halfedge[e.idx()] = om2q[om_canonical(mesh, e).idx()];
+  t.vertex_halfedge.resize(std::size_t(t.vertex_count));
+  t.valence.resize(std::size_t(t.vertex_count));
+  for (auto v : mesh.vertices()) {
+    Index out = -1;
+    for (HH h : mesh.voh_range(v))
+      if (!mesh.is_boundary(h)) {
+        out = om2q[h.idx()];
+        break;
+      }
+    t.vertex_halfedge[v.idx()] = out;
+    t.valence[v.idx()] = int(mesh.valence(v));
+  }
+  if (quads) {
+    t.face_start.clear();
+    t.face_of.clear();
+  }
+  return t;
+}
+
+EdgeKnots split_intervals(const PolyTopology& t, const Strips& s, std::vector<double> interval,
+                          double ratio, const std::vector<double>& strip_ratio) {
+  EdgeKnots k;
+  k.left.resize(interval.size());
+  k.right.resize(interval.size());
+  for (Index e = 0; e < t.edge_count; ++e) {
+    const Index st = s.of_edge[e];
+    double r = ratio;
+    if (!strip_ratio.empty() && !std::isnan(strip_ratio[st])) r = strip_ratio[st];
+    if (!(r > 0.0 && r < 1.0))
+      throw InputError("ratio " + num(r) + " for the strip through " + edge_name(t, e) +
+                       " is not inside (0, 1)");
+    if (!s.orientable[st] && r != 0.5)
+      throw InputError("the strip through " + edge_name(t, s.first_edge[st]) +
+                       " is not orientable (a Moebius band): only the midpoint (ratio 0.5) is "
+                       "defined there, got " + num(r));
+    // The same products for every edge of a strip, so equal intervals split into equal parts.
+    const double a = r * interval[e], b = interval[e] - a;
+    k.left[e] = s.flipped[e] ? b : a;
+    k.right[e] = s.flipped[e] ? a : b;
+  }
+  k.interval = std::move(interval);
+  return k;
+}
+
+EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, const Strips& s,
+                          double default_ratio) {
+  std::vector<double> interval = edge_intervals(mesh);
+  for (auto e : mesh.edges()) {
+    const double h = interval[e.idx()];
+    if (!std::isfinite(h))
+      throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is not finite");
+    if (h < 0) throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is negative");
+    if (h == 0)
+      throw InputError(edge_name(mesh, e) +
+                       ": interval 0 (a multiple knot) is not supported on quad meshes yet "
+                       "(it needs selective insertion per face, see docs/quad-meshes.md)");
+  }
+  for (Index f = 0; f < t.face_count(); ++f) {
+    const Index h0 = t.first_halfedge(f), n = t.face_size(f);
+    if (n == 4) {
+      for (Index k = 0; k < 2; ++k) {
+        const Index ea = t.edge[h0 + k], eb = t.edge[h0 + k + 2];
+        if (interval[ea] != interval[eb])
+          throw InputError("face " + std::to_string(f) + ": opposite edges " +
+                           edge_name(t, ea) + " and " + edge_name(t, eb) +
+                           " have different intervals " + num(interval[ea]) + " and " +
+                           num(interval[eb]) + " (intervals must be constant along each strip)");
+      }
+    } else {
+      for (Index k = 1; k < n; ++k)
+        if (interval[t.edge[h0 + k]] != interval[t.edge[h0]])
+          throw InputError("face " + std::to_string(f) + " has " + std::to_string(n) +
+                           " sides and edges with different intervals (" +
+                           edge_name(t, t.edge[h0]) + ": " + num(interval[t.edge[h0]]) + ", " +
+                           edge_name(t, t.edge[h0 + k]) + ": " +
+                           num(interval[t.edge[h0 + k]]) +
+                           "): a face that is not a quad needs uniform knots");
+    }
+  }
+  std::vector<double> strip_ratio(std::size_t(s.count), std::nan(""));
+  std::vector<Index> ratio_edge(std::size_t(s.count), -1);
+  const std::vector<double> hr = halfedge_ratios(mesh);
+  for (auto e : mesh.edges()) {
+    // Read the halfedge that runs along the strip's orientation first, so that a ratio set
+    // by set_strip_ratio comes back bit for bit (no 1 - (1 - r)).
+    const HH hc = om_canonical(mesh, e), ho = mesh.opposite_halfedge_handle(hc);
+    const bool flipped = s.flipped[e.idx()] != 0;
+    const HH ha = flipped ? ho : hc, hb = flipped ? hc : ho;
+    const double r0 = hr[ha.idx()], r1 = hr[hb.idx()];
+    double along;
+    if (!std::isnan(r0)) {
+      along = r0;
+      if (!std::isnan(r1) && std::abs(r0 + r1 - 1.0) > 1e-12)
+        throw InputError(edge_name(mesh, e) + ": the ratios " + num(r0) + " and " + num(r1) +
+                         " of its two halfedges do not add up to 1");
+    } else if (!std::isnan(r1)) {
+      along = 1.0 - r1;
+    } else {
+      continue;
+    }
+    if (!(along > 0.0 && along < 1.0))
+      throw InputError(edge_name(mesh, e) + ": ratio " + num(along) + " is not inside (0, 1)");
+    const Index st = s.of_edge[e.idx()];
+    if (std::isnan(strip_ratio[st])) {
+      strip_ratio[st] = along;
+      ratio_edge[st] = e.idx();
+    } else if (std::abs(strip_ratio[st] - along) > 1e-12) {
+      throw InputError(edge_name(mesh, e) + ": its ratio differs from that of " +
+                       edge_name(t, ratio_edge[st]) +
+                       " in the same strip (one new knot per strip)");
+    }
+  }
+  for (Index f = 0; f < t.face_count(); ++f) {
+    if (t.face_size(f) == 4) continue;
+    const Index h0 = t.first_halfedge(f);
+    for (Index k = 0; k < t.face_size(f); ++k) {
+      const Index st = s.of_edge[t.edge[h0 + k]];
+      const double r = std::isnan(strip_ratio[st]) ? default_ratio : strip_ratio[st];
+      if (r != 0.5)
+        throw InputError("face " + std::to_string(f) + " is not a quad: its " +
+                         edge_name(t, t.edge[h0 + k]) + " needs the midpoint ratio, got " + num(r));
+    }
+  }
+  return split_intervals(t, s, std::move(interval), default_ratio, strip_ratio);
+}
+
+std::optional<int> stored_degree(const Mesh& mesh) {
+  auto& m = const_cast<Mesh&>(mesh);
+  if (!OpenMesh::hasProperty<void, int>(m, kQuadDegreeProperty)) return std::nullopt;
+  auto p = OpenMesh::getProperty<void, int>(m, kQuadDegreeProperty);
+  return p();
+}
+
+void set_edge_intervals(Mesh& mesh, const std::vector<double>& per_edge) {
+  if (per_edge.size() != mesh.n_edges())
+    throw InputError("got " + std::to_string(per_edge.size()) + " intervals for " +
+                     std::to_string(mesh.n_edges()) + " edges");
+  auto p = OpenMesh::getOrMakeProperty<EH, double>(mesh, kQuadIntervalProperty);
+  p.set_persistent(true);
+  for (auto e : mesh.edges()) p[e] = per_edge[e.idx()];
+}
+
+void set_strip_interval(Mesh& mesh, EH edge, double h) {
+  const PolyTopology t = topology_from_mesh(mesh);
+  const Strips s = find_strips(t);
+  std::vector<double> iv = edge_intervals(mesh);
+  const Index st = s.of_edge[edge.idx()];
+  for (Index e = 0; e < t.edge_count; ++e)
+    if (s.of_edge[e] == st) iv[e] = h;
+  set_edge_intervals(mesh, iv);
+}
+
+void set_strip_ratio(Mesh& mesh, HH halfedge, double r) {
+  const PolyTopology t = topology_from_mesh(mesh);
+  const Strips s = find_strips(t);
+  const EH e0 = mesh.edge_handle(halfedge);
+  const Index st = s.of_edge[e0.idx()];
+  // Orientation bit of the given halfedge: its edge's bit, flipped if it is not canonical.
+  const char b0 = char(s.flipped[e0.idx()] ^ (om_canonical(mesh, e0) == halfedge ? 0 : 1));
+  const bool existed = OpenMesh::hasProperty<HH, double>(mesh, kQuadRatioProperty);
+  auto p = OpenMesh::getOrMakeProperty<HH, double>(mesh, kQuadRatioProperty);
+  p.set_persistent(true);
+  if (!existed)  // unset halfedges read as "no ratio", not as 0
+    for (auto h : mesh.halfedges()) p[h] = std::nan("");
+  for (auto e : mesh.edges()) {
+    if (s.of_edge[e.idx()] != st) continue;
+    const HH hc = om_canonical(mesh, e);
+    // r itself on the halfedge that runs the same way as the given one (no 1 - (1 - r)).
+    const HH same = s.flipped[e.idx()] == b0 ? hc : mesh.opposite_halfedge_handle(hc);
+    p[same] = r;
+    p[mesh.opposite_halfedge_handle(same)] = 1.0 - r;
+  }
+}
+
+void set_degree(Mesh& mesh, int degree) {
+  // Through the raw handle: PropertyManager's set_persistent does not compile for mesh
+  // properties (it asks the value, not the property, to be persistent).
+  OpenMesh::MPropHandleT<int> h;
+  if (!mesh.get_property_handle(h, kQuadDegreeProperty)) mesh.add_property(h, kQuadDegreeProperty);
+  mesh.mproperty(h).set_persistent(true);
+  mesh.property(h) = degree;
+}
+
+void set_weights(Mesh& mesh, const std::vector<double>& per_vertex) {
+  if (per_vertex.size() != mesh.n_vertices())
+    throw InputError("got " + std::to_string(per_vertex.size()) + " weights for " +
+                     std::to_string(mesh.n_vertices()) + " vertices");
+  auto p = OpenMesh::getOrMakeProperty<VH, double>(mesh, kQuadWeightProperty);
+  p.set_persistent(true);
+  for (auto v : mesh.vertices()) p[v] = per_vertex[v.idx()];
+}
+
+std::vector<double> edge_intervals(const Mesh& mesh) {
+  auto& m = const_cast<Mesh&>(mesh);
+  std::vector<double> out(mesh.n_edges(), 1.0);
+  if (OpenMesh::hasProperty<EH, double>(m, kQuadIntervalProperty)) {
+    auto p = OpenMesh::getProperty<EH, double>(m, kQuadIntervalProperty);
+    for (auto e : mesh.edges()) out[e.idx()] = p[e];
+  }
+  return out;
+}
+
+std::vector<double> halfedge_ratios(const Mesh& mesh) {
+  auto& m = const_cast<Mesh&>(mesh);
+  std::vector<double> out(mesh.n_halfedges(), std::nan(""));
+  if (OpenMesh::hasProperty<HH, double>(m, kQuadRatioProperty)) {
+    auto p = OpenMesh::getProperty<HH, double>(m, kQuadRatioProperty);
+    for (auto h : mesh.halfedges()) out[h.idx()] = p[h];
+  }
+  return out;
+}
+
+std::vector<double> vertex_weights(const Mesh& mesh) {
+  auto& m = const_cast<Mesh&>(mesh);
+  std::vector<double> out;
+  if (OpenMesh::hasProperty<VH, double>(m, kQuadWeightProperty)) {
+    auto p = OpenMesh::getProperty<VH, double>(m, kQuadWeightProperty);
+    for (auto v : mesh.vertices()) out.push_back(p[v]);
+  }
+  return out;
+}
+
+void remove_quad_knot_data(Mesh& mesh) {
+  OpenMesh::EPropHandleT<double> ep;
+  if (mesh.get_property_handle(ep, kQuadIntervalProperty)) mesh.remove_property(ep);
+  OpenMesh::HPropHandleT<double> hp;
+  if (mesh.get_property_handle(hp, kQuadRatioProperty)) mesh.remove_property(hp);
+  OpenMesh::MPropHandleT<int> mp;
+  if (mesh.get_property_handle(mp, kQuadDegreeProperty)) mesh.remove_property(mp);
+  OpenMesh::VPropHandleT<double> vp;
+  if (mesh.get_property_handle(vp, kQuadWeightProperty)) mesh.remove_property(vp);
+}
+
+Mesh mesh_from_polygons(const std::vector<std::array<double, 3>>& points,
+                        const std::vector<std::vector<int>>& faces) {
+  const int nv = int(points.size());
+  auto vname = [](int a, int b) {
+    return "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+  };
+  // Directed uses of every undirected edge: (face, runs from the smaller index).
+  std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>> uses;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const auto& c = faces[f];
+    const std::string fn = "face " + std::to_string(f);
+    if (c.size() < 3) throw InputError(fn + " has fewer than 3 corners");
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (c[i] < 0 || c[i] >= nv)
+        throw InputError(fn + ": vertex index " + std::to_string(c[i]) + " is out of range");
+      for (std::size_t j = 0; j < i; ++j)
+        if (c[i] == c[j])
+          throw InputError(fn + " repeats vertex " + std::to_string(c[i]));
+    }
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const int a = c[i], b = c[(i + 1) % c.size()];
+      uses[{std::min(a, b), std::max(a, b)}].push_back({int(f), a < b});
+    }
+  }
+  // Orientability: faces as nodes, an edge used twice asks for opposite senses; a parity
+  // 2-colouring fails exactly when the surface is not orientable.
+  const int nf = int(faces.size());
+  std::vector<int> flip(std::size_t(nf), -1);
+  std::vector<std::vector<std::pair<int, int>>> adj{std::size_t(nf)};  // (other face, same sense)
+  std::pair<int, int> same_sense_edge{-1, -1};
+  for (const auto& [key, u] : uses) {
+    if (u.size() > 2)
+      throw InputError(vname(key.first, key.second) + " is shared by " +
+                       std::to_string(u.size()) + " faces (non-manifold edge)");
+    if (u.size() == 2) {
+      const int same = u[0].second == u[1].second ? 1 : 0;
+      adj[std::size_t(u[0].first)].push_back({u[1].first, same});
+      adj[std::size_t(u[1].first)].push_back({u[0].first, same});
+      if (same && same_sense_edge.first < 0) same_sense_edge = key;
+    }
+  }
+  bool orientable = true;
+  for (int s0 = 0; s0 < nf && orientable; ++s0) {
+    if (flip[std::size_t(s0)] >= 0) continue;
+    flip[std::size_t(s0)] = 0;
+    std::vector<int> stack{s0};
+    while (!stack.empty() && orientable) {
+      const int f = stack.back();
+      stack.pop_back();
+      for (auto [g, same] : adj[std::size_t(f)]) {
+        const int want = flip[std::size_t(f)] ^ same;
+        if (flip[std::size_t(g)] < 0) {
+          flip[std::size_t(g)] = want;
+          stack.push_back(g);
+        } else if (flip[std::size_t(g)] != want) {
+          orientable = false;
+        }
+      }
+    }
+  }
+  if (!orientable)
+    throw InputError("the surface is not orientable: its faces cannot be oriented consistently "
+                     "(first conflict at " +
+                     vname(same_sense_edge.first, same_sense_edge.second) + ")");
+  if (same_sense_edge.first >= 0)
+    throw InputError("the two faces at " + vname(same_sense_edge.first, same_sense_edge.second) +
+                     " run the same way along it (inconsistent orientation; the surface is "
+                     "orientable, flip one of them)");
+  // Manifold vertices: the corners at a vertex, joined when they share an edge, form one fan.
+  std::vector<std::vector<std::array<int, 2>>> corners{std::size_t(nv)};  // (prev, next) vertex
+  for (const auto& c : faces)
+    for (std::size_t i = 0; i < c.size(); ++i)
+      corners[std::size_t(c[i])].push_back(
+          {c[(i + c.size() - 1) % c.size()], c[(i + 1) % c.size()]});
+  for (int v = 0; v < nv; ++v) {
+    const auto& cs = corners[std::size_t(v)];
+    if (cs.empty()) continue;
+    std::vector<int> comp(cs.size());
+    std::iota(comp.begin(), comp.end(), 0);
+    std::function<int(int)> root = [&](int x) { return comp[std::size_t(x)] == x ? x : comp[std::size_t(x)] = root(comp[std::size_t(x)]); };
+    for (std::size_t i = 0; i < cs.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (cs[i][1] == cs[j][0] || cs[i][0] == cs[j][1] || cs[i][0] == cs[j][0] ||
+            cs[i][1] == cs[j][1])
+          comp[std::size_t(root(int(i)))] = root(int(j));
+    for (std::size_t i = 1; i < cs.size(); ++i)
+      if (root(int(i)) != root(0))
+        throw InputError("vertex " + std::to_string(v) +
+                         " is not manifold (its faces form more than one fan)");
+  }
+  Mesh mesh;
+  for (const auto& p : points) mesh.add_vertex(Mesh::Point(p[0], p[1], p[2]));
+  std::vector<VH> hs;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    hs.clear();
+    for (int i : faces[f]) hs.push_back(VH(i));
+    if (!mesh.add_face(hs).is_valid())
+      throw InputError("face " + std::to_string(f) + " could not be added to the mesh");
+  }
+  return mesh;
+}
+
+}  // namespace nurbsub

@@ -1,0 +1,281 @@
+// Stage tables on meshes with extraordinary vertices: rows sum to 1, no negative weights,
+// symmetry under reversing or rotating the faces, the level as one matrix, and every refusal
+// with its message.
+#include <OpenMesh/Core/Utils/PropertyManager.hh>
+#include <map>
+
+#include "nurbsub/kernel/errors.hpp"
+#include "quad_support.hpp"
+
+namespace nurbsub::test {
+namespace {
+
+// Whether `text` contains `part`, showing the text when it does not.
+::testing::AssertionResult HasSubstr(const std::string& text, const std::string& part) {
+  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
+}
+
+// Random interval per strip, written by vertex pair so that another mesh on the same vertices
+// can get the same data.
+std::map<std::pair<int, int>, double> random_strip_intervals(Mesh& mesh, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<char> done(mesh.n_edges(), 0);
+  const PolyTopology t = topology_from_mesh(mesh);
+  const Strips s = find_strips(t);
+  std::vector<double> per_strip(std::size_t(s.count));
+  for (auto& h : per_strip) h = std::exp(std::log(0.2) + unit(rng) * std::log(25.0));
+  std::vector<double> iv(mesh.n_edges());
+  for (std::size_t e = 0; e < iv.size(); ++e) iv[e] = per_strip[std::size_t(s.of_edge[e])];
+  set_edge_intervals(mesh, iv);
+  std::map<std::pair<int, int>, double> byv;
+  for (auto e : mesh.edges()) {
+    const auto h = mesh.halfedge_handle(e, 0);
+    const int a = mesh.from_vertex_handle(h).idx(), b = mesh.to_vertex_handle(h).idx();
+    byv[{std::min(a, b), std::max(a, b)}] = iv[std::size_t(e.idx())];
+  }
+  return byv;
+}
+
+void apply_intervals(Mesh& mesh, const std::map<std::pair<int, int>, double>& byv) {
+  std::vector<double> iv(mesh.n_edges());
+  for (auto e : mesh.edges()) {
+    const auto h = mesh.halfedge_handle(e, 0);
+    const int a = mesh.from_vertex_handle(h).idx(), b = mesh.to_vertex_handle(h).idx();
+    iv[std::size_t(e.idx())] = byv.at({std::min(a, b), std::max(a, b)});
+  }
+  set_edge_intervals(mesh, iv);
+}
+
+
+TEST(QuadRules, EveryStageRow_SumsToOneWithoutNegativeWeights) {
+  int checked = 0;
+  for (int n : {5, 6, 8}) {
+    Poly top = spinning_top(n, 3, std::uint64_t(n));
+    for (int d : {3, 5, 7})
+      for (const auto& rule : {unmodified_rule(), bounded_curvature_rule()}) {
+        SCOPED_TRACE("n " + std::to_string(n) + ", d " + std::to_string(d) + ", " + rule->name());
+        Mesh mesh = to_mesh(top);
+        random_strip_intervals(mesh, std::uint64_t(10 * n + d));
+        QuadOptions opt;
+        opt.degree = d;
+        opt.ev_rule = rule;
+        const QuadLevel L = plan_quad_level(mesh, opt);
+        ASSERT_EQ(L.stages.size(), std::size_t((d - 1) / 2 + 1 + (rule->name() == "bounded-curvature")));
+        for (const Stage& s : L.stages)
+          for (Index r = 0; r < s.output_size(); ++r) {
+            double sum = 0;
+            for (double w : s.weights(r)) {
+              EXPECT_GE(w, 0.0) << s.name << " row " << r;
+              sum += w;
+            }
+            EXPECT_NEAR(sum, 1.0, 1e-14) << s.name << " row " << r;
+            ++checked;
+          }
+      }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+// Reversing every face, or starting every face at another corner, gives the same points
+// (matched as sets: the numbering of edges and faces changes).
+TEST(QuadRules, ReversedOrRotatedFaces_GiveTheSamePoints) {
+  for (int d : {3, 5}) {
+    Poly base = cube_ring(21);
+    Mesh m0 = to_mesh(base);
+    const auto iv = random_strip_intervals(m0, 5 + std::uint64_t(d));
+    QuadOptions opt;
+    opt.degree = d;
+    opt.ev_rule = unmodified_rule();
+    opt.levels = 2;
+    const auto p0 = points_of(subdivide_quad_mesh(m0, opt));
+    Poly rev = base, rot = base;
+    for (auto& f : rev.faces) std::reverse(f.begin(), f.end());
+    for (std::size_t k = 0; k < rot.faces.size(); ++k)
+      std::rotate(rot.faces[k].begin(), rot.faces[k].begin() + long(k % 4), rot.faces[k].end());
+    for (const Poly* p : {&rev, &rot}) {
+      Mesh m = to_mesh(*p);
+      apply_intervals(m, iv);
+      const auto p1 = points_of(subdivide_quad_mesh(m, opt));
+      const MatchResult r = match_points(p1, p0, 1e-14 * bbox_diagonal(base.points));
+      EXPECT_TRUE(r.ok) << "degree " << d << ": " << r.why;
+    }
+  }
+}
+
+TEST(QuadRules, LevelMatrix_TimesPoints_GivesTheLevel) {
+  Poly top = spinning_top(5, 3, 4);
+  Mesh mesh = to_mesh(top);
+  random_strip_intervals(mesh, 9);
+  QuadOptions opt;
+  opt.degree = 5;
+  opt.ev_rule = bounded_curvature_rule();
+  const auto M = quad_level_matrix(plan_quad_level(mesh, opt));
+  const auto out = points_of(subdivide_quad_mesh(mesh, opt));
+  ASSERT_EQ(M.rows(), Index(out.size()));
+  ASSERT_EQ(M.cols(), Index(top.points.size()));
+  Eigen::MatrixXd P(M.cols(), 3);
+  for (Index i = 0; i < M.cols(); ++i)
+    for (Index k = 0; k < 3; ++k) P(i, k) = top.points[std::size_t(i)][std::size_t(k)];
+  const Eigen::MatrixXd R = M * P;
+  for (Index i = 0; i < M.rows(); ++i) {
+    EXPECT_NEAR(M.row(i).sum(), 1.0, 1e-13);
+    for (Index k = 0; k < 3; ++k) EXPECT_NEAR(R(i, k), out[std::size_t(i)][std::size_t(k)], 1e-13);
+  }
+}
+
+TEST(QuadRules, RationalWeights_AreSubdividedHomogeneously) {
+  // Equal weights give the polynomial result and weight 1 everywhere.
+  Poly c = cube(3);
+  Mesh a = to_mesh(c), b = to_mesh(c);
+  set_weights(b, std::vector<double>(8, 2.5));
+  const Mesh ra = subdivide_quad_mesh(a), rb = subdivide_quad_mesh(b);
+  const auto pa = points_of(ra), pb = points_of(rb);
+  ASSERT_EQ(pa.size(), pb.size());
+  for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_LE(dist(pa[i], pb[i]), 1e-14);
+  for (double w : vertex_weights(rb)) EXPECT_NEAR(w, 2.5, 1e-14);
+}
+
+// ---- refusals -------------------------------------------------------------------------------
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const UsageError& e) {
+    return std::string("usage: ") + e.what();
+  }
+  return "(no error)";
+}
+
+TEST(QuadRefusals, InconsistentStrip_NamesTheFaceAndBothEdges) {
+  Mesh m = to_mesh(torus(5, 6, 1));
+  std::vector<double> iv(m.n_edges(), 1.0);
+  iv[3] = 2.0;
+  set_edge_intervals(m, iv);
+  const std::string e = error_of([&] { subdivide_quad_mesh(m); });
+  EXPECT_TRUE(HasSubstr(e, "opposite edges"));
+  EXPECT_TRUE(HasSubstr(e, "face "));
+  EXPECT_TRUE(HasSubstr(e, "edge 3 "));
+}
+
+TEST(QuadRefusals, NanNegativeZeroInterval_NameTheEdge) {
+  for (double h : {std::nan(""), -1.0, 0.0}) {
+    Mesh m = to_mesh(cube(1));
+    std::vector<double> iv(m.n_edges(), 1.0);
+    iv[5] = h;
+    set_edge_intervals(m, iv);
+    const std::string e = error_of([&] { subdivide_quad_mesh(m); });
+    EXPECT_TRUE(HasSubstr(e, "edge 5 "));
+    EXPECT_TRUE(HasSubstr(e, std::isnan(h) ? "not finite" : h < 0 ? "negative" : "multiple knot"));
+  }
+}
+
+TEST(QuadRefusals, Boundary_NamesTheEdge) {
+  Mesh m = mesh_from_polygons({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 1, 2, 3}});
+  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(m); }), "on the boundary"));
+}
+
+TEST(QuadRefusals, NonManifoldEdgeAndVertex_AreNamed) {
+  std::vector<P3> pts(6, P3{0, 0, 0});
+  for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = {double(i), double(i * i % 5), double(i % 2)};
+  EXPECT_TRUE(HasSubstr(error_of([&] { mesh_from_polygons(pts, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}); }), "edge (0, 1) is shared by 3 faces (non-manifold edge)"));
+  // Two fans at vertex 0: triangles 0 1 2 and 0 3 4.
+  EXPECT_TRUE(HasSubstr(error_of([&] { mesh_from_polygons(pts, {{0, 1, 2}, {0, 3, 4}}); }), "vertex 0 is not manifold"));
+}
+
+TEST(QuadRefusals, NonOrientableSurface_IsNamed) {
+  // A Moebius band of three quads.
+  std::vector<P3> pts{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}};
+  const std::string e = error_of([&] { mesh_from_polygons(pts, {{0, 1, 4, 3}, {1, 2, 5, 4}, {2, 3, 0, 5}}); });
+  EXPECT_TRUE(HasSubstr(e, "not orientable"));
+  EXPECT_TRUE(HasSubstr(e, "edge ("));
+}
+
+// On an orientable surface every strip is orientable (its dual curve has a consistent left
+// side), so a Moebius strip of quads needs a non-orientable surface, which an OpenMesh mesh
+// cannot hold: the strip finder and the ratio check are run on flat topology instead, a
+// Moebius band of three quads (rungs 0-3, 1-4, 2-5, glued with a half twist).
+TEST(QuadRefusals, RatioOnNonOrientableStrip_IsRefused) {
+  PolyTopology t;
+  t.vertex_count = 6;
+  const std::vector<std::array<Index, 4>> faces{{0, 1, 4, 3}, {1, 2, 5, 4}, {2, 3, 0, 5}};
+  std::map<std::pair<Index, Index>, Index> edges;
+  for (const auto& f : faces)
+    for (std::size_t i = 0; i < 4; ++i) {
+      const Index a = f[i], b = f[(i + 1) % 4];
+      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      auto it = edges.find(key);
+      if (it == edges.end()) {
+        it = edges.emplace(key, Index(edges.size())).first;
+        t.edge_halfedge.push_back(Index(t.from.size()));
+      }
+      t.from.push_back(a);
+      t.edge.push_back(it->second);
+      t.twin.push_back(-1);
+    }
+  t.edge_count = Index(edges.size());
+  const Strips s = find_strips(t);
+  const Index rung = t.edge[1];  // 1 - 4
+  EXPECT_FALSE(s.orientable[std::size_t(s.of_edge[std::size_t(rung)])]);
+  for (Index e : {t.edge[3], t.edge[5]})  // 3 - 0 and 2 - 5: the same strip
+    EXPECT_EQ(s.of_edge[std::size_t(e)], s.of_edge[std::size_t(rung)]);
+  std::vector<double> iv(std::size_t(t.edge_count), 1.0);
+  std::vector<double> strip_ratio(std::size_t(s.count), std::nan(""));
+  strip_ratio[std::size_t(s.of_edge[std::size_t(rung)])] = 0.3;
+  EXPECT_TRUE(HasSubstr(error_of([&] { split_intervals(t, s, iv, 0.5, strip_ratio); }), "not orientable (a Moebius band)"));
+  EXPECT_TRUE(HasSubstr(error_of([&] { split_intervals(t, s, iv, 0.3); }), "not orientable"));
+  EXPECT_NO_THROW(split_intervals(t, s, iv, 0.5));
+}
+
+// On a closed orientable mesh every strip comes out orientable, and the strips of a torus
+// grid are its rows and columns.
+TEST(QuadRules, StripsOfATorus_AreItsRowsAndColumns) {
+  const Mesh m = to_mesh(torus(5, 7, 3));
+  const Strips s = find_strips(topology_from_mesh(m));
+  EXPECT_EQ(s.count, 5 + 7);
+  for (char o : s.orientable) EXPECT_TRUE(o);
+  const Strips c = find_strips(topology_from_mesh(to_mesh(cube(1))));
+  EXPECT_EQ(c.count, 3);
+}
+
+TEST(QuadRefusals, InconsistentRatiosAlongAStrip_AreNamed) {
+  Mesh m = to_mesh(torus(5, 6, 2));
+  set_strip_ratio(m, m.halfedge_handle(Mesh::EdgeHandle(0), 0), 0.3);
+  auto p = OpenMesh::getProperty<OpenMesh::HalfedgeHandle, double>(m, kQuadRatioProperty);
+  // Another edge of the same strip disagrees.
+  const PolyTopology t = topology_from_mesh(m);
+  const Strips s = find_strips(t);
+  Index other = -1;
+  for (Index e = 1; e < t.edge_count; ++e)
+    if (s.of_edge[std::size_t(e)] == s.of_edge[0]) other = e;
+  ASSERT_GE(other, 0);
+  const auto h = m.halfedge_handle(Mesh::EdgeHandle(int(other)), 0);
+  p[h] = p[h] == 0.3 ? 0.4 : 0.3;
+  p[m.opposite_halfedge_handle(h)] = 1 - p[h];
+  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(m); }), "in the same strip"));
+}
+
+TEST(QuadRefusals, RulesAndDegrees_WithoutPublishedNumbers_AreRefused) {
+  Mesh top7 = to_mesh(spinning_top(7, 2, 1));
+  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(top7, {.levels = 1, .degree = 5, .ev_rule = bounded_curvature_rule()}); }), "valence 7"));
+  Mesh c = to_mesh(cube(1));
+  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(c, {.levels = 1, .degree = 4, .ev_rule = nullptr}); }), "not published"));
+  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(c, {.levels = 1, .degree = 5, .ev_rule = catmull_clark_rule()}); }), "degree 3 only"));
+  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(c, {.levels = 1, .degree = 11, .ev_rule = bounded_curvature_rule()}); }), "degrees 3, 5, 7 and 9"));
+  EXPECT_TRUE(HasSubstr(error_of([] { ev_rule_from_string("loop"); }), "usage: unknown EV rule 'loop'"));
+  EXPECT_EQ(ev_rule_from_string("bounded-curvature")->name(), "bounded-curvature");
+}
+
+TEST(QuadRefusals, NonQuadFaceWithNonUniformKnots_IsNamed) {
+  Mesh m = mesh_from_polygons({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}});
+  std::vector<double> iv(m.n_edges(), 1.0);
+  iv[0] = 2;
+  set_edge_intervals(m, iv);
+  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(m); }), "needs uniform knots"));
+}
+
+}  // namespace
+}  // namespace nurbsub::test
