@@ -9,10 +9,13 @@
 // over its quads divided by the sum of their weights.
 #include "nurbsub/quad/quad_level.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/mesh/mesh_build.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 
 namespace nurbsub {
@@ -39,15 +42,6 @@ Half half_rule(int L, int par, int d, const double* x, const double* y) {
   if (par == L % 2) return {0.5, 0.0};
   const double den = sum(x, 0, d - L) + sum(y, 0, d - L);
   return {(sum(x, 0, L) + sum(y, 0, L)) / (2 * den), sum(y, L, d - L) / den};
-}
-
-void add_term(Row& row, Index src, double w) {
-  for (auto& t : row)
-    if (t.first == src) {
-      t.second += w;
-      return;
-    }
-  row.push_back({src, w});
 }
 
 void append(Stage& s, const Row& row) {
@@ -123,6 +117,11 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
   L.output_intervals.resize(std::size_t(r.edge_count));
   for (Index e = 0; e < r.edge_count; ++e) L.output_intervals[e] = len[r.edge_halfedge[e]];
 
+  // Equal refined intervals everywhere (uniform knots, midpoints): every window is constant,
+  // so the walks, which are most of the planning's memory traffic, are skipped.
+  bool uniform = true;
+  for (double x : len) uniform = uniform && x == len[0];
+
   auto type = [&](Index v) { return v < nV ? 0 : v < nV + nE ? 1 : 2; };
   auto parity = [&](Index p, Index q) {
     const int tp = type(p);
@@ -151,51 +150,106 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
   Stage final_stage;
   if (has_final) final_stage = make_stage("final", N, N, N);
 
-  std::vector<Index> ring, en, dn;
+  std::vector<Index> ring, en, dn, src;
   std::vector<double> win;  // per corner: x_u, y_u, x_v, y_v, d each
+  std::vector<double> acc;  // per slot (see below)
+  std::vector<double> memo(std::size_t(6 * (m + 1) * 9), 0.0);
+  std::vector<char> memo_ok(6, 0);
   Row row;
+  // The ring of every refined point, its neighbours and their valences come from the input
+  // topology by formula (refine_topology's numbering), which reads the input arrays in order
+  // instead of chasing the refined links.
+  auto vertex_of_type = [&](Index v) { return v < nV ? 0 : v < nV + nE ? 1 : 2; };
+  auto refined_valence = [&](Index v) -> int {
+    const int ty = vertex_of_type(v);
+    return ty == 0 ? t.valence[v] : ty == 1 ? 4 : int(t.face_size(v - nV - nE));
+  };
   for (Index p = 0; p < N; ++p) {
     ring.clear();
-    const Index x0 = r.vertex_halfedge[p];
-    Index x = x0;
-    do {
-      ring.push_back(x);
-      x = r.twin[qprev(x)];
-    } while (x != x0 && Index(ring.size()) <= 4 * N);
+    en.clear();
+    dn.clear();
+    const int tp = vertex_of_type(p);
+    if (tp == 0) {
+      const Index h0 = t.vertex_halfedge[p];
+      Index h = h0;
+      do {
+        ring.push_back(4 * h);
+        en.push_back(nV + t.edge[h]);
+        dn.push_back(nV + nE + t.face(h));
+        h = t.twin[t.prev(h)];
+      } while (h != h0 && Index(ring.size()) <= t.halfedge_count());
+    } else if (tp == 1) {
+      const Index c = t.edge_halfedge[p - nV], tw = t.twin[c];
+      const Index nc = t.next(c), nt = t.next(tw);
+      ring = {4 * c + 1, 4 * nt + 3, 4 * tw + 1, 4 * nc + 3};
+      en = {nV + nE + t.face(c), t.from[c], nV + nE + t.face(tw), t.from[nc]};
+      dn = {nV + t.edge[t.prev(c)], nV + t.edge[nt], nV + t.edge[t.prev(tw)], nV + t.edge[nc]};
+    } else {
+      const Index f = p - nV - nE, h0 = t.first_halfedge(f);
+      for (Index k = 0; k < t.face_size(f); ++k) {
+        const Index h = h0 + k;
+        ring.push_back(4 * h + 2);
+        en.push_back(nV + t.edge[t.prev(h)]);
+        dn.push_back(t.from[h]);
+      }
+    }
     const Index n = Index(ring.size());
     win.resize(std::size_t(4 * d * n));
-    en.resize(std::size_t(n));
-    dn.resize(std::size_t(n));
     for (Index k = 0; k < n; ++k) {
       const Index c = ring[k];
       double* w = win.data() + 4 * d * k;
-      walk_fwd(c, w);
-      walk_rev(qprev(r.twin[qprev(c)]), w + d);
-      walk_rev(qprev(c), w + 2 * d);
-      walk_fwd(qnext(r.twin[c]), w + 3 * d);
-      en[k] = r.from[qnext(c)];
-      dn[k] = r.from[qnext(qnext(c))];
+      if (uniform) {
+        std::fill(w, w + 4 * d, len[0]);
+      } else {
+        walk_fwd(c, w);
+        walk_rev(qprev(r.twin[qprev(c)]), w + d);
+        walk_rev(qprev(c), w + 2 * d);
+        walk_fwd(qnext(r.twin[c]), w + 3 * d);
+      }
     }
-    const bool p_is_ev = r.valence[p] != 4;
+    const bool p_is_ev = refined_valence(p) != 4;
     double theta = 1.0;
+    // Sources by slot: 0 the point itself, 1 + k edge neighbour k, 1 + n + k diagonal
+    // neighbour k; corner k contributes to slots 0, 1 + k, 1 + (k + 1) % n and 1 + n + k (its
+    // q_v is the next corner's q_u).
+    src.resize(std::size_t(1 + 2 * n));
+    src[0] = p;
+    bool ring_ev = false;
+    for (Index k = 0; k < n; ++k) {
+      src[std::size_t(1 + k)] = en[k];
+      src[std::size_t(1 + n + k)] = dn[k];
+      ring_ev = ring_ev || refined_valence(en[k]) != 4 || refined_valence(dn[k]) != 4;
+    }
+    // With uniform knots a regular point's rows depend only on its type and on the parity of
+    // its first direction: computed once, then reused.
+    const int key = uniform && n == 4 && !p_is_ev && !ring_ev ? 2 * type(p) + parity(p, en[0]) : -1;
     for (int s = 0; s <= m; ++s) {
-      row.clear();
-      double total = 0;
+      Stage& st = L.stages[std::size_t(s)];
+      if (key >= 0 && memo_ok[std::size_t(key)]) {
+        const double* mw = memo.data() + (std::size_t(key) * std::size_t(m + 1) + std::size_t(s)) * 9;
+        for (std::size_t j = 0; j < 9; ++j)
+          if (mw[j] != 0) {
+            st.source.push_back(src[j]);
+            st.weight.push_back(mw[j]);
+          }
+        st.row_start.push_back(Index(st.source.size()));
+        continue;
+      }
+      acc.assign(std::size_t(1 + 2 * n), 0.0);
       bool ev_source = false;
       for (Index k = 0; k < n; ++k) {
-        const Index c = ring[k];
-        const Index qu = en[k], quv = dn[k], qv = r.from[qprev(c)];
+        const Index qu = en[k], qv = en[k + 1 == n ? 0 : k + 1];
         const double* w = win.data() + 4 * d * k;
         const Half hu = half_rule(s, parity(p, qu), d, w, w + d);
         const Half hv = half_rule(s, parity(p, qv), d, w + 2 * d, w + 3 * d);
-        const std::array<std::pair<Index, double>, 4> terms{{{p, hu.s * hv.s},
-                                                             {qu, hu.w * hv.s},
-                                                             {qv, hu.s * hv.w},
-                                                             {quv, hu.w * hv.w}}};
-        for (int j = 0; j < 4; ++j) {
-          auto [src, wt] = terms[std::size_t(j)];
+        const std::array<double, 4> wt0{hu.s * hv.s, hu.w * hv.s, hu.s * hv.w, hu.w * hv.w};
+        const std::array<std::size_t, 4> slot{0, std::size_t(1 + k),
+                                              std::size_t(1 + (k + 1 == n ? 0 : k + 1)),
+                                              std::size_t(1 + n + k)};
+        for (std::size_t j = 0; j < 4; ++j) {
+          double wt = wt0[j];
           if (wt == 0) continue;
-          const int val = r.valence[src];
+          const int val = refined_valence(src[slot[j]]);
           if (val != 4) {
             ev_source = true;
             EvTerm term;
@@ -210,26 +264,31 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
             term.y_v = {w + 3 * d, std::size_t(d)};
             wt *= rule.multiplier(term);
           }
-          add_term(row, src, wt);
-          total += wt;
+          acc[slot[j]] += wt;
         }
       }
       // A copy stays a copy whatever the multiplier on the point itself (Catmull-Clark's alpha
       // is 0 at valence 3: it must not empty the refine stage's copy of the old vertex).
-      if (row.size() == 1 && row[0].first == p) {
-        row[0].second = 1.0;
-        total = 1.0;
-      }
+      bool copy = true;
+      for (std::size_t j = 1; j < acc.size(); ++j) copy = copy && acc[j] == 0;
+      if (copy) acc[0] = 1.0;
+      double total = 0;
+      for (double a : acc) total += a;
       if (!(total > 0) || !std::isfinite(total))
         throw InputError("vertex " + std::to_string(p) + " of the refined mesh gets no usable "
                          "weights in stage " + std::to_string(s) + " (sum " +
                          std::to_string(total) + ")");
-      double self = 0;
-      for (auto& tw : row) {
-        tw.second /= total;
-        if (tw.first == p) self = tw.second;
+      for (double& a : acc) a /= total;
+      if (key >= 0) {
+        double* mw = memo.data() + (std::size_t(key) * std::size_t(m + 1) + std::size_t(s)) * 9;
+        std::copy(acc.begin(), acc.end(), mw);
+        if (s == m) memo_ok[std::size_t(key)] = 1;
       }
+      double self = acc[0];
       if (s > 0 && overrides && (p_is_ev || ev_source)) {
+        row.clear();
+        for (std::size_t j = 0; j < acc.size(); ++j)
+          if (acc[j] != 0) row.push_back({src[j], acc[j]});
         EvRowContext ctx;
         ctx.degree = d;
         ctx.stage = s;
@@ -240,11 +299,18 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
         rule.override_row(ctx, row);
         self = 0;
         for (auto& tw : row)
-          if (tw.first == p) self = tw.second;
+          if (tw.first == p) self += tw.second;
+        append(st, row);
+      } else {
+        for (std::size_t j = 0; j < acc.size(); ++j)
+          if (acc[j] != 0) {
+            st.source.push_back(src[j]);
+            st.weight.push_back(acc[j]);
+          }
+        st.row_start.push_back(Index(st.source.size()));
       }
       // In the refine stage only old vertices keep themselves (V is a copy of the old vertex).
       theta *= s == 0 ? (p < nV ? 1.0 : 0.0) : self;
-      append(L.stages[std::size_t(s)], row);
     }
     if (has_final) {
       row.assign(1, {p, 1.0});
@@ -344,18 +410,44 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> quad_level_matrix(const QuadLevel& 
 }
 
 Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
-  Mesh mesh;
-  mesh.reserve(std::size_t(t.vertex_count), std::size_t(t.edge_count), std::size_t(t.face_count()));
-  for (const auto& p : points) mesh.add_vertex(Mesh::Point(p[0], p[1], p[2]));
-  std::vector<Mesh::VertexHandle> vs;
-  for (Index f = 0; f < t.face_count(); ++f) {
-    vs.clear();
-    const Index h0 = t.first_halfedge(f);
-    for (Index k = 0; k < t.face_size(f); ++k) vs.push_back(Mesh::VertexHandle(int(t.from[h0 + k])));
-    if (!mesh.add_face(vs).is_valid())
-      throw std::logic_error("mesh_from_topology: face " + std::to_string(f) + " was refused");
+  if (Index(points.size()) != t.vertex_count)
+    throw std::logic_error("mesh_from_topology: one point per vertex is needed");
+  if (2 * t.edge_count + t.vertex_count + t.face_count() > Index(std::numeric_limits<int>::max()))
+    throw InputError("the refined mesh (" + std::to_string(t.face_count()) +
+                     " faces) is too large for OpenMesh's 32-bit handles");
+  for (Index h = 0; h < t.halfedge_count(); ++h)
+    if (t.twin[h] < 0) throw std::logic_error("mesh_from_topology: closed meshes only");
+  // Every link written in place (add_face's searches cost several times the rest): OpenMesh
+  // edge e is edge e here, its halfedge 0 the canonical one.
+  Mesh m;
+  size_fresh_mesh(m, std::size_t(t.vertex_count), std::size_t(t.edge_count),
+                  std::size_t(t.face_count()));
+  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+  double* xyz = m.property(m.points_pph()).data_vector().data()->data();
+  for (std::size_t v = 0; v < points.size(); ++v)
+    for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = points[v][k];
+  auto om = [&](Index h) {
+    return Mesh::HalfedgeHandle(int(2 * t.edge[h] + (t.edge_halfedge[t.edge[h]] == h ? 0 : 1)));
+  };
+  for (Index e = 0; e < t.edge_count; ++e) {
+    const Index c = t.edge_halfedge[e];
+    m.set_vertex_handle(Mesh::HalfedgeHandle(int(2 * e)), Mesh::VertexHandle(int(t.to(c))));
+    m.set_vertex_handle(Mesh::HalfedgeHandle(int(2 * e + 1)), Mesh::VertexHandle(int(t.from[c])));
   }
-  return mesh;
+  for (Index f = 0; f < t.face_count(); ++f) {
+    const auto fh = Mesh::FaceHandle(int(f));
+    const Index h0 = t.first_halfedge(f), n = t.face_size(f);
+    for (Index k = 0; k < n; ++k) {
+      const Index h = h0 + k;
+      m.set_face_handle(om(h), fh);
+      m.set_next_halfedge_handle(om(h), om(t.next(h)));  // sets the prev link too
+    }
+    // As add_face does: the face's halfedge ends at its first corner, where fv_range starts.
+    m.set_halfedge_handle(fh, om(h0 + n - 1));
+  }
+  for (Index v = 0; v < t.vertex_count; ++v)
+    m.set_halfedge_handle(Mesh::VertexHandle(int(v)), om(t.vertex_halfedge[v]));
+  return m;
 }
 
 Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
@@ -392,18 +484,7 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
   }
   if (opt.levels == 0) return mesh;
   Mesh res = mesh_from_topology(pr.topology, out);
-  // Intervals by edge: each face's halfedges found by their first vertex.
-  std::vector<double> per_edge(res.n_edges(), 1.0);
-  for (auto f : res.faces()) {
-    const Index h0 = pr.topology.first_halfedge(f.idx());
-    for (auto h : res.fh_range(f)) {
-      const Index v = res.from_vertex_handle(h).idx();
-      for (Index k = 0; k < pr.topology.face_size(f.idx()); ++k)
-        if (pr.topology.from[h0 + k] == v) per_edge[std::size_t(res.edge_handle(h).idx())] =
-            intervals[std::size_t(pr.topology.edge[h0 + k])];
-    }
-  }
-  set_edge_intervals(res, per_edge);
+  set_edge_intervals(res, intervals);  // mesh_from_topology keeps the edge numbering
   set_degree(res, pr.degree);
   if (!out_w.empty()) set_weights(res, out_w);
   return res;

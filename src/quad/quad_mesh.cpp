@@ -51,54 +51,77 @@ HH om_canonical(const Mesh& mesh, EH e) {
 
 PolyTopology topology_from_mesh(const Mesh& mesh) {
   if (mesh.n_faces() == 0) throw InputError("the mesh has no faces");
-  for (auto v : mesh.vertices()) {
-    if (mesh.is_isolated(v))
-      throw InputError("vertex " + std::to_string(v.idx()) + " is isolated (in no face)");
-    if (!mesh.is_manifold(v))
-      throw InputError("vertex " + std::to_string(v.idx()) +
-                       " is not manifold (its faces form more than one fan)");
-  }
+  // Straight from OpenMesh's link arrays (no circulators): halfedge 2 e and 2 e + 1 are the
+  // two halves of edge e.
   PolyTopology t;
   t.vertex_count = Index(mesh.n_vertices());
   t.edge_count = Index(mesh.n_edges());
-  std::vector<Index> om2q(mesh.n_halfedges(), -1);
+  const std::size_t nh = mesh.n_halfedges();
+  std::vector<Index> om2q(nh, -1);
   bool quads = true;
+  t.from.reserve(nh);
+  t.edge.reserve(nh);
+  t.face_start.reserve(mesh.n_faces() + 1);
   t.face_start.push_back(0);
   for (auto f : mesh.faces()) {
+    const HH h0 = mesh.halfedge_handle(f);
+    HH h = h0;
     Index n = 0;
-    for (HH h = mesh.halfedge_handle(f);; h = mesh.next_halfedge_handle(h)) {
+    do {
       om2q[std::size_t(h.idx())] = Index(t.from.size());
       t.from.push_back(mesh.from_vertex_handle(h).idx());
-      t.edge.push_back(mesh.edge_handle(h).idx());
-      t.face_of.push_back(f.idx());
-      ++n;
-      if (mesh.next_halfedge_handle(h) == mesh.halfedge_handle(f)) break;
-    }
+      t.edge.push_back(h.idx() >> 1);
+      h = mesh.next_halfedge_handle(h);
+      if (++n > Index(nh))
+        throw InputError("face " + std::to_string(f.idx()) + " does not close (corrupt links)");
+    } while (h != h0);
     if (n < 3) throw InputError("face " + std::to_string(f.idx()) + " has fewer than 3 sides");
     if (n != 4) quads = false;
     t.face_start.push_back(Index(t.from.size()));
   }
-  t.twin.resize(t.from.size());
-  for (auto f : mesh.faces())
-    for (HH h : mesh.fh_range(f))
-      t.twin[om2q[h.idx()]] = om2q[std::size_t(mesh.opposite_halfedge_handle(h).idx())];
+  const Index nq = Index(t.from.size());
+  t.twin.resize(std::size_t(nq));
+  for (std::size_t h = 0; h < nh; ++h)
+    if (om2q[h] >= 0) t.twin[om2q[h]] = om2q[h ^ 1];
   t.edge_halfedge.resize(std::size_t(t.edge_count));
-  for (auto e : mesh.edges()) t.edge_halfedge[e.idx()] = om2q[om_canonical(mesh, e).idx()];
-  t.vertex_halfedge.resize(std::size_t(t.vertex_count));
-  t.valence.resize(std::size_t(t.vertex_count));
-  for (auto v : mesh.vertices()) {
-    Index out = -1;
-    for (HH h : mesh.voh_range(v))
-      if (!mesh.is_boundary(h)) {
-        out = om2q[h.idx()];
-        break;
-      }
-    t.vertex_halfedge[v.idx()] = out;
-    t.valence[v.idx()] = int(mesh.valence(v));
+  for (Index e = 0; e < t.edge_count; ++e)
+    t.edge_halfedge[e] = om2q[2 * e] >= 0 ? om2q[2 * e] : om2q[2 * e + 1];
+  // Valence: every edge counts once at each end. One outgoing halfedge with a face per vertex.
+  t.valence.assign(std::size_t(t.vertex_count), 0);
+  for (Index e = 0; e < t.edge_count; ++e) {
+    const HH h(int(2 * e));
+    ++t.valence[mesh.from_vertex_handle(h).idx()];
+    ++t.valence[mesh.to_vertex_handle(h).idx()];
   }
+  t.vertex_halfedge.assign(std::size_t(t.vertex_count), -1);
+  for (Index q = nq - 1; q >= 0; --q) t.vertex_halfedge[t.from[q]] = q;
   if (quads) {
     t.face_start.clear();
-    t.face_of.clear();
+  } else {
+    t.face_of.resize(std::size_t(nq));
+    for (Index f = 0; f + 1 < Index(t.face_start.size()); ++f)
+      for (Index q = t.face_start[f]; q < t.face_start[f + 1]; ++q) t.face_of[q] = f;
+  }
+  for (Index v = 0; v < t.vertex_count; ++v) {
+    if (t.valence[v] == 0)
+      throw InputError("vertex " + std::to_string(v) + " is isolated (in no face)");
+    // Manifold: turning around the vertex from one of its halfedges meets all its edges (a
+    // vertex on the boundary is left to OpenMesh's own check).
+    const Index q0 = t.vertex_halfedge[v];
+    Index q = q0, count = 0;
+    bool open = false;
+    do {
+      ++count;
+      q = t.twin[t.prev(q)];
+      if (q < 0) {
+        open = true;
+        break;
+      }
+    } while (q != q0 && count <= t.valence[v]);
+    const bool manifold = open ? mesh.is_manifold(VH(int(v))) : count == t.valence[v];
+    if (!manifold)
+      throw InputError("vertex " + std::to_string(v) +
+                       " is not manifold (its faces form more than one fan)");
   }
   return t;
 }
@@ -166,7 +189,9 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, const Strips&
   std::vector<double> strip_ratio(std::size_t(s.count), std::nan(""));
   std::vector<Index> ratio_edge(std::size_t(s.count), -1);
   const std::vector<double> hr = halfedge_ratios(mesh);
+  const bool has_ratios = OpenMesh::hasProperty<HH, double>(const_cast<Mesh&>(mesh), kQuadRatioProperty);
   for (auto e : mesh.edges()) {
+    if (!has_ratios) break;
     // Read the halfedge that runs along the strip's orientation first, so that a ratio set
     // by set_strip_ratio comes back bit for bit (no 1 - (1 - r)).
     const HH hc = om_canonical(mesh, e), ho = mesh.opposite_halfedge_handle(hc);
@@ -288,8 +313,9 @@ std::vector<double> edge_intervals(const Mesh& mesh) {
 
 std::vector<double> halfedge_ratios(const Mesh& mesh) {
   auto& m = const_cast<Mesh&>(mesh);
-  std::vector<double> out(mesh.n_halfedges(), std::nan(""));
+  std::vector<double> out;
   if (OpenMesh::hasProperty<HH, double>(m, kQuadRatioProperty)) {
+    out.assign(mesh.n_halfedges(), std::nan(""));
     auto p = OpenMesh::getProperty<HH, double>(m, kQuadRatioProperty);
     for (auto h : mesh.halfedges()) out[h.idx()] = p[h];
   }

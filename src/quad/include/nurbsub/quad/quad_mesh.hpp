@@ -68,7 +68,8 @@ void set_strip_interval(Mesh& mesh, Mesh::EdgeHandle edge, double h);
 void set_strip_ratio(Mesh& mesh, Mesh::HalfedgeHandle halfedge, double r);
 void set_degree(Mesh& mesh, int degree);
 void set_weights(Mesh& mesh, const std::vector<double>& per_vertex);
-// Per-edge intervals as stored (1 where absent), per-halfedge ratios (NaN where absent),
+// Per-edge intervals as stored (1 where absent), per-halfedge ratios (NaN where unset, empty
+// when the mesh has no ratio property),
 // weights (empty where absent).
 std::vector<double> edge_intervals(const Mesh& mesh);
 std::vector<double> halfedge_ratios(const Mesh& mesh);
