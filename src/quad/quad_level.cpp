@@ -71,16 +71,72 @@ std::string edge_name(const PolyTopology& t, Index e) {
 
 }  // namespace
 
+namespace {
+
+// Even degree: the uniform dual scheme of Zorin-Schroeder and Stam (EXTRAORDINARY.md Section
+// 4): linear subdivision, then d - 1 centroid averages, alternating to the dual mesh and back;
+// an odd number of them, so the output lives on the dual of the refined mesh.
+QuadLevel plan_dual_level(const PolyTopology& t, const EdgeKnots& knots, int d,
+                          const EvRule& rule) {
+  const double h0 = knots.left.empty() ? 0.0 : knots.left[0];
+  for (Index e = 0; e < t.edge_count; ++e)
+    if (knots.left[e] != h0 || knots.right[e] != h0)
+      throw InputError("even degree " + std::to_string(d) + " with non-uniform knots (" +
+                       edge_name(t, e) + " differs from edge 0, or its new knot is not at the "
+                       "midpoint): non-uniform even-degree rules at extraordinary vertices are "
+                       "not published (Cashman et al. 2009 leave them to future work, see "
+                       "docs/quad-meshes.md); grids take the grid path");
+  for (int n : t.valence)
+    if (n != 4) rule.check(d, n);
+  QuadLevel lin = plan_quad_level(t, knots, 1, *unmodified_rule());
+  QuadLevel L;
+  L.degree = d;
+  const PolyTopology& r = lin.output;
+  L.stages.push_back(std::move(lin.stages.at(0)));
+  L.stages.back().name = "linear";
+  for (int step = 1; step < d; ++step) {
+    const bool to_dual = step % 2 == 1;
+    Stage s;
+    s.name = "average " + std::to_string(step);
+    if (to_dual) {
+      s.input_size = r.vertex_count;
+      for (Index g = 0; g < r.face_count(); ++g) {
+        const Index h = r.first_halfedge(g), n = r.face_size(g);
+        for (Index k = 0; k < n; ++k) {
+          s.source.push_back(r.from[h + k]);
+          s.weight.push_back(1.0 / double(n));
+        }
+        s.row_start.push_back(Index(s.source.size()));
+      }
+    } else {
+      s.input_size = r.face_count();
+      for (Index v = 0; v < r.vertex_count; ++v) {
+        const Index y0 = r.vertex_halfedge[v];
+        Index y = y0;
+        do {
+          s.source.push_back(r.face(y));
+          s.weight.push_back(1.0 / double(r.valence[v]));
+          y = r.rotate(y);
+        } while (y != y0);
+        s.row_start.push_back(Index(s.source.size()));
+      }
+    }
+    L.stages.push_back(std::move(s));
+  }
+  L.output = dual_topology(r);
+  // Uniform knots stay uniform: every edge of the dual gets the refined interval.
+  L.output_intervals.assign(std::size_t(L.output.edge_count), lin.output_intervals.empty() ? 0.0 : lin.output_intervals[0]);
+  return L;
+}
+
+}  // namespace
+
 QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
                           const EvRule& rule) {
   if (d < 1 || d > kMaxDegree)
     throw InputError("degree " + std::to_string(d) + " is out of range (1 .. " +
                      std::to_string(kMaxDegree) + ")");
-  if (d % 2 == 0)
-    throw InputError("even degree " + std::to_string(d) +
-                     " on a mesh with extraordinary vertices: non-uniform even-degree rules at "
-                     "extraordinary vertices are not published (Cashman et al. 2009 leave them "
-                     "to future work; see docs/quad-meshes.md)");
+  if (d % 2 == 0) return plan_dual_level(t, knots, d, rule);
   for (Index h = 0; h < t.halfedge_count(); ++h)
     if (t.twin[h] < 0)
       throw InputError(edge_name(t, t.edge[h]) +

@@ -142,4 +142,53 @@ PolyTopology refine_topology(const PolyTopology& t) {
   return r;
 }
 
+PolyTopology dual_topology(const PolyTopology& t) {
+  PolyTopology d;
+  d.vertex_count = t.face_count();
+  d.edge_count = t.edge_count;
+  const Index nH = t.halfedge_count();
+  std::vector<Index> pos(std::size_t(nH), -1);
+  d.face_start.reserve(std::size_t(t.vertex_count + 1));
+  d.face_start.push_back(0);
+  bool quads = true;
+  for (Index v = 0; v < t.vertex_count; ++v) {
+    const Index y0 = t.vertex_halfedge[v];
+    Index y = y0, k = 0;
+    do {
+      if (t.twin[y] < 0) throw std::logic_error("dual_topology: closed meshes only");
+      pos[y] = d.face_start.back() + k++;
+      y = t.rotate(y);
+    } while (y != y0 && k <= nH);
+    quads = quads && k == 4;
+    d.face_start.push_back(d.face_start.back() + k);
+  }
+  d.from.resize(std::size_t(nH));
+  d.edge.resize(std::size_t(nH));
+  d.twin.resize(std::size_t(nH));
+  for (Index y = 0; y < nH; ++y) {
+    const Index q = pos[y];
+    d.from[q] = t.face(y);
+    d.edge[q] = t.edge[t.prev(y)];
+    d.twin[q] = pos[t.next(t.rotate(y))];
+  }
+  d.edge_halfedge.assign(std::size_t(d.edge_count), -1);
+  for (Index q = nH - 1; q >= 0; --q) d.edge_halfedge[d.edge[q]] = q;
+  d.vertex_halfedge.resize(std::size_t(d.vertex_count));
+  d.valence.resize(std::size_t(d.vertex_count));
+  for (Index g = 0; g < t.face_count(); ++g) {
+    d.vertex_halfedge[g] = pos[t.first_halfedge(g)];
+    d.valence[g] = int(t.face_size(g));
+  }
+  if (quads) {
+    // Quad faces, but not numbered 4 f + i unless the rings were all of length 4 in order:
+    // they are (face_start[v] = 4 v), so the formula holds.
+    d.face_start.clear();
+  } else {
+    d.face_of.resize(std::size_t(nH));
+    for (Index f = 0; f + 1 < Index(d.face_start.size()); ++f)
+      for (Index q = d.face_start[f]; q < d.face_start[f + 1]; ++q) d.face_of[q] = f;
+  }
+  return d;
+}
+
 }  // namespace nurbsub

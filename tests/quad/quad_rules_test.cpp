@@ -262,7 +262,11 @@ TEST(QuadRefusals, RulesAndDegrees_WithoutPublishedNumbers_AreRefused) {
   Mesh top7 = to_mesh(spinning_top(7, 2, 1));
   EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(top7, {.levels = 1, .degree = 5, .ev_rule = bounded_curvature_rule()}); }), "valence 7"));
   Mesh c = to_mesh(cube(1));
-  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(c, {.levels = 1, .degree = 4, .ev_rule = nullptr}); }), "not published"));
+  {
+    Mesh nu = to_mesh(cube(1));
+    random_strip_intervals(nu, 3);
+    EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(nu, {.levels = 1, .degree = 4, .ev_rule = nullptr}); }), "not published"));
+  }
   EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(c, {.levels = 1, .degree = 5, .ev_rule = catmull_clark_rule()}); }), "degree 3 only"));
   EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(c, {.levels = 1, .degree = 11, .ev_rule = bounded_curvature_rule()}); }), "degrees 3, 5, 7 and 9"));
   EXPECT_TRUE(HasSubstr(error_of([] { ev_rule_from_string("loop"); }), "usage: unknown EV rule 'loop'"));

@@ -25,7 +25,8 @@ struct QuadOptions {
 
 struct QuadLevel {
   int degree = 3;
-  PolyTopology output;                  // refine_topology of the input: all quads
+  PolyTopology output;                  // odd degree: refine_topology(input), all quads;
+                                        // even degree: its dual
   std::vector<double> output_intervals;  // per output edge
   // Applied in order to the input's points (one per input vertex) give one point per output
   // vertex: "refine" (reads the input points), "smooth 1" .. "smooth m", and the rule's
@@ -33,9 +34,12 @@ struct QuadLevel {
   std::vector<Stage> stages;
 };
 
-// Plans one level. Odd degree only (even degree at extraordinary vertices: not published for
-// non-uniform knots, EXTRAORDINARY.md Section 5). Throws InputError for a mesh with boundary,
-// an even degree, or what the rule refuses.
+// Plans one level. Odd degree: the per-face rules with the EV rule's multipliers; the output
+// is refine_topology(input). Even degree: uniform knots only, by the dual scheme (linear
+// subdivision, then d - 1 centroid averages; EXTRAORDINARY.md Section 4), the output on the
+// dual of the refined mesh (n-gon faces around extraordinary vertices); the EV rule is only
+// asked to check(). Non-uniform even degree is refused: not published (Section 5). Throws
+// InputError for a mesh with boundary or what the rule refuses.
 QuadLevel plan_quad_level(const PolyTopology& input, const EdgeKnots& knots, int degree,
                           const EvRule& rule);
 

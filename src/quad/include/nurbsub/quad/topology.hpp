@@ -69,4 +69,8 @@ Strips find_strips(const PolyTopology& t);
 // inner edge from E of h to F is 2 edge_count + h.
 PolyTopology refine_topology(const PolyTopology& t);
 
+// The dual of a closed mesh: vertex g is face g, face v lists the faces around vertex v in
+// rotation order (the same orientation as the faces), edge e crosses edge e.
+PolyTopology dual_topology(const PolyTopology& t);
+
 }  // namespace nurbsub
