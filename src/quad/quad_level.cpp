@@ -16,6 +16,7 @@
 
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
+#include <OpenMesh/Core/Utils/PropertyManager.hh>
 #include "nurbsub/quad/quad_mesh.hpp"
 
 namespace nurbsub {
@@ -160,23 +161,29 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
   const PolyTopology& r = L.output;
   const Index nV = t.vertex_count, nE = t.edge_count, N = r.vertex_count;
   const Index nH = t.halfedge_count();
-  // Refined interval of every refined halfedge: quad h has sides near(h) (V-E and F-E) and
-  // far(prev h) (E-F and E-V).
-  std::vector<double> len(std::size_t(4 * nH));
-  for (Index h = 0; h < nH; ++h) {
-    const double a = knots.near(t, h), b = knots.far(t, t.prev(h));
-    len[4 * h + 0] = a;
-    len[4 * h + 1] = b;
-    len[4 * h + 2] = a;
-    len[4 * h + 3] = b;
-  }
-  L.output_intervals.resize(std::size_t(r.edge_count));
-  for (Index e = 0; e < r.edge_count; ++e) L.output_intervals[e] = len[r.edge_halfedge[e]];
-
-  // Equal refined intervals everywhere (uniform knots, midpoints): every window is constant,
-  // so the walks, which are most of the planning's memory traffic, are skipped.
+  // Equal parts everywhere (uniform knots, midpoints): every refined interval and so every
+  // window is one constant, and the walks, most of the planning's memory traffic, are skipped.
+  const double part = knots.left.empty() ? 0.0 : knots.left[0];
   bool uniform = true;
-  for (double x : len) uniform = uniform && x == len[0];
+  for (Index e = 0; e < nE && uniform; ++e)
+    uniform = knots.left[e] == part && knots.right[e] == part;
+  // Otherwise the refined interval of every refined halfedge: quad h has sides near(h) (V-E
+  // and F-E) and far(prev h) (E-F and E-V).
+  std::vector<double> len;
+  if (uniform) {
+    L.output_intervals.assign(std::size_t(r.edge_count), part);
+  } else {
+    len.resize(std::size_t(4 * nH));
+    for (Index h = 0; h < nH; ++h) {
+      const double a = knots.near(t, h), b = knots.far(t, t.prev(h));
+      len[4 * h + 0] = a;
+      len[4 * h + 1] = b;
+      len[4 * h + 2] = a;
+      len[4 * h + 3] = b;
+    }
+    L.output_intervals.resize(std::size_t(r.edge_count));
+    for (Index e = 0; e < r.edge_count; ++e) L.output_intervals[e] = len[r.edge_halfedge[e]];
+  }
 
   auto type = [&](Index v) { return v < nV ? 0 : v < nV + nE ? 1 : 2; };
   auto parity = [&](Index p, Index q) {
@@ -255,7 +262,7 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
       const Index c = ring[k];
       double* w = win.data() + 4 * d * k;
       if (uniform) {
-        std::fill(w, w + 4 * d, len[0]);
+        std::fill(w, w + 4 * d, part);
       } else {
         walk_fwd(c, w);
         walk_rev(qprev(r.twin[qprev(c)]), w + d);
@@ -426,7 +433,14 @@ std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels,
                           std::vector<double>& intervals, double ratio) {
   for (int l = 0; l < levels; ++l) {
     QuadLevel L = plan_quad_level(pr.topology, pr.knots, pr.degree, *pr.rule);
-    pts = apply_stages<P>(L.stages, std::span<const P>(pts));
+    // Stage by stage between two buffers (apply_stages would copy the input first).
+    std::vector<P> next;
+    for (const Stage& st : L.stages) {
+      next.resize(std::size_t(st.output_size()));
+      const std::span<const P> in(pts);
+      for (Index row = 0; row < st.output_size(); ++row) next[std::size_t(row)] = combine_row<P>(st, row, in);
+      pts.swap(next);
+    }
     pr.topology = std::move(L.output);
     intervals = L.output_intervals;
     if (l + 1 < levels) pr.knots = next_knots(pr.topology, std::move(L.output_intervals), ratio);
@@ -540,7 +554,12 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
   }
   if (opt.levels == 0) return mesh;
   Mesh res = mesh_from_topology(pr.topology, out);
-  set_edge_intervals(res, intervals);  // mesh_from_topology keeps the edge numbering
+  // Intervals only where they say something: a mesh without them means uniform knots.
+  bool equal = true;
+  for (double h : intervals) equal = equal && h == intervals[0];
+  if (!equal || OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(const_cast<Mesh&>(mesh),
+                                                                    kQuadIntervalProperty))
+    set_edge_intervals(res, intervals);  // mesh_from_topology keeps the edge numbering
   set_degree(res, pr.degree);
   if (!out_w.empty()) set_weights(res, out_w);
   return res;
