@@ -2,6 +2,7 @@
 #
 #   kernel (Eigen) <- surface <- mesh (OpenMesh) <- formats (nlohmann-json)
 #                                             \  <- validate (CGAL)
+#                                             \  <- quad (any quad mesh, extraordinary vertices)
 #   formats, validate <- pipeline (one subdivision job, document to document)
 #
 # Each layer keeps its public headers in <layer>/include/nurbsub/<layer>/ and exposes only that
@@ -70,4 +71,5 @@ add_subdirectory(surface)
 add_subdirectory(mesh)
 add_subdirectory(formats)
 add_subdirectory(validate)
+add_subdirectory(quad)
 add_subdirectory(pipeline)
