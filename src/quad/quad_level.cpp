@@ -1,0 +1,568 @@
+// The per-face rules of EXTRAORDINARY.md Section 2 as weight tables.
+//
+// For a refined point p and a refined quad g = (p, q_u, q_uv, q_v) at it, each of the two
+// directions p -> q_u and p -> q_v has a parity (whether p is an old or a new knot along it)
+// and two knot windows: x, the refined intervals along the line p -> q -> ... read on g's side
+// (walking quad to quad, turning around extraordinary vertices), and y, the same line the
+// other way from p, read on the same side. The half rule gives (s, w) per direction, g
+// contributes s_u s_v p + w_u s_v q_u + s_u w_v q_v + w_u w_v q_uv, and the row of p is the sum
+// over its quads divided by the sum of their weights.
+#include "nurbsub/quad/quad_level.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/mesh/mesh_build.hpp"
+#include <OpenMesh/Core/Utils/PropertyManager.hh>
+#include "nurbsub/quad/quad_mesh.hpp"
+
+namespace nurbsub {
+namespace {
+
+// (half of the self weight, weight of the neighbour) of one direction.
+struct Half {
+  double s, w;
+};
+
+double sum(const double* v, int from, int to) {
+  double a = 0;
+  for (int i = from; i < to; ++i) a += v[i];
+  return a;
+}
+
+// The half rule of stage L (0: refine) for a direction of parity `par`, windows x and y.
+Half half_rule(int L, int par, int d, const double* x, const double* y) {
+  if (L == 0) {
+    if (par == 0) return {0.5, 0.0};
+    const double sy = sum(y, 0, d);
+    return {0.0, sy / (sum(x, 0, d) + sy)};
+  }
+  if (par == L % 2) return {0.5, 0.0};
+  const double den = sum(x, 0, d - L) + sum(y, 0, d - L);
+  return {(sum(x, 0, L) + sum(y, 0, L)) / (2 * den), sum(y, L, d - L) / den};
+}
+
+void append(Stage& s, const Row& row) {
+  for (const auto& [src, w] : row) {
+    s.source.push_back(src);
+    s.weight.push_back(w);
+  }
+  s.row_start.push_back(Index(s.source.size()));
+}
+
+Stage make_stage(std::string name, Index input_size, Index rows, Index terms) {
+  Stage s;
+  s.name = std::move(name);
+  s.input_size = input_size;
+  s.row_start.reserve(std::size_t(rows + 1));
+  s.source.reserve(std::size_t(terms));
+  s.weight.reserve(std::size_t(terms));
+  return s;
+}
+
+std::string edge_name(const PolyTopology& t, Index e) {
+  std::ostringstream m;
+  const Index h = t.edge_halfedge[e];
+  m << "edge " << e << " (vertices " << t.from[h] << " - " << t.to(h) << ")";
+  return m.str();
+}
+
+}  // namespace
+
+namespace {
+
+// Even degree: the uniform dual scheme of Zorin-Schroeder and Stam (EXTRAORDINARY.md Section
+// 4): linear subdivision, then d - 1 centroid averages, alternating to the dual mesh and back;
+// an odd number of them, so the output lives on the dual of the refined mesh.
+QuadLevel plan_dual_level(const PolyTopology& t, const EdgeKnots& knots, int d,
+                          const EvRule& rule) {
+  const double h0 = knots.left.empty() ? 0.0 : knots.left[0];
+  for (Index e = 0; e < t.edge_count; ++e)
+    if (knots.left[e] != h0 || knots.right[e] != h0)
+      throw InputError("even degree " + std::to_string(d) + " with non-uniform knots (" +
+                       edge_name(t, e) + " differs from edge 0, or its new knot is not at the "
+                       "midpoint): non-uniform even-degree rules at extraordinary vertices are "
+                       "not published (Cashman et al. 2009 leave them to future work, see "
+                       "docs/quad-meshes.md); grids take the grid path");
+  for (int n : t.valence)
+    if (n != 4) rule.check(d, n);
+  QuadLevel lin = plan_quad_level(t, knots, 1, *unmodified_rule());
+  QuadLevel L;
+  L.degree = d;
+  const PolyTopology& r = lin.output;
+  L.stages.push_back(std::move(lin.stages.at(0)));
+  L.stages.back().name = "linear";
+  for (int step = 1; step < d; ++step) {
+    const bool to_dual = step % 2 == 1;
+    Stage s;
+    s.name = "average " + std::to_string(step);
+    if (to_dual) {
+      s.input_size = r.vertex_count;
+      for (Index g = 0; g < r.face_count(); ++g) {
+        const Index h = r.first_halfedge(g), n = r.face_size(g);
+        for (Index k = 0; k < n; ++k) {
+          s.source.push_back(r.from[h + k]);
+          s.weight.push_back(1.0 / double(n));
+        }
+        s.row_start.push_back(Index(s.source.size()));
+      }
+    } else {
+      s.input_size = r.face_count();
+      for (Index v = 0; v < r.vertex_count; ++v) {
+        const Index y0 = r.vertex_halfedge[v];
+        Index y = y0;
+        do {
+          s.source.push_back(r.face(y));
+          s.weight.push_back(1.0 / double(r.valence[v]));
+          y = r.rotate(y);
+        } while (y != y0);
+        s.row_start.push_back(Index(s.source.size()));
+      }
+    }
+    L.stages.push_back(std::move(s));
+  }
+  L.output = dual_topology(r);
+  // Uniform knots stay uniform: every edge of the dual gets the refined interval.
+  L.output_intervals.assign(std::size_t(L.output.edge_count), lin.output_intervals.empty() ? 0.0 : lin.output_intervals[0]);
+  return L;
+}
+
+}  // namespace
+
+QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
+                          const EvRule& rule) {
+  if (d < 1 || d > kMaxDegree)
+    throw InputError("degree " + std::to_string(d) + " is out of range (1 .. " +
+                     std::to_string(kMaxDegree) + ")");
+  if (d % 2 == 0) return plan_dual_level(t, knots, d, rule);
+  for (Index h = 0; h < t.halfedge_count(); ++h)
+    if (t.twin[h] < 0)
+      throw InputError(edge_name(t, t.edge[h]) +
+                       " is on the boundary: meshes with boundary are not handled by the quad "
+                       "path yet");
+  {
+    std::vector<char> seen(64, 0);
+    auto check = [&](int n) {
+      if (n == 4) return;
+      if (n < int(seen.size()) && seen[std::size_t(n)]) return;
+      if (n < int(seen.size())) seen[std::size_t(n)] = 1;
+      rule.check(d, n);
+    };
+    for (int n : t.valence) check(n);
+    for (Index f = 0; f < t.face_count(); ++f) check(int(t.face_size(f)));
+  }
+  const int m = (d - 1) / 2;
+  QuadLevel L;
+  L.degree = d;
+  L.output = refine_topology(t);
+  const PolyTopology& r = L.output;
+  const Index nV = t.vertex_count, nE = t.edge_count, N = r.vertex_count;
+  const Index nH = t.halfedge_count();
+  // Equal parts everywhere (uniform knots, midpoints): every refined interval and so every
+  // window is one constant, and the walks, most of the planning's memory traffic, are skipped.
+  const double part = knots.left.empty() ? 0.0 : knots.left[0];
+  bool uniform = true;
+  for (Index e = 0; e < nE && uniform; ++e)
+    uniform = knots.left[e] == part && knots.right[e] == part;
+  // Otherwise the refined interval of every refined halfedge: quad h has sides near(h) (V-E
+  // and F-E) and far(prev h) (E-F and E-V).
+  std::vector<double> len;
+  if (uniform) {
+    L.output_intervals.assign(std::size_t(r.edge_count), part);
+  } else {
+    len.resize(std::size_t(4 * nH));
+    for (Index h = 0; h < nH; ++h) {
+      const double a = knots.near(t, h), b = knots.far(t, t.prev(h));
+      len[4 * h + 0] = a;
+      len[4 * h + 1] = b;
+      len[4 * h + 2] = a;
+      len[4 * h + 3] = b;
+    }
+    L.output_intervals.resize(std::size_t(r.edge_count));
+    for (Index e = 0; e < r.edge_count; ++e) L.output_intervals[e] = len[r.edge_halfedge[e]];
+  }
+
+  auto type = [&](Index v) { return v < nV ? 0 : v < nV + nE ? 1 : 2; };
+  auto parity = [&](Index p, Index q) {
+    const int tp = type(p);
+    return tp == 0 ? 0 : tp == 2 ? 1 : (type(q) == 0 ? 1 : 0);
+  };
+  auto qnext = [](Index h) { return (h & ~Index(3)) | ((h + 1) & 3); };
+  auto qprev = [](Index h) { return (h & ~Index(3)) | ((h + 3) & 3); };
+  // x_j forward from halfedge h (along its direction, on its face's side) and backward.
+  auto walk_fwd = [&](Index h, double* out) {
+    for (int j = 0; j < d; ++j) {
+      out[j] = len[h];
+      h = qnext(r.twin[qnext(h)]);
+    }
+  };
+  auto walk_rev = [&](Index h, double* out) {
+    for (int j = 0; j < d; ++j) {
+      out[j] = len[h];
+      h = qprev(r.twin[qprev(h)]);
+    }
+  };
+
+  const bool has_final = rule.has_final_stage(d);
+  const bool overrides = rule.overrides_rows();
+  L.stages.push_back(make_stage("refine", nV, N, 3 * N));
+  for (int s = 1; s <= m; ++s) L.stages.push_back(make_stage("smooth " + std::to_string(s), N, N, 9 * N));
+  Stage final_stage;
+  if (has_final) final_stage = make_stage("final", N, N, N);
+
+  std::vector<Index> ring, en, dn, src;
+  std::vector<double> win;  // per corner: x_u, y_u, x_v, y_v, d each
+  std::vector<double> acc;  // per slot (see below)
+  std::vector<double> memo(std::size_t(6 * (m + 1) * 9), 0.0);
+  std::vector<char> memo_ok(6, 0);
+  Row row;
+  // The ring of every refined point, its neighbours and their valences come from the input
+  // topology by formula (refine_topology's numbering), which reads the input arrays in order
+  // instead of chasing the refined links.
+  auto vertex_of_type = [&](Index v) { return v < nV ? 0 : v < nV + nE ? 1 : 2; };
+  auto refined_valence = [&](Index v) -> int {
+    const int ty = vertex_of_type(v);
+    return ty == 0 ? t.valence[v] : ty == 1 ? 4 : int(t.face_size(v - nV - nE));
+  };
+  for (Index p = 0; p < N; ++p) {
+    ring.clear();
+    en.clear();
+    dn.clear();
+    const int tp = vertex_of_type(p);
+    if (tp == 0) {
+      const Index h0 = t.vertex_halfedge[p];
+      Index h = h0;
+      do {
+        ring.push_back(4 * h);
+        en.push_back(nV + t.edge[h]);
+        dn.push_back(nV + nE + t.face(h));
+        h = t.twin[t.prev(h)];
+      } while (h != h0 && Index(ring.size()) <= t.halfedge_count());
+    } else if (tp == 1) {
+      const Index c = t.edge_halfedge[p - nV], tw = t.twin[c];
+      const Index nc = t.next(c), nt = t.next(tw);
+      ring = {4 * c + 1, 4 * nt + 3, 4 * tw + 1, 4 * nc + 3};
+      en = {nV + nE + t.face(c), t.from[c], nV + nE + t.face(tw), t.from[nc]};
+      dn = {nV + t.edge[t.prev(c)], nV + t.edge[nt], nV + t.edge[t.prev(tw)], nV + t.edge[nc]};
+    } else {
+      const Index f = p - nV - nE, h0 = t.first_halfedge(f);
+      for (Index k = 0; k < t.face_size(f); ++k) {
+        const Index h = h0 + k;
+        ring.push_back(4 * h + 2);
+        en.push_back(nV + t.edge[t.prev(h)]);
+        dn.push_back(t.from[h]);
+      }
+    }
+    const Index n = Index(ring.size());
+    win.resize(std::size_t(4 * d * n));
+    for (Index k = 0; k < n; ++k) {
+      const Index c = ring[k];
+      double* w = win.data() + 4 * d * k;
+      if (uniform) {
+        std::fill(w, w + 4 * d, part);
+      } else {
+        walk_fwd(c, w);
+        walk_rev(qprev(r.twin[qprev(c)]), w + d);
+        walk_rev(qprev(c), w + 2 * d);
+        walk_fwd(qnext(r.twin[c]), w + 3 * d);
+      }
+    }
+    const bool p_is_ev = refined_valence(p) != 4;
+    double theta = 1.0;
+    // Sources by slot: 0 the point itself, 1 + k edge neighbour k, 1 + n + k diagonal
+    // neighbour k; corner k contributes to slots 0, 1 + k, 1 + (k + 1) % n and 1 + n + k (its
+    // q_v is the next corner's q_u).
+    src.resize(std::size_t(1 + 2 * n));
+    src[0] = p;
+    bool ring_ev = false;
+    for (Index k = 0; k < n; ++k) {
+      src[std::size_t(1 + k)] = en[k];
+      src[std::size_t(1 + n + k)] = dn[k];
+      ring_ev = ring_ev || refined_valence(en[k]) != 4 || refined_valence(dn[k]) != 4;
+    }
+    // With uniform knots a regular point's rows depend only on its type and on the parity of
+    // its first direction: computed once, then reused.
+    const int key = uniform && n == 4 && !p_is_ev && !ring_ev ? 2 * type(p) + parity(p, en[0]) : -1;
+    for (int s = 0; s <= m; ++s) {
+      Stage& st = L.stages[std::size_t(s)];
+      if (key >= 0 && memo_ok[std::size_t(key)]) {
+        const double* mw = memo.data() + (std::size_t(key) * std::size_t(m + 1) + std::size_t(s)) * 9;
+        for (std::size_t j = 0; j < 9; ++j)
+          if (mw[j] != 0) {
+            st.source.push_back(src[j]);
+            st.weight.push_back(mw[j]);
+          }
+        st.row_start.push_back(Index(st.source.size()));
+        continue;
+      }
+      acc.assign(std::size_t(1 + 2 * n), 0.0);
+      bool ev_source = false;
+      for (Index k = 0; k < n; ++k) {
+        const Index qu = en[k], qv = en[k + 1 == n ? 0 : k + 1];
+        const double* w = win.data() + 4 * d * k;
+        const Half hu = half_rule(s, parity(p, qu), d, w, w + d);
+        const Half hv = half_rule(s, parity(p, qv), d, w + 2 * d, w + 3 * d);
+        const std::array<double, 4> wt0{hu.s * hv.s, hu.w * hv.s, hu.s * hv.w, hu.w * hv.w};
+        const std::array<std::size_t, 4> slot{0, std::size_t(1 + k),
+                                              std::size_t(1 + (k + 1 == n ? 0 : k + 1)),
+                                              std::size_t(1 + n + k)};
+        for (std::size_t j = 0; j < 4; ++j) {
+          double wt = wt0[j];
+          if (wt == 0) continue;
+          const int val = refined_valence(src[slot[j]]);
+          if (val != 4) {
+            ev_source = true;
+            EvTerm term;
+            term.degree = d;
+            term.stage = s;
+            term.source_valence = val;
+            term.relation = j == 0 ? EvRelation::self : j == 3 ? EvRelation::diagonal
+                                                               : EvRelation::edge;
+            term.x_u = {w, std::size_t(d)};
+            term.y_u = {w + d, std::size_t(d)};
+            term.x_v = {w + 2 * d, std::size_t(d)};
+            term.y_v = {w + 3 * d, std::size_t(d)};
+            wt *= rule.multiplier(term);
+          }
+          acc[slot[j]] += wt;
+        }
+      }
+      // A copy stays a copy whatever the multiplier on the point itself (Catmull-Clark's alpha
+      // is 0 at valence 3: it must not empty the refine stage's copy of the old vertex).
+      bool copy = true;
+      for (std::size_t j = 1; j < acc.size(); ++j) copy = copy && acc[j] == 0;
+      if (copy) acc[0] = 1.0;
+      double total = 0;
+      for (double a : acc) total += a;
+      if (!(total > 0) || !std::isfinite(total))
+        throw InputError("vertex " + std::to_string(p) + " of the refined mesh gets no usable "
+                         "weights in stage " + std::to_string(s) + " (sum " +
+                         std::to_string(total) + ")");
+      for (double& a : acc) a /= total;
+      if (key >= 0) {
+        double* mw = memo.data() + (std::size_t(key) * std::size_t(m + 1) + std::size_t(s)) * 9;
+        std::copy(acc.begin(), acc.end(), mw);
+        if (s == m) memo_ok[std::size_t(key)] = 1;
+      }
+      double self = acc[0];
+      if (s > 0 && overrides && (p_is_ev || ev_source)) {
+        row.clear();
+        for (std::size_t j = 0; j < acc.size(); ++j)
+          if (acc[j] != 0) row.push_back({src[j], acc[j]});
+        EvRowContext ctx;
+        ctx.degree = d;
+        ctx.stage = s;
+        ctx.target = p;
+        ctx.target_valence = r.valence[p];
+        ctx.edge_neighbours = en;
+        ctx.diagonal_neighbours = dn;
+        rule.override_row(ctx, row);
+        self = 0;
+        for (auto& tw : row)
+          if (tw.first == p) self += tw.second;
+        append(st, row);
+      } else {
+        for (std::size_t j = 0; j < acc.size(); ++j)
+          if (acc[j] != 0) {
+            st.source.push_back(src[j]);
+            st.weight.push_back(acc[j]);
+          }
+        st.row_start.push_back(Index(st.source.size()));
+      }
+      // In the refine stage only old vertices keep themselves (V is a copy of the old vertex).
+      theta *= s == 0 ? (p < nV ? 1.0 : 0.0) : self;
+    }
+    if (has_final) {
+      row.assign(1, {p, 1.0});
+      if (p_is_ev && p < nV) {
+        EvRowContext ctx;
+        ctx.degree = d;
+        ctx.stage = m + 1;
+        ctx.target = p;
+        ctx.target_valence = r.valence[p];
+        ctx.edge_neighbours = en;
+        ctx.diagonal_neighbours = dn;
+        ctx.theta = theta;
+        rule.final_row(ctx, row);
+      }
+      append(final_stage, row);
+    }
+  }
+  if (has_final) L.stages.push_back(std::move(final_stage));
+  return L;
+}
+
+namespace {
+
+struct Prepared {
+  int degree;
+  std::shared_ptr<const EvRule> rule;
+  PolyTopology topology;
+  EdgeKnots knots;
+};
+
+Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
+  Prepared p;
+  p.degree = opt.degree != 0 ? opt.degree : stored_degree(mesh).value_or(3);
+  p.rule = opt.ev_rule ? opt.ev_rule : default_ev_rule(p.degree);
+  p.topology = topology_from_mesh(mesh);
+  const Strips s = find_strips(p.topology);
+  p.knots = read_edge_knots(mesh, p.topology, s, opt.ratio);
+  return p;
+}
+
+// Knots for the next level: midpoint (no strips needed) or the options' ratio per strip.
+EdgeKnots next_knots(const PolyTopology& t, std::vector<double> intervals, double ratio) {
+  if (ratio == 0.5) {
+    EdgeKnots k;
+    k.left.resize(intervals.size());
+    for (std::size_t e = 0; e < intervals.size(); ++e) k.left[e] = 0.5 * intervals[e];
+    k.right.resize(intervals.size());
+    for (std::size_t e = 0; e < intervals.size(); ++e) k.right[e] = intervals[e] - k.left[e];
+    k.interval = std::move(intervals);
+    return k;
+  }
+  return split_intervals(t, find_strips(t), std::move(intervals), ratio);
+}
+
+template <class P>
+std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels,
+                          std::vector<double>& intervals, double ratio) {
+  for (int l = 0; l < levels; ++l) {
+    QuadLevel L = plan_quad_level(pr.topology, pr.knots, pr.degree, *pr.rule);
+    // Stage by stage between two buffers (apply_stages would copy the input first).
+    std::vector<P> next;
+    for (const Stage& st : L.stages) {
+      next.resize(std::size_t(st.output_size()));
+      const std::span<const P> in(pts);
+      for (Index row = 0; row < st.output_size(); ++row) next[std::size_t(row)] = combine_row<P>(st, row, in);
+      pts.swap(next);
+    }
+    pr.topology = std::move(L.output);
+    intervals = L.output_intervals;
+    if (l + 1 < levels) pr.knots = next_knots(pr.topology, std::move(L.output_intervals), ratio);
+  }
+  return pts;
+}
+
+}  // namespace
+
+QuadLevel plan_quad_level(const Mesh& mesh, const QuadOptions& opt) {
+  Prepared p = prepare(mesh, opt);
+  return plan_quad_level(p.topology, p.knots, p.degree, *p.rule);
+}
+
+Eigen::SparseMatrix<double, Eigen::RowMajor> quad_level_matrix(const QuadLevel& level) {
+  using M = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+  M acc;
+  bool first = true;
+  for (const Stage& s : level.stages) {
+    std::vector<Eigen::Triplet<double>> trip;
+    trip.reserve(s.weight.size());
+    for (Index row = 0; row < s.output_size(); ++row) {
+      auto src = s.sources(row);
+      auto w = s.weights(row);
+      for (std::size_t k = 0; k < src.size(); ++k) trip.emplace_back(row, src[k], w[k]);
+    }
+    M sm(s.output_size(), s.input_size);
+    sm.setFromTriplets(trip.begin(), trip.end());
+    if (first) {
+      acc = sm;
+      first = false;
+    } else {
+      acc = M(sm * acc);
+    }
+  }
+  return acc;
+}
+
+Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
+  if (Index(points.size()) != t.vertex_count)
+    throw std::logic_error("mesh_from_topology: one point per vertex is needed");
+  if (2 * t.edge_count + t.vertex_count + t.face_count() > Index(std::numeric_limits<int>::max()))
+    throw InputError("the refined mesh (" + std::to_string(t.face_count()) +
+                     " faces) is too large for OpenMesh's 32-bit handles");
+  for (Index h = 0; h < t.halfedge_count(); ++h)
+    if (t.twin[h] < 0) throw std::logic_error("mesh_from_topology: closed meshes only");
+  // Every link written in place (add_face's searches cost several times the rest): OpenMesh
+  // edge e is edge e here, its halfedge 0 the canonical one.
+  Mesh m;
+  size_fresh_mesh(m, std::size_t(t.vertex_count), std::size_t(t.edge_count),
+                  std::size_t(t.face_count()));
+  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+  double* xyz = m.property(m.points_pph()).data_vector().data()->data();
+  for (std::size_t v = 0; v < points.size(); ++v)
+    for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = points[v][k];
+  auto om = [&](Index h) {
+    return Mesh::HalfedgeHandle(int(2 * t.edge[h] + (t.edge_halfedge[t.edge[h]] == h ? 0 : 1)));
+  };
+  for (Index e = 0; e < t.edge_count; ++e) {
+    const Index c = t.edge_halfedge[e];
+    m.set_vertex_handle(Mesh::HalfedgeHandle(int(2 * e)), Mesh::VertexHandle(int(t.to(c))));
+    m.set_vertex_handle(Mesh::HalfedgeHandle(int(2 * e + 1)), Mesh::VertexHandle(int(t.from[c])));
+  }
+  for (Index f = 0; f < t.face_count(); ++f) {
+    const auto fh = Mesh::FaceHandle(int(f));
+    const Index h0 = t.first_halfedge(f), n = t.face_size(f);
+    for (Index k = 0; k < n; ++k) {
+      const Index h = h0 + k;
+      m.set_face_handle(om(h), fh);
+      m.set_next_halfedge_handle(om(h), om(t.next(h)));  // sets the prev link too
+    }
+    // As add_face does: the face's halfedge ends at its first corner, where fv_range starts.
+    m.set_halfedge_handle(fh, om(h0 + n - 1));
+  }
+  for (Index v = 0; v < t.vertex_count; ++v)
+    m.set_halfedge_handle(Mesh::VertexHandle(int(v)), om(t.vertex_halfedge[v]));
+  return m;
+}
+
+Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
+  if (opt.levels < 0) throw InputError("levels must not be negative");
+  Prepared pr = prepare(mesh, opt);
+  const std::vector<double> weights = vertex_weights(mesh);
+  for (std::size_t i = 0; i < weights.size(); ++i)
+    if (!(weights[i] > 0) || !std::isfinite(weights[i]))
+      throw InputError("vertex " + std::to_string(i) + ": weight " + std::to_string(weights[i]) +
+                       " is not a positive finite number");
+  std::vector<double> intervals = edge_intervals(mesh);
+  std::vector<std::array<double, 3>> out;
+  std::vector<double> out_w;
+  if (weights.empty()) {
+    std::vector<std::array<double, 3>> pts;
+    pts.reserve(mesh.n_vertices());
+    for (auto v : mesh.vertices()) {
+      const auto& q = mesh.point(v);
+      pts.push_back({q[0], q[1], q[2]});
+    }
+    out = run_levels(pr, std::move(pts), opt.levels, intervals, opt.ratio);
+  } else {
+    std::vector<std::array<double, 4>> pts;
+    for (auto v : mesh.vertices()) {
+      const auto& q = mesh.point(v);
+      const double w = weights[std::size_t(v.idx())];
+      pts.push_back({w * q[0], w * q[1], w * q[2], w});
+    }
+    auto h = run_levels(pr, std::move(pts), opt.levels, intervals, opt.ratio);
+    for (const auto& q : h) {
+      out.push_back({q[0] / q[3], q[1] / q[3], q[2] / q[3]});
+      out_w.push_back(q[3]);
+    }
+  }
+  if (opt.levels == 0) return mesh;
+  Mesh res = mesh_from_topology(pr.topology, out);
+  // Intervals only where they say something: a mesh without them means uniform knots.
+  bool equal = true;
+  for (double h : intervals) equal = equal && h == intervals[0];
+  if (!equal || OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(const_cast<Mesh&>(mesh),
+                                                                    kQuadIntervalProperty))
+    set_edge_intervals(res, intervals);  // mesh_from_topology keeps the edge numbering
+  set_degree(res, pr.degree);
+  if (!out_w.empty()) set_weights(res, out_w);
+  return res;
+}
+
+}  // namespace nurbsub
