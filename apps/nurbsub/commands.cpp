@@ -264,16 +264,16 @@ namespace {
 
 // A STEP or IGES input's entities, one line each, for `info`. Returns false when no entity is to
 // be described further: none was chosen with --entity and the file has no single one to read.
-bool print_cad_entities(const Files& f) {
-  const std::vector<CadEntity> list = list_cad_entities(f.input);
+bool print_cad_entities(const Files& f, CadFormat format) {
+  const std::vector<CadEntity> list = list_cad_entities(f.input, format);
   std::printf("file: %s (%s), %zu curve and surface entities\n", f.input.c_str(),
-              cad_format_of(f.input) == CadFormat::step ? "STEP" : "IGES", list.size());
+              format == CadFormat::step ? "STEP" : "IGES", list.size());
   for (const CadEntity& e : list)
     std::printf("entity %d: %s %s: %s%s\n", e.index, e.label.c_str(), e.type.c_str(), e.supported ? "" : "refused: ",
                 e.detail.c_str());
   if (f.entity != 0) return true;
   try {
-    (void)read_cad_model(f.input, 0);
+    (void)read_cad_model(f.input, 0, format);
     return true;
   } catch (const InputError& e) {
     std::printf("not described further: %s\n", e.what());
@@ -284,8 +284,9 @@ bool print_cad_entities(const Files& f) {
 }  // namespace
 
 int run_info(const Files& f, const DegreeArgs& d) {
-  const bool cad = !f.input_format && f.input != "-" && cad_format_of(f.input);
-  if (cad && !print_cad_entities(f)) return 0;
+  // A STEP or IGES input, by --input-format or by extension: its entities first.
+  std::optional<CadFormat> cad = f.input_format ? cad_format_of("x." + *f.input_format) : cad_format_of(f.input);
+  if (cad && f.input != "-" && !print_cad_entities(f, *cad)) return 0;
   Document doc = read_input(f);
   std::printf("file: %s (%s)\n", doc.source.c_str(), to_string(doc.format));
   if (doc.is_curve()) {

@@ -37,7 +37,7 @@ void add_format_options(CLI::App* cmd, Files& f, bool output) {
                                           std::string("Output format (") + kFormats +
                                               "); needed for -o -, otherwise it overrides the extension");
   cmd->add_option_function<std::string>("--input-format", [&f](const std::string& x) { f.input_format = x; },
-                                        "Input format (json, obj, off, ply); needed for standard input (-) "
+                                        "Input format (json, obj, off, om, ply, step, iges); needed for standard input (-) "
                                         "unless --format names it");
   cmd->add_flag("--force", f.force, "Allow the output to overwrite the input");
   cmd->add_option("--entity", f.entity,

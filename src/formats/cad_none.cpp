@@ -12,8 +12,8 @@ namespace {
 }  // namespace
 
 bool cad_available() { return false; }
-std::vector<CadEntity> list_cad_entities(const std::string& path) { unavailable(path); }
-Model read_cad_model(const std::string& path, int) { unavailable(path); }
+std::vector<CadEntity> list_cad_entities(const std::string& path, std::optional<CadFormat>) { unavailable(path); }
+Model read_cad_model(const std::string& path, int, std::optional<CadFormat>) { unavailable(path); }
 void write_cad_model(const std::string& path, const Model&) { unavailable(path); }
 std::string cad_text(const Model&, CadFormat, const std::string& name) { unavailable(name); }
 

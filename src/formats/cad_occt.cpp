@@ -821,8 +821,8 @@ std::vector<Found> scan_iges(const std::string& path) {
 }
 
 // Every entity of the file; models are validated here, so a listed "supported" one reads.
-std::vector<Found> scan(const std::string& path) {
-  const CadFormat format = format_of(path);
+std::vector<Found> scan(const std::string& path, std::optional<CadFormat> given) {
+  const CadFormat format = given ? *given : format_of(path);
   check_readable(path);
   collector();
   try {
@@ -856,14 +856,14 @@ std::vector<Found> scan(const std::string& path) {
 
 bool cad_available() { return true; }
 
-std::vector<CadEntity> list_cad_entities(const std::string& path) {
+std::vector<CadEntity> list_cad_entities(const std::string& path, std::optional<CadFormat> format) {
   std::vector<CadEntity> out;
-  for (Found& f : scan(path)) out.push_back(std::move(f.entity));
+  for (Found& f : scan(path, format)) out.push_back(std::move(f.entity));
   return out;
 }
 
-Model read_cad_model(const std::string& path, int entity) {
-  std::vector<Found> found = scan(path);
+Model read_cad_model(const std::string& path, int entity, std::optional<CadFormat> format) {
+  std::vector<Found> found = scan(path, format);
   const std::string hint = " (`nurbsub info " + path + "` lists them)";
   if (entity < 0 || entity > int(found.size()))
     throw InputError(path + ": no entity " + std::to_string(entity) + ": the file has " + std::to_string(found.size()) +

@@ -158,7 +158,7 @@ Document read_document(const std::string& path, const ReadOptions& opt) {
   if (f->format == Format::step || f->format == Format::iges) {
     // OCCT's readers read files by name.
     if (path == "-") throw UsageError(std::string("<stdin>: ") + f->description + " is read from a file, not from standard input");
-    Model m = read_cad_model(path, opt.entity);
+    Model m = read_cad_model(path, opt.entity, cad_of(f->format));
     if (is_curve(m)) return {f->format, std::move(std::get<Curve>(m)), name};
     return {f->format, std::move(std::get<Surface>(m)), name};
   }

@@ -219,3 +219,12 @@ def test_bad_png_width_is_refused_and_writes_nothing(run, tmp_path):
     p = run("subdivide", DATA / "curve-cubic-nonuniform.json", "-o", tmp_path / "c.png", "--png-width", "5")
     assert p.returncode == USAGE and "png-width" in p.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_input_format_names_step_for_any_file_name(run, cad, tmp_path):
+    run("convert", DATA / "surface-small.json", tmp_path / "s.step", check=0)
+    odd = tmp_path / "s.txt"
+    odd.write_bytes((tmp_path / "s.step").read_bytes())
+    assert "B_SPLINE_SURFACE_WITH_KNOTS" in run("info", odd, "--input-format", "step", check=0).stdout
+    run("convert", odd, "--input-format", "stp", tmp_path / "back.json", check=0)
+    assert load_json(tmp_path / "back.json")["points"] == load_json(DATA / "surface-small.json")["points"]

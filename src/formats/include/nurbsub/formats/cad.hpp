@@ -32,7 +32,8 @@ struct CadEntity {
 // Every curve and surface entity of the file, supported or not, in file order. Throws IoError
 // if the file cannot be read, InputError (naming the file and the line or entity) if it is
 // malformed.
-std::vector<CadEntity> list_cad_entities(const std::string& path);
+// `format` overrides the extension (a STEP file named otherwise).
+std::vector<CadEntity> list_cad_entities(const std::string& path, std::optional<CadFormat> format = std::nullopt);
 
 // The model of entity `entity` (an index from list_cad_entities). With 0: the file's only
 // B-spline surface, or, if it has none, its only B-spline curve; any other file needs an index
@@ -40,7 +41,7 @@ std::vector<CadEntity> list_cad_entities(const std::string& path);
 // read as they are; a direction flagged closed (STEP) or periodic (IGES) whose data is one
 // period unrolled is read back as periodic. Throws InputError naming the file and entity for a
 // refused or inconsistent entity.
-Model read_cad_model(const std::string& path, int entity = 0);
+Model read_cad_model(const std::string& path, int entity = 0, std::optional<CadFormat> format = std::nullopt);
 
 // Writes the model as one exact B-spline curve (an edge) or surface (a face) to a .step/.stp
 // or .iges/.igs file, through the atomic writer, reals with 17 significant digits. Periodic
