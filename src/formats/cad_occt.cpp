@@ -63,12 +63,10 @@
 #include <XSControl_WorkSession.hxx>
 
 #include <cmath>
-#include <fcntl.h>
 #include <map>
 #include <mutex>
 #include <numeric>
 #include <sstream>
-#include <unistd.h>
 
 #include "cad_common.hpp"
 #include "nurbsub/formats/atomic_file.hpp"
