@@ -25,6 +25,14 @@ def cad(run):
         pytest.skip("built without OCCT")
 
 
+@pytest.fixture
+def png(run, tmp_path):
+    p = run("convert", DATA / "surface-small.json", tmp_path / "probe.png")
+    if "no PNG output" in p.stderr:
+        pytest.skip("built without cairo")
+    (tmp_path / "probe.png").unlink()
+
+
 def png_facts(path):
     """Width, height and whether the image data decompresses to exactly its rows: read with
     struct and zlib from the PNG specification, not with the code that wrote it."""
@@ -188,7 +196,7 @@ def test_surface_levels_svg_side_by_side_with_isolines(run, tmp_path):
     assert any(f.get("fill") == "#e41a1c" for f in faces)
 
 
-def test_mesh_levels_svg_and_png(run, tmp_path):
+def test_mesh_levels_svg_and_png(run, png, tmp_path):
     svg, png = tmp_path / "m.svg", tmp_path / "m.png"
     run("subdivide", DATA / "grid-crease.obj", "-o", svg, "--levels", "1", check=0)
     faces, isolines, titles = svg_shapes(svg)
@@ -199,7 +207,7 @@ def test_mesh_levels_svg_and_png(run, tmp_path):
     assert w == 700 and 100 < h < 700
 
 
-def test_convert_surface_to_png_plain(run, tmp_path):
+def test_convert_surface_to_png_plain(run, png, tmp_path):
     out = tmp_path / "s.png"
     run("convert", DATA / "surface-small.json", out, "--plain-faces", "--png-width", "300", check=0)
     assert png_facts(out)[0] == 300
@@ -209,7 +217,7 @@ def test_convert_surface_to_png_plain(run, tmp_path):
     assert {f.get("fill") for f in faces} == {"#dcdcdc"}
 
 
-def test_curve_levels_png(run, tmp_path):
+def test_curve_levels_png(run, png, tmp_path):
     out = tmp_path / "c.png"
     run("subdivide", DATA / "curve-cubic-nonuniform.json", "-o", out, "--levels", "2", "--png-width", "500", check=0)
     assert png_facts(out)[0] == 500

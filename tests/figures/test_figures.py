@@ -22,6 +22,11 @@ def figures(tmp_path_factory):
     if not exe:
         pytest.fail("NURBSUB_EXE is not set (ctest sets it)")
     out = tmp_path_factory.mktemp("figures")
+    probe = subprocess.run([exe, "convert", ROOT / "data" / "surface-small.json", out / "probe.png"],
+                           capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=60)
+    if "no PNG output" in probe.stderr:
+        pytest.skip("built without cairo: the figures include PNG pictures")
+    (out / "probe.png").unlink()
     p = subprocess.run([sys.executable, SCRIPT, "--exe", exe, "--out", out, "--small"], capture_output=True,
                        text=True, stdin=subprocess.DEVNULL, timeout=240)
     assert p.returncode == 0, p.stderr
