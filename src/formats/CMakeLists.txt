@@ -17,7 +17,7 @@ endif()
 nurbsub_layer(formats
   SOURCES documents.cpp model.cpp json_model.cpp obj_freeform.cpp svg.cpp atomic_file.cpp
           mesh_files.cpp mesh_text.cpp mesh_om.cpp mesh_ply.cpp mesh_writers.cpp
-          cad.cpp ${_nurbsub_cad_source} ${_nurbsub_png_source}
+          cad.cpp ${_nurbsub_cad_source} ${_nurbsub_png_source} lsan_suppressions.cpp
   PUBLIC_DEPS nurbsub_mesh
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 if(NURBSUB_WITH_OCCT)

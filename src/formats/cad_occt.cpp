@@ -69,6 +69,7 @@
 #include <sstream>
 
 #include "cad_common.hpp"
+#include "lsan_suppressions.hpp"
 #include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/formats/cad.hpp"
 #include "nurbsub/kernel/errors.hpp"
@@ -123,6 +124,7 @@ FailCollector& collector() {
   static Handle(FailCollector) printer;
   static std::once_flag once;
   std::call_once(once, [] {
+    keep_lsan_suppressions();
     const Handle(Message_Messenger)& m = Message::DefaultMessenger();
     Message_SequenceOfPrinters printers = m->Printers();
     for (Message_SequenceOfPrinters::Iterator it(printers); it.More(); it.Next()) m->RemovePrinter(it.Value());

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "drawing.hpp"
+#include "lsan_suppressions.hpp"
 #include "nurbsub/kernel/errors.hpp"
 
 namespace nurbsub::drawing {
@@ -39,6 +40,7 @@ void trace(cairo_t* cr, const Shape& s) {
 bool png_supported() { return true; }
 
 std::string to_png(const Scene& scene, int pixels) {
+  keep_lsan_suppressions();
   if (pixels < 16 || pixels > 16384) throw UsageError("PNG width " + std::to_string(pixels) + " is outside 16..16384 pixels");
   if (!(scene.width > 0 && scene.height > 0)) throw UsageError("nothing to draw");
   const double scale = pixels / scene.width;
