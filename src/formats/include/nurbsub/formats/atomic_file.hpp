@@ -1,6 +1,6 @@
 #pragma once
 // Files written so that a reader never sees a half-written result: the content goes to a
-// temporary file in the target's directory (created by mkstemp, named TARGET.nurbsub-tmp-XXXXXX,
+// temporary file in the target's directory (created by mkstemp, named TARGET.nurbsub-tmp- and six random characters,
 // so no existing file is ever opened and concurrent writers never share one), is flushed to disk
 // and then renamed over the target, keeping the target's permission bits. This is the one writer
 // every output of the library goes through.
