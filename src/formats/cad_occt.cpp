@@ -62,11 +62,18 @@
 #include <TopoDS_Shape.hxx>
 #include <XSControl_WorkSession.hxx>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <csignal>
+#include <cstring>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <numeric>
 #include <sstream>
+#include <string_view>
 
 #include "cad_common.hpp"
 #include "lsan_suppressions.hpp"
@@ -652,8 +659,86 @@ std::string first_fails(const Interface_CheckIterator& checks, const Handle(Inte
   return out;
 }
 
-void check_readable(const std::string& path) {
-  static_cast<void>(read_file(path));  // IoError naming the path and the reason if unreadable
+// OCCT 7.6's STEP reader follows an ORIENTED_EDGE's edge_element to compute its derived start and
+// end (StepShape_OrientedEdge::EdgeStart) without guarding against a cycle: an oriented edge that
+// refers to itself, directly or through other oriented edges, recurses until the stack overflows
+// (found by fuzz_step). Such files are refused before OCCT sees them, from the text: every
+// `#N = ORIENTED_EDGE('name', *, *, #M, ...)` gives N -> M, and a cycle among those is an error.
+void refuse_oriented_edge_cycles(std::string_view text, const std::string& path) {
+  static constexpr std::string_view kType = "ORIENTED_EDGE";
+  std::map<long long, long long> next;
+  const auto space = [&](std::size_t& i) {
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+  };
+  const auto number = [&](std::size_t& i, long long& out) {
+    std::size_t start = i;
+    out = 0;
+    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])) && i - start < 18)
+      out = out * 10 + (text[i++] - '0');
+    return i > start;
+  };
+  for (std::size_t at = text.find(kType); at != std::string_view::npos; at = text.find(kType, at + 1)) {
+    // Backwards: "#N =" before the type name.
+    std::size_t b = at;
+    while (b > 0 && std::isspace(static_cast<unsigned char>(text[b - 1]))) --b;
+    if (b == 0 || text[b - 1] != '=') continue;
+    --b;
+    while (b > 0 && std::isspace(static_cast<unsigned char>(text[b - 1]))) --b;
+    std::size_t digits = b;
+    while (digits > 0 && std::isdigit(static_cast<unsigned char>(text[digits - 1]))) --digits;
+    if (digits == b || digits == 0 || text[digits - 1] != '#') continue;
+    long long id = 0;
+    std::size_t d = digits;
+    if (!number(d, id)) continue;
+    // Forwards: ( 'name' , param , param , #M
+    std::size_t i = at + kType.size();
+    space(i);
+    if (i >= text.size() || text[i] != '(') continue;
+    ++i;
+    space(i);
+    if (i < text.size() && text[i] == '\'') {  // a string, '' inside it being a quote
+      for (++i; i < text.size(); ++i)
+        if (text[i] == '\'') {
+          if (i + 1 < text.size() && text[i + 1] == '\'') ++i;
+          else break;
+        }
+      ++i;
+    } else {
+      while (i < text.size() && text[i] != ',') ++i;
+    }
+    int commas = 0;
+    while (i < text.size() && commas < 3) {
+      if (text[i] == ',') ++commas;
+      else if (text[i] == ';' || text[i] == '(' || text[i] == ')') break;
+      ++i;
+    }
+    if (commas < 3) continue;
+    space(i);
+    long long ref = 0;
+    if (i < text.size() && text[i] == '#' && number(++i, ref)) next[id] = ref;
+  }
+  std::map<long long, int> state;  // 1: on the current path, 2: known to end
+  for (const auto& [start, target] : next) {
+    (void)target;
+    std::vector<long long> path_ids;
+    long long cur = start;
+    while (true) {
+      auto it = next.find(cur);
+      if (it == next.end() || state[cur] == 2) break;
+      if (state[cur] == 1)
+        throw InputError(path + ": malformed STEP file: entity #" + std::to_string(cur) +
+                         ": ORIENTED_EDGE refers back to itself through its edge_element");
+      state[cur] = 1;
+      path_ids.push_back(cur);
+      cur = it->second;
+    }
+    for (long long p : path_ids) state[p] = 2;
+  }
+}
+
+void check_readable(const std::string& path, CadFormat format) {
+  const std::string text = read_file(path);  // IoError naming the path and the reason if unreadable
+  if (format == CadFormat::step) refuse_oriented_edge_cycles(text, path);
 }
 
 std::vector<Found> scan_step(const std::string& path) {
@@ -820,11 +905,45 @@ std::vector<Found> scan_iges(const std::string& path) {
   return found;
 }
 
+// OCCT's parsers crash on some damaged files (fuzz_step found a null entity dereferenced while
+// OCCT loads the model, besides the ORIENTED_EDGE cycle above). So the file is first parsed and
+// scanned in a child process, as mesh_files.cpp reads old .om files: if OCCT's reader dies there,
+// the file is an input error here; otherwise this process parses it (again: the price is a
+// second parse). The child's console output goes nowhere and it dies by the default action of
+// any signal that stops it (not by a handler of ours, a sanitizer's or a fuzzer's).
+void probe_in_child(const std::string& path, CadFormat format) {
+  std::fflush(nullptr);
+  const pid_t child = fork();
+  if (child == 0) {
+    if (std::FILE* null = std::fopen("/dev/null", "w")) {
+      dup2(fileno(null), STDOUT_FILENO);
+      dup2(fileno(null), STDERR_FILENO);
+    }
+    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
+    try {
+      static_cast<void>(format == CadFormat::step ? scan_step(path) : scan_iges(path));
+    } catch (...) {
+      // Errors are reported by the parent's own parse.
+    }
+    _exit(0);
+  }
+  if (child < 0) throw IoError("cannot start a process to read '" + path + "': " + std::strerror(errno));
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw InputError(path + ": malformed " + format_name(format) + " file: OCCT's reader crashed on it (signal " +
+                     std::to_string(WTERMSIG(status)) + ")");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw InputError(path + ": malformed " + format_name(format) + " file: OCCT's reader failed on it");
+}
+
 // Every entity of the file; models are validated here, so a listed "supported" one reads.
 std::vector<Found> scan(const std::string& path, std::optional<CadFormat> given) {
   const CadFormat format = given ? *given : format_of(path);
-  check_readable(path);
+  check_readable(path, format);
   collector();
+  probe_in_child(path, format);
   try {
     std::vector<Found> found = format == CadFormat::step ? scan_step(path) : scan_iges(path);
     for (Found& f : found) {
