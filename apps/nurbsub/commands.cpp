@@ -330,29 +330,12 @@ int run_validate(const Files& f, const DegreeArgs& d, bool self_intersections) {
     std::printf("ok   %s: %s\n", doc.source.c_str(), describe(Model(std::get<Curve>(doc.content))).c_str());
     return 0;
   }
-  ValidationReport rep;
-  if (doc.is_surface()) {
-    const Surface& s = std::get<Surface>(doc.content);
-    const Mesh mesh = surface_to_mesh(s);
-    ValidationOptions v;
-    const int periodic = int(s.u.periodic) + int(s.v.periodic);
-    v.expect_closed = periodic == 2;
-    v.expect_euler = periodic == 0 ? 1 : 0;
-    v.expect_boundary_loops = periodic == 0 ? 1 : periodic == 1 ? 2 : 0;
-    v.check_self_intersections = self_intersections;
-    rep = validate_mesh(mesh, v);
-  } else {
-    // A mesh file: its own knot data (or the defaults) must describe it, and the mesh must be a
-    // valid quad mesh whose topology is that of its grid.
-    Surface s = document_surface(doc, mesh_defaults(doc, d, false));
-    ValidationOptions v;
-    const int periodic = int(s.u.periodic) + int(s.v.periodic);
-    v.expect_closed = periodic == 2;
-    v.expect_euler = periodic == 0 ? 1 : 0;
-    v.expect_boundary_loops = periodic == 0 ? 1 : periodic == 1 ? 2 : 0;
-    v.check_self_intersections = self_intersections;
-    rep = validate_mesh(doc.mesh(), v);
-  }
+  // A mesh file's own knot data (or the defaults) must describe it, and the mesh must be a valid
+  // quad mesh whose topology is that of its grid.
+  const Surface s = document_surface(doc, mesh_defaults(doc, d, false));
+  ValidationOptions v = grid_expectations(s);
+  v.check_self_intersections = self_intersections;
+  const ValidationReport rep = doc.is_surface() ? validate_mesh(surface_to_mesh(s), v) : validate_mesh(doc.mesh(), v);
   std::printf("%s", rep.summary().c_str());
   if (!rep.ok()) throw ValidationError(doc.source + ": the mesh failed validation");
   return 0;

@@ -20,16 +20,6 @@ double available_memory_bytes() {
 // knot properties); the kernels keep about three arrays of homogeneous points besides.
 constexpr double kMeshBytesPerVertex = 200;
 
-// What a grid's topology (open, tube, torus) promises its mesh.
-ValidationOptions grid_expectations(const Surface& s) {
-  ValidationOptions v;
-  const int periodic = int(s.u.periodic) + int(s.v.periodic);
-  v.expect_closed = periodic == 2;
-  v.expect_euler = periodic == 0 ? 1 : 0;
-  v.expect_boundary_loops = periodic == 0 ? 1 : periodic == 1 ? 2 : 0;
-  return v;
-}
-
 ValidationReport checked(const Mesh& mesh, ValidationOptions v, const JobOptions& opt,
                          const std::string& source) {
   if (opt.progress) opt.progress("validate", opt.levels, opt.levels);
@@ -149,6 +139,15 @@ void check_resources(const Document& input, const JobOptions& opt) {
   if (!opt.max_points) msg << " set from the available memory (" << memory / 1e9 << " GB)";
   msg << "; use --max-points to change it";
   throw ResourceError(msg.str());
+}
+
+ValidationOptions grid_expectations(const Surface& s) {
+  ValidationOptions v;
+  const int periodic = int(s.u.periodic) + int(s.v.periodic);
+  v.expect_closed = periodic == 2;
+  v.expect_euler = periodic == 0 ? 1 : 0;
+  v.expect_boundary_loops = periodic == 0 ? 1 : periodic == 1 ? 2 : 0;
+  return v;
 }
 
 ValidationOptions topology_expectations(const Mesh& input) {

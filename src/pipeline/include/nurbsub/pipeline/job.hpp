@@ -56,6 +56,9 @@ void check_resources(const Document& input, const JobOptions& opt);
 // closed, the same Euler characteristic and number of boundary loops.
 ValidationOptions topology_expectations(const Mesh& input);
 
+// What a grid surface's topology (open rectangle, tube, torus) promises its control mesh.
+ValidationOptions grid_expectations(const Surface& s);
+
 // Runs the job. Throws InputError (located in the input file), ResourceError, ValidationError
 // (the report's summary) as the CLI reports them.
 JobResult run_job(Document input, const JobOptions& opt);
