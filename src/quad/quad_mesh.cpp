@@ -64,7 +64,9 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   t.face_start.reserve(mesh.n_faces() + 1);
   t.face_start.push_back(0);
   for (auto f : mesh.faces()) {
-    const HH h0 = mesh.halfedge_handle(f);
+    // From the face's first corner as fv_range lists it (the face halfedge ends there), so
+    // that a mesh made by mesh_from_topology reads back with the same numbering.
+    const HH h0 = mesh.next_halfedge_handle(mesh.halfedge_handle(f));
     HH h = h0;
     Index n = 0;
     do {

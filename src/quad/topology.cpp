@@ -2,6 +2,7 @@
 // of linear subdivision written by formula (no search).
 #include "nurbsub/quad/topology.hpp"
 
+#include <algorithm>
 #include <numeric>
 #include <stdexcept>
 
@@ -132,7 +133,11 @@ PolyTopology refine_topology(const PolyTopology& t) {
     r.valence[v] = t.valence[v];
   }
   for (Index e = 0; e < nE; ++e) {
-    r.vertex_halfedge[nV + e] = 4 * t.edge_halfedge[e] + 1;
+    // The outgoing halfedge of lowest index, as topology_from_mesh picks it.
+    const Index c = t.edge_halfedge[e], tw = t.twin[c];
+    Index lo = std::min(4 * c + 1, 4 * t.next(c) + 3);
+    if (tw >= 0) lo = std::min({lo, 4 * tw + 1, 4 * t.next(tw) + 3});
+    r.vertex_halfedge[nV + e] = lo;
     r.valence[nV + e] = t.twin[t.edge_halfedge[e]] >= 0 ? 4 : 3;
   }
   for (Index f = 0; f < nF; ++f) {

@@ -283,3 +283,29 @@ TEST(QuadRefusals, NonQuadFaceWithNonUniformKnots_IsNamed) {
 
 }  // namespace
 }  // namespace nurbsub::test
+
+namespace nurbsub::test {
+namespace {
+
+// The output carries its knot data and its numbering: one level, then another on the result,
+// is two levels, bit for bit.
+TEST(QuadRules, OutputMesh_CarriesItsKnotData) {
+  for (int d : {3, 5}) {
+    Mesh m = to_mesh(spinning_top(6, 3, 8));
+    random_strip_intervals(m, 31 + std::uint64_t(d));
+    const QuadOptions one{.levels = 1, .degree = d, .ev_rule = unmodified_rule()};
+    // The second level takes the degree stored on the first level's output.
+    const QuadOptions again{.levels = 1, .degree = 0, .ev_rule = unmodified_rule()};
+    const QuadOptions two{.levels = 2, .degree = d, .ev_rule = unmodified_rule()};
+    const Mesh a = subdivide_quad_mesh(subdivide_quad_mesh(m, one), again);
+    const Mesh b = subdivide_quad_mesh(m, two);
+    ASSERT_EQ(a.n_vertices(), b.n_vertices());
+    EXPECT_EQ(stored_degree(a), d);
+    const auto pa = points_of(a), pb = points_of(b);
+    for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_EQ(pa[i], pb[i]) << "vertex " << i;
+    EXPECT_EQ(edge_intervals(a), edge_intervals(b));
+  }
+}
+
+}  // namespace
+}  // namespace nurbsub::test

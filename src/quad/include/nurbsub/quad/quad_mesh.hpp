@@ -25,7 +25,9 @@ inline constexpr const char* kQuadDegreeProperty = "nurbsub:degree";
 inline constexpr const char* kQuadWeightProperty = "nurbsub:weight";
 
 // The mesh's connectivity with OpenMesh's vertex and edge indices; halfedges face by face,
-// each face starting at OpenMesh's face halfedge. Throws InputError naming the element for an
+// each face starting at its first corner as fv_range lists it; each vertex's halfedge is its
+// outgoing halfedge of lowest index (so a mesh written by mesh_from_topology reads back as the
+// same topology). Throws InputError naming the element for an
 // empty mesh, an isolated or non-manifold vertex, a boundary edge (meshes with boundary are
 // not handled yet), or a face with fewer than 3 sides.
 PolyTopology topology_from_mesh(const Mesh& mesh);
