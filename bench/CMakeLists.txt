@@ -11,10 +11,11 @@ find_path(NURBSUB_OSD_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
 find_library(NURBSUB_OSD_LIBRARY NAMES osdCPU REQUIRED)
 
 add_executable(nurbsub-bench main.cpp runner.cpp data.cpp kernel.cpp cc_match.cpp peer_occt.cpp
-                             peer_opensubdiv.cpp peer_openmesh.cpp peer_cgal.cpp cli.cpp)
+                             peer_opensubdiv.cpp peer_openmesh.cpp peer_cgal.cpp cli.cpp
+                             quadmesh.cpp)
 target_include_directories(nurbsub-bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR} ${NURBSUB_OSD_INCLUDE_DIR})
 target_link_libraries(nurbsub-bench PRIVATE
-  nurbsub_surface nurbsub_formats OpenMeshCore OpenMeshTools CGAL::CGAL
+  nurbsub_surface nurbsub_formats nurbsub_quad OpenMeshCore OpenMeshTools CGAL::CGAL
   TKG3d TKGeomBase TKMath TKernel ${NURBSUB_OSD_LIBRARY} nurbsub_warnings)
 
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _nurbsub_bench_cfg)

@@ -4,7 +4,7 @@
 //   nurbsub-bench                 the full run (docs/performance.md)
 //   nurbsub-bench --quick         the smoke size (ctest: bench_quick)
 //   nurbsub-bench --json FILE     also write the records as JSON
-//   nurbsub-bench --only kernel,torus,...   some cases only (kernel, occt, torus, mesh, cli, io)
+//   nurbsub-bench --only kernel,torus,...   some cases only (kernel, occt, torus, mesh, quadmesh, cli, io)
 //   nurbsub-bench --trials N --threads T --no-peak
 #include <sys/utsname.h>
 #include <unistd.h>
@@ -23,6 +23,7 @@
 
 #include "bench.hpp"
 #include "peers.hpp"
+#include "quadmesh.hpp"
 
 #ifndef NURBSUB_BENCH_FLAGS
 #define NURBSUB_BENCH_FLAGS "?"
@@ -494,7 +495,8 @@ void report(std::ostream& o, const std::vector<Record>& rs, const Plan& p, const
                          om_write > best_text_write && om_read > best_text_read ? 1 : 0});
   }
 
-  o << "### Targets\n\n";
+  report_quadmesh(o, rs);  // its own table and targets
+  o << "\n### Targets\n\n";
   Table tt;
   tt.head = {"target", "measured", "status"};
   for (auto& t : targets)
@@ -577,7 +579,7 @@ int main(int argc, char** argv) {
     else if (a == "--child") child = next();
     else if (a == "--help" || a == "-h") {
       std::printf(
-          "usage: nurbsub-bench [--quick] [--json FILE] [--only kernel,occt,torus,mesh,cli,io]\n"
+          "usage: nurbsub-bench [--quick] [--json FILE] [--only kernel,occt,torus,mesh,quadmesh,cli,io]\n"
           "                     [--trials N] [--threads T] [--no-peak] [--cli PATH]\n"
           "                     [--grids N,N,...] [--degrees D,D,...]\n");
       return 0;
@@ -630,6 +632,8 @@ int main(int argc, char** argv) {
       run(r, [&](Runner& x) { job_openmesh(x, n); });
       run(r, [&](Runner& x) { job_cgal(x, n); });
     }
+  if (wanted(s, "quadmesh"))
+    run(r, [&](Runner& x) { job_quadmesh(x, s.quick ? 2 : 9, s.quick ? 16 : 1254); });
   if (wanted(s, "cli")) run(r, [&](Runner& x) { job_cli(x, p.cli_grid); });
   if (wanted(s, "io")) run(r, [&](Runner& x) { job_io(x, p.io_grid); });
   const double wall = now_s() - t0;

@@ -1,0 +1,267 @@
+// The quadmesh case: a closed quad mesh with extraordinary vertices (a cube refined linearly,
+// its 8 corners of valence 3), one level through the quad path (src/quad), OpenMesh mesh in
+// and out, against OpenMesh's CatmullClarkT, CGAL's CatmullClark_subdivision and OpenSubdiv
+// (refine + interpolate) at degree 3 with the catmull-clark rule; degrees 5 and 7 per output
+// point; and a torus grid through the quad path against the grid path (subdivide_mesh). Every
+// peer's output is checked equal to ours as a point set.
+#include "nurbsub/mesh/knot_properties.hpp"
+#include "nurbsub/quad/quad_level.hpp"
+// After the mesh type: CatmullClarkT's headers need OpenMesh's core headers included first.
+#include <OpenMesh/Tools/Subdivider/Uniform/CatmullClarkT.hh>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <memory>
+#include <ostream>
+#include <unordered_map>
+
+#include "bench.hpp"
+#include "quadmesh.hpp"
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wall"
+#pragma GCC diagnostic ignored "-Wextra"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wsign-conversion"
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Subdivision_method_3/subdivision_methods_3.h>
+#include <CGAL/Surface_mesh.h>
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+#pragma GCC diagnostic pop
+
+namespace bench {
+
+using namespace nurbsub;
+
+namespace {
+
+using P3 = std::array<double, 3>;
+
+// A cube with 6 * 4^levels quads (linear subdivision, no knot data).
+Mesh cube_mesh(int levels) {
+  std::vector<P3> p;
+  for (int i = 0; i < 8; ++i) p.push_back({double(i & 1), double((i >> 1) & 1), double((i >> 2) & 1)});
+  const Mesh c = mesh_from_polygons(p, {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}});
+  Mesh m = subdivide_quad_mesh(c, {.levels = levels, .degree = 1, .ev_rule = unmodified_rule()});
+  remove_quad_knot_data(m);
+  return m;
+}
+
+std::vector<P3> points_of(const Mesh& m) {
+  std::vector<P3> out;
+  out.reserve(m.n_vertices());
+  for (auto v : m.vertices()) out.push_back({m.point(v)[0], m.point(v)[1], m.point(v)[2]});
+  return out;
+}
+
+// The largest distance from a point of `a` to its match in `b`, relative to `size`, both sets
+// hashed on a grid of cells `tol` wide; -1 when the sets differ in size or a point has no
+// unique match within tol.
+double set_difference(const std::vector<P3>& a, const std::vector<P3>& b, double size, double tol) {
+  if (a.size() != b.size()) return -1;
+  const double cell = tol * size;
+  auto key = [&](const P3& p, int dx, int dy, int dz) {
+    const auto q = [&](double x, int o) { return std::int64_t(std::floor(x / cell)) + o; };
+    return (q(p[0], dx) * 73856093) ^ (q(p[1], dy) * 19349663) ^ (q(p[2], dz) * 83492791);
+  };
+  std::unordered_multimap<std::int64_t, std::size_t> grid;
+  grid.reserve(b.size());
+  for (std::size_t i = 0; i < b.size(); ++i) grid.emplace(key(b[i], 0, 0, 0), i);
+  std::vector<char> used(b.size(), 0);
+  double worst = 0;
+  for (const P3& p : a) {
+    double best = 1e300;
+    std::size_t bi = 0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto [lo, hi] = grid.equal_range(key(p, dx, dy, dz));
+          for (auto it = lo; it != hi; ++it) {
+            const P3& q = b[it->second];
+            const double d = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+            if (d < best) best = d, bi = it->second;
+          }
+        }
+    if (best > cell || used[bi]++) return -1;
+    worst = std::max(worst, best / size);
+  }
+  return worst;
+}
+
+Record quad_record(const char* impl, int degree, const Mesh& in, std::size_t out_points) {
+  Record r;
+  r.case_name = "quadmesh";
+  r.impl = impl;
+  r.degree = degree;
+  r.grid = Index(in.n_faces());
+  r.in_bytes = std::int64_t(in.n_vertices() * 24);
+  r.out_points = std::int64_t(out_points);
+  r.out_bytes = r.out_points * 24;
+  r.no_peak = true;  // no child-process peak for this case
+  return r;
+}
+
+struct OsdVertex {
+  double p[3];
+  void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0; }
+  void AddWithWeight(const OsdVertex& s, double w) {
+    for (int k = 0; k < 3; ++k) p[k] += w * s.p[k];
+  }
+};
+
+}  // namespace
+
+void job_quadmesh(Runner& r, int cube_levels, Index torus_n) {
+  const Mesh base = cube_mesh(cube_levels);
+  const int trials = base.n_faces() > 100000 ? 3 : 5;
+  const std::size_t out_n = base.n_vertices() + base.n_edges() + base.n_faces();
+  std::unique_ptr<Mesh> ours;
+  std::vector<P3> ours3;
+  for (int d : {3, 5, 7}) {
+    Record rec = quad_record("nurbsub", d, base, out_n);
+    rec.note = "subdivide_quad_mesh, rule " + std::string(d == 3 ? "catmull-clark" : "unmodified");
+    r.time(rec, trials, [&] { ours.reset(new Mesh(subdivide_quad_mesh(base, {.levels = 1, .degree = d, .ev_rule = nullptr}))); },
+           [&] { ours.reset(); });
+    if (d == 3) ours3 = points_of(*ours);
+  }
+  ours.reset();
+  const double size = std::sqrt(3.0);
+  auto check = [&](const char* impl, const std::vector<P3>& peer) {
+    const double dev = set_difference(ours3, peer, size, 1e-9);
+    r.check(impl, "", dev < 0 ? "DIFFERENT" : format_difference(dev));
+    if (dev < 0 || dev > 1e-12) r.fail(std::string("quadmesh: ") + impl + " differs from ours");
+  };
+  {  // OpenMesh
+    Mesh om;
+    Record rec = quad_record("openmesh-cc", 3, base, out_n);
+    rec.note = "OpenMesh::Subdivider::Uniform::CatmullClarkT, one step, in place";
+    r.time(rec, trials, [&] {
+      OpenMesh::Subdivider::Uniform::CatmullClarkT<Mesh> cc;
+      cc.attach(om);
+      cc(1);
+      cc.detach();
+    }, [&] { om = base; });
+    if (r.checking()) check("openmesh-cc", points_of(om));
+  }
+  {  // CGAL
+    using K = CGAL::Simple_cartesian<double>;
+    using SM = CGAL::Surface_mesh<K::Point_3>;
+    SM in, sm;
+    for (auto v : base.vertices()) in.add_vertex(K::Point_3(base.point(v)[0], base.point(v)[1], base.point(v)[2]));
+    for (auto f : base.faces()) {
+      std::vector<SM::Vertex_index> fv;
+      for (auto v : base.fv_range(f)) fv.push_back(SM::Vertex_index(std::uint32_t(v.idx())));
+      in.add_face(fv);
+    }
+    Record rec = quad_record("cgal-cc", 3, base, out_n);
+    rec.note = "CGAL::Subdivision_method_3::CatmullClark_subdivision, one iteration, Surface_mesh";
+    r.time(rec, trials, [&] { CGAL::Subdivision_method_3::CatmullClark_subdivision(sm, CGAL::parameters::number_of_iterations(1)); },
+           [&] { sm = in; });
+    if (r.checking()) {
+      std::vector<P3> pts;
+      for (auto v : sm.vertices()) pts.push_back({sm.point(v).x(), sm.point(v).y(), sm.point(v).z()});
+      check("cgal-cc", pts);
+    }
+  }
+  {  // OpenSubdiv
+    namespace Far = OpenSubdiv::Far;
+    namespace Sdc = OpenSubdiv::Sdc;
+    std::vector<int> counts, idx;
+    for (auto f : base.faces()) {
+      counts.push_back(int(base.valence(f)));
+      for (auto v : base.fv_range(f)) idx.push_back(v.idx());
+    }
+    Far::TopologyDescriptor desc;
+    desc.numVertices = int(base.n_vertices());
+    desc.numFaces = int(base.n_faces());
+    desc.numVertsPerFace = counts.data();
+    desc.vertIndicesPerFace = idx.data();
+    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+    std::vector<OsdVertex> src(base.n_vertices()), dst;
+    for (auto v : base.vertices())
+      for (int k = 0; k < 3; ++k) src[std::size_t(v.idx())].p[k] = base.point(v)[k];
+    std::unique_ptr<Far::TopologyRefiner> refiner;
+    Record rec = quad_record("opensubdiv", 3, base, out_n);
+    rec.note = "TopologyRefinerFactory::Create + RefineUniform(1) + PrimvarRefinerReal<double>::Interpolate";
+    r.time(rec, trials, [&] {
+      refiner.reset(Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, Sdc::Options())));
+      refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(1));
+      dst.resize(std::size_t(refiner->GetLevel(1).GetNumVertices()));
+      OsdVertex* out = dst.data();
+      Far::PrimvarRefinerReal<double>(*refiner).Interpolate(1, src.data(), out);
+    }, [&] { refiner.reset(); dst = {}; });
+    if (r.checking()) {
+      std::vector<P3> pts;
+      for (const auto& v : dst) pts.push_back({v.p[0], v.p[1], v.p[2]});
+      check("opensubdiv", pts);
+    }
+  }
+  {  // A grid through both paths.
+    const Mesh g = surface_to_mesh(uniform_torus(torus_n));
+    std::unique_ptr<Mesh> a, b;
+    Record ra = quad_record("grid path", 3, g, std::size_t(4 * torus_n * torus_n));
+    ra.variant = "torus";
+    ra.note = "subdivide_mesh on a " + std::to_string(torus_n) + "^2 torus";
+    r.time(ra, trials, [&] { a.reset(new Mesh(subdivide_mesh(g))); }, [&] { a.reset(); });
+    Record rb = ra;
+    rb.impl = "nurbsub";
+    rb.note = "subdivide_quad_mesh on the same mesh";
+    r.time(rb, trials, [&] { b.reset(new Mesh(subdivide_quad_mesh(g, {.levels = 1, .degree = 3, .ev_rule = nullptr}))); },
+           [&] { b.reset(); });
+    if (r.checking()) {
+      const double dev = set_difference(points_of(*b), points_of(*a), 2.8, 1e-9);
+      r.check("nurbsub", "torus", dev < 0 ? "DIFFERENT" : format_difference(dev));
+      if (dev < 0 || dev > 1e-15) r.fail("quadmesh: the quad path differs from the grid path on a torus");
+    }
+  }
+}
+
+void report_quadmesh(std::ostream& o, const std::vector<Record>& rs) {
+  auto get = [&](const std::string& impl, const std::string& variant, int d) -> const Record* {
+    for (const Record& x : rs)
+      if (x.case_name == "quadmesh" && x.impl == impl && x.variant == variant && x.degree == d) return &x;
+    return nullptr;
+  };
+  const Record* ours = get("nurbsub", "", 3);
+  if (!ours) return;
+  char buf[256];
+  o << "\n### quadmesh: a cube refined linearly (" << ours->grid
+    << " quads, 8 extraordinary vertices), one level, OpenMesh mesh in and out\n\n"
+    << "| impl | d | out pts | median | ns/pt | peer/ours (d=3) | check |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const Record& x : rs) {
+    if (x.case_name != "quadmesh") continue;
+    const double ns = x.median_s / double(x.out_points) * 1e9;
+    std::snprintf(buf, sizeof buf, "| %s%s | %d | %lld | %.4g s | %.1f | %s | %s |\n", x.impl.c_str(),
+                  x.variant.empty() ? "" : (" (" + x.variant + ")").c_str(), x.degree,
+                  static_cast<long long>(x.out_points), x.median_s, ns,
+                  x.variant.empty() && x.impl != "nurbsub" ? std::to_string(x.median_s / ours->median_s).substr(0, 5).c_str() : "-",
+                  x.check.c_str());
+    o << buf;
+  }
+  o << "\nTargets (issue 11):\n";
+  for (const char* peer : {"openmesh-cc", "cgal-cc", "opensubdiv"})
+    if (const Record* p = get(peer, "", 3)) {
+      const double ratio = p->median_s / ours->median_s;
+      std::snprintf(buf, sizeof buf, "- at least 2x faster than %s: %.2fx (%s)\n", peer, ratio, ratio >= 2 ? "met" : "missed");
+      o << buf;
+    }
+  for (int d : {5, 7})
+    if (const Record* x = get("nurbsub", "", d)) {
+      const double ratio = (x->median_s / double(x->out_points)) / (ours->median_s / double(ours->out_points));
+      std::snprintf(buf, sizeof buf, "- degree %d at most 2x degree 3 per output point: %.2fx (%s)\n", d, ratio, ratio <= 2 ? "met" : "missed");
+      o << buf;
+    }
+  const Record* gp = get("grid path", "torus", 3);
+  const Record* qp = get("nurbsub", "torus", 3);
+  if (gp && qp) {
+    const double ratio = qp->median_s / gp->median_s;
+    std::snprintf(buf, sizeof buf, "- a grid through the quad path at most 1.5x the grid path: %.2fx (%s)\n", ratio, ratio <= 1.5 ? "met" : "missed");
+    o << buf;
+  }
+}
+
+}  // namespace bench

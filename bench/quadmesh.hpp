@@ -1,0 +1,17 @@
+#pragma once
+// The quadmesh case (quadmesh.cpp): closed quad meshes with extraordinary vertices through the
+// quad path against OpenMesh, CGAL and OpenSubdiv, and a grid through the quad path against the
+// grid path.
+#include <ostream>
+#include <vector>
+
+#include "bench.hpp"
+
+namespace bench {
+
+// A cube refined linearly `cube_levels` times (6 * 4^cube_levels quads), and a torus_n^2 torus.
+void job_quadmesh(Runner& r, int cube_levels, Index torus_n);
+// Its table and targets, if the case ran.
+void report_quadmesh(std::ostream& o, const std::vector<Record>& rs);
+
+}  // namespace bench
