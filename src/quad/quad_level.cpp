@@ -132,8 +132,12 @@ QuadLevel plan_dual_level(const PolyTopology& t, const EdgeKnots& knots, int d,
 
 }  // namespace
 
-QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
-                          const EvRule& rule) {
+namespace {
+
+// with_output: whether QuadLevel::output is built (the planning itself reads only the input
+// topology: the refined links, intervals and rings are formulas of it).
+QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
+                          const EvRule& rule, bool with_output) {
   if (d < 1 || d > kMaxDegree)
     throw InputError("degree " + std::to_string(d) + " is out of range (1 .. " +
                      std::to_string(kMaxDegree) + ")");
@@ -157,10 +161,19 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
   const int m = (d - 1) / 2;
   QuadLevel L;
   L.degree = d;
-  L.output = refine_topology(t);
-  const PolyTopology& r = L.output;
-  const Index nV = t.vertex_count, nE = t.edge_count, N = r.vertex_count;
-  const Index nH = t.halfedge_count();
+  if (with_output) L.output = refine_topology(t);
+  const Index nV = t.vertex_count, nE = t.edge_count, N = nV + nE + t.face_count();
+  const Index nH = t.halfedge_count(), nE2 = 2 * nE + nH;  // refined edges
+  // refine_topology's twin of refined halfedge 4 h + j, by formula.
+  auto rtwin = [&](Index x) -> Index {
+    const Index h = x >> 2;
+    switch (x & 3) {
+      case 0: return 4 * t.next(t.twin[h]) + 3;
+      case 1: return 4 * t.next(h) + 2;
+      case 2: return 4 * t.prev(h) + 1;
+      default: return 4 * t.twin[t.prev(h)];
+    }
+  };
   // Equal parts everywhere (uniform knots, midpoints): every refined interval and so every
   // window is one constant, and the walks, most of the planning's memory traffic, are skipped.
   const double part = knots.left.empty() ? 0.0 : knots.left[0];
@@ -171,7 +184,7 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
   // and F-E) and far(prev h) (E-F and E-V).
   std::vector<double> len;
   if (uniform) {
-    L.output_intervals.assign(std::size_t(r.edge_count), part);
+    L.output_intervals.assign(std::size_t(nE2), part);
   } else {
     len.resize(std::size_t(4 * nH));
     for (Index h = 0; h < nH; ++h) {
@@ -181,8 +194,14 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
       len[4 * h + 2] = a;
       len[4 * h + 3] = b;
     }
-    L.output_intervals.resize(std::size_t(r.edge_count));
-    for (Index e = 0; e < r.edge_count; ++e) L.output_intervals[e] = len[r.edge_halfedge[e]];
+    // Refined edges 2 e and 2 e + 1 are the parts of edge e, 2 nE + h the inner edge of quad h
+    // (refine_topology's numbering).
+    L.output_intervals.resize(std::size_t(nE2));
+    for (Index e = 0; e < nE; ++e) {
+      L.output_intervals[2 * e] = knots.left[e];
+      L.output_intervals[2 * e + 1] = knots.right[e];
+    }
+    for (Index h = 0; h < nH; ++h) L.output_intervals[2 * nE + h] = len[4 * h + 1];
   }
 
   auto type = [&](Index v) { return v < nV ? 0 : v < nV + nE ? 1 : 2; };
@@ -196,13 +215,13 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
   auto walk_fwd = [&](Index h, double* out) {
     for (int j = 0; j < d; ++j) {
       out[j] = len[h];
-      h = qnext(r.twin[qnext(h)]);
+      h = qnext(rtwin(qnext(h)));
     }
   };
   auto walk_rev = [&](Index h, double* out) {
     for (int j = 0; j < d; ++j) {
       out[j] = len[h];
-      h = qprev(r.twin[qprev(h)]);
+      h = qprev(rtwin(qprev(h)));
     }
   };
 
@@ -265,9 +284,9 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
         std::fill(w, w + 4 * d, part);
       } else {
         walk_fwd(c, w);
-        walk_rev(qprev(r.twin[qprev(c)]), w + d);
+        walk_rev(qprev(rtwin(qprev(c))), w + d);
         walk_rev(qprev(c), w + 2 * d);
-        walk_fwd(qnext(r.twin[c]), w + 3 * d);
+        walk_fwd(qnext(rtwin(c)), w + 3 * d);
       }
     }
     const bool p_is_ev = refined_valence(p) != 4;
@@ -356,7 +375,7 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
         ctx.degree = d;
         ctx.stage = s;
         ctx.target = p;
-        ctx.target_valence = r.valence[p];
+        ctx.target_valence = refined_valence(p);
         ctx.edge_neighbours = en;
         ctx.diagonal_neighbours = dn;
         rule.override_row(ctx, row);
@@ -382,7 +401,7 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
         ctx.degree = d;
         ctx.stage = m + 1;
         ctx.target = p;
-        ctx.target_valence = r.valence[p];
+        ctx.target_valence = refined_valence(p);
         ctx.edge_neighbours = en;
         ctx.diagonal_neighbours = dn;
         ctx.theta = theta;
@@ -393,6 +412,13 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
   }
   if (has_final) L.stages.push_back(std::move(final_stage));
   return L;
+}
+
+}  // namespace
+
+QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
+                          const EvRule& rule) {
+  return plan_level_impl(t, knots, d, rule, true);
 }
 
 namespace {
@@ -428,11 +454,15 @@ EdgeKnots next_knots(const PolyTopology& t, std::vector<double> intervals, doubl
   return split_intervals(t, find_strips(t), std::move(intervals), ratio);
 }
 
+// After run_levels, pr.topology is the last level's output, or (refined == false) the input
+// of the last level, whose refinement mesh_from_refinement writes without building it.
 template <class P>
 std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels,
-                          std::vector<double>& intervals, double ratio) {
+                          std::vector<double>& intervals, double ratio, bool& refined) {
+  refined = true;
   for (int l = 0; l < levels; ++l) {
-    QuadLevel L = plan_quad_level(pr.topology, pr.knots, pr.degree, *pr.rule);
+    const bool last_odd = l + 1 == levels && pr.degree % 2 == 1;
+    QuadLevel L = plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !last_odd);
     // Stage by stage between two buffers (apply_stages would copy the input first).
     std::vector<P> next;
     for (const Stage& st : L.stages) {
@@ -441,7 +471,10 @@ std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels,
       for (Index row = 0; row < st.output_size(); ++row) next[std::size_t(row)] = combine_row<P>(st, row, in);
       pts.swap(next);
     }
-    pr.topology = std::move(L.output);
+    if (last_odd)
+      refined = false;
+    else
+      pr.topology = std::move(L.output);
     intervals = L.output_intervals;
     if (l + 1 < levels) pr.knots = next_knots(pr.topology, std::move(L.output_intervals), ratio);
   }
@@ -520,6 +553,68 @@ Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<doub
   return m;
 }
 
+Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
+  const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
+  if (Index(points.size()) != nV + nE + nF)
+    throw std::logic_error("mesh_from_refinement: one point per refined vertex is needed");
+  if (4 * nE + 2 * nH + nV + nE + nF + nH > Index(std::numeric_limits<int>::max()))
+    throw InputError("the refined mesh (" + std::to_string(nH) +
+                     " faces) is too large for OpenMesh's 32-bit handles");
+  for (Index h = 0; h < nH; ++h)
+    if (t.twin[h] < 0) throw std::logic_error("mesh_from_refinement: closed meshes only");
+  using HH = Mesh::HalfedgeHandle;
+  using VH = Mesh::VertexHandle;
+  Mesh m;
+  size_fresh_mesh(m, std::size_t(nV + nE + nF), std::size_t(2 * nE + nH), std::size_t(nH));
+  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+  double* xyz = m.property(m.points_pph()).data_vector().data()->data();
+  for (std::size_t v = 0; v < points.size(); ++v)
+    for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = points[v][k];
+  // OpenMesh halfedge of refined halfedge 4 h + j: edge as refine_topology numbers it, side 0
+  // for the edge's canonical halfedge (as mesh_from_topology writes it).
+  auto om = [&](Index h, Index j) {
+    switch (j) {
+      case 0: return HH(int(t.canonical(h) ? 4 * t.edge[h] : 2 * (2 * t.edge[h] + 1) + 1));
+      case 1: return HH(int(2 * (2 * nE + h)));
+      case 2: return HH(int(2 * (2 * nE + t.prev(h)) + 1));
+      default: {
+        const Index p = t.prev(h);
+        return HH(int(t.canonical(p) ? 2 * (2 * t.edge[p] + 1) : 2 * (2 * t.edge[p]) + 1));
+      }
+    }
+  };
+  for (Index e = 0; e < nE; ++e) {
+    const Index c = t.edge_halfedge[e];
+    const VH ev(int(nV + e));
+    m.set_vertex_handle(HH(int(4 * e)), ev);
+    m.set_vertex_handle(HH(int(4 * e + 1)), VH(int(t.from[c])));
+    m.set_vertex_handle(HH(int(4 * e + 2)), VH(int(t.to(c))));
+    m.set_vertex_handle(HH(int(4 * e + 3)), ev);
+  }
+  for (Index h = 0; h < nH; ++h) {
+    m.set_vertex_handle(HH(int(2 * (2 * nE + h))), VH(int(nV + nE + t.face(h))));
+    m.set_vertex_handle(HH(int(2 * (2 * nE + h) + 1)), VH(int(nV + t.edge[h])));
+  }
+  for (Index h = 0; h < nH; ++h) {
+    const auto fh = Mesh::FaceHandle(int(h));
+    const HH hs[4] = {om(h, 0), om(h, 1), om(h, 2), om(h, 3)};
+    for (int j = 0; j < 4; ++j) {
+      m.set_face_handle(hs[j], fh);
+      m.set_next_halfedge_handle(hs[j], hs[(j + 1) & 3]);  // sets the prev link too
+    }
+    m.set_halfedge_handle(fh, hs[3]);  // ends at the face's first corner, as add_face does
+  }
+  // Each vertex's outgoing halfedge of lowest refined index, as refine_topology picks it.
+  for (Index v = 0; v < nV; ++v) m.set_halfedge_handle(VH(int(v)), om(t.vertex_halfedge[v], 0));
+  for (Index e = 0; e < nE; ++e) {
+    const Index c = t.edge_halfedge[e], tw = t.twin[c];
+    Index lo = std::min({4 * c + 1, 4 * t.next(c) + 3, 4 * tw + 1, 4 * t.next(tw) + 3});
+    m.set_halfedge_handle(VH(int(nV + e)), om(lo >> 2, lo & 3));
+  }
+  for (Index f = 0; f < nF; ++f) m.set_halfedge_handle(VH(int(nV + nE + f)), om(t.first_halfedge(f), 2));
+  return m;
+}
+
 Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
   if (opt.levels < 0) throw InputError("levels must not be negative");
   Prepared pr = prepare(mesh, opt);
@@ -531,6 +626,7 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
   std::vector<double> intervals = edge_intervals(mesh);
   std::vector<std::array<double, 3>> out;
   std::vector<double> out_w;
+  bool refined = true;
   if (weights.empty()) {
     std::vector<std::array<double, 3>> pts;
     pts.reserve(mesh.n_vertices());
@@ -538,7 +634,7 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
       const auto& q = mesh.point(v);
       pts.push_back({q[0], q[1], q[2]});
     }
-    out = run_levels(pr, std::move(pts), opt.levels, intervals, opt.ratio);
+    out = run_levels(pr, std::move(pts), opt.levels, intervals, opt.ratio, refined);
   } else {
     std::vector<std::array<double, 4>> pts;
     for (auto v : mesh.vertices()) {
@@ -546,14 +642,14 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
       const double w = weights[std::size_t(v.idx())];
       pts.push_back({w * q[0], w * q[1], w * q[2], w});
     }
-    auto h = run_levels(pr, std::move(pts), opt.levels, intervals, opt.ratio);
+    auto h = run_levels(pr, std::move(pts), opt.levels, intervals, opt.ratio, refined);
     for (const auto& q : h) {
       out.push_back({q[0] / q[3], q[1] / q[3], q[2] / q[3]});
       out_w.push_back(q[3]);
     }
   }
   if (opt.levels == 0) return mesh;
-  Mesh res = mesh_from_topology(pr.topology, out);
+  Mesh res = refined ? mesh_from_topology(pr.topology, out) : mesh_from_refinement(pr.topology, out);
   // Intervals only where they say something: a mesh without them means uniform knots.
   bool equal = true;
   for (double h : intervals) equal = equal && h == intervals[0];

@@ -309,3 +309,42 @@ TEST(QuadRules, OutputMesh_CarriesItsKnotData) {
 
 }  // namespace
 }  // namespace nurbsub::test
+
+namespace nurbsub::test {
+namespace {
+
+// The output mesh written by formula has the links of the one written from the refined
+// topology, element for element (polygon faces included).
+TEST(QuadRules, MeshFromRefinement_EqualsMeshFromRefinedTopology) {
+  Poly prism;
+  for (int z = 0; z < 2; ++z)
+    for (int i = 0; i < 5; ++i) prism.points.push_back({std::cos(2 * kPi * i / 5), std::sin(2 * kPi * i / 5), double(z)});
+  prism.faces = {{4, 3, 2, 1, 0}, {5, 6, 7, 8, 9}};
+  for (int i = 0; i < 5; ++i) prism.faces.push_back({i, (i + 1) % 5, 5 + (i + 1) % 5, 5 + i});
+  for (const Poly& p : {cube_ring(3), prism}) {
+    const PolyTopology t = topology_from_mesh(to_mesh(p));
+    const PolyTopology r = refine_topology(t);
+    std::vector<std::array<double, 3>> pts(std::size_t(r.vertex_count));
+    for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = {double(i), 0.5 * double(i), 1.0};
+    const Mesh a = mesh_from_refinement(t, pts), b = mesh_from_topology(r, pts);
+    ASSERT_EQ(a.n_halfedges(), b.n_halfedges());
+    ASSERT_EQ(a.n_faces(), b.n_faces());
+    for (auto h : a.halfedges()) {
+      ASSERT_EQ(a.to_vertex_handle(h), b.to_vertex_handle(h)) << h.idx();
+      ASSERT_EQ(a.next_halfedge_handle(h), b.next_halfedge_handle(h)) << h.idx();
+      ASSERT_EQ(a.prev_halfedge_handle(h), b.prev_halfedge_handle(h)) << h.idx();
+      ASSERT_EQ(a.face_handle(h), b.face_handle(h)) << h.idx();
+    }
+    for (auto f : a.faces()) ASSERT_EQ(a.halfedge_handle(f), b.halfedge_handle(f));
+    for (auto v : a.vertices()) ASSERT_EQ(a.halfedge_handle(v), b.halfedge_handle(v));
+    // And the refined topology reads back from the mesh.
+    const PolyTopology back = topology_from_mesh(a);
+    EXPECT_EQ(back.from, r.from);
+    EXPECT_EQ(back.twin, r.twin);
+    EXPECT_EQ(back.edge, r.edge);
+    EXPECT_EQ(back.vertex_halfedge, r.vertex_halfedge);
+  }
+}
+
+}  // namespace
+}  // namespace nurbsub::test

@@ -56,7 +56,12 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> quad_level_matrix(const QuadLevel& 
 // the element for unusable input.
 Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt = {});
 
-// A mesh on `t` (all quads) with the given points, faces in order, vertex i = point i.
+// A mesh on `t` (closed) with the given points: vertex i = point i, face f = face f, edge e =
+// edge e (its halfedge 0 the canonical one), each face listed from its first corner.
 Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<double, 3>>& points);
+
+// The same as mesh_from_topology(refine_topology(t), points), written from `t` by formula
+// without building the refined topology.
+Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<double, 3>>& points);
 
 }  // namespace nurbsub
