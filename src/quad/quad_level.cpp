@@ -475,8 +475,9 @@ std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels,
       refined = false;
     else
       pr.topology = std::move(L.output);
-    intervals = L.output_intervals;
-    if (l + 1 < levels) pr.knots = next_knots(pr.topology, std::move(L.output_intervals), ratio);
+    if (l + 1 < levels)
+      pr.knots = next_knots(pr.topology, L.output_intervals, ratio);
+    intervals = std::move(L.output_intervals);
   }
   return pts;
 }
