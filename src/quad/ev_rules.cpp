@@ -81,7 +81,11 @@ class BoundedCurvature final : public EvRule {
     row.clear();
     row.push_back({ctx.target, th});
     for (Index e : ctx.edge_neighbours) row.push_back({e, (1 - th) * (1 - zeta) / 3});
-    for (Index f : ctx.diagonal_neighbours) row.push_back({f, (1 - th) * zeta / 3});
+    // f_i: the vertices that were diagonal to v before the step (EXTRAORDINARY.md Section 2.8),
+    // at their new positions. With the refined mesh's diagonal neighbours (the face points)
+    // instead, mu0 stays off lambda^2 (0.1415 against 0.1364 at d = 3); with these it equals
+    // lambda^2 to the tables' precision (tests/quad/ev_analysis_test.cpp).
+    for (Index f : ctx.prior_diagonal_neighbours) row.push_back({f, (1 - th) * zeta / 3});
   }
 
  private:

@@ -232,7 +232,7 @@ QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
   Stage final_stage;
   if (has_final) final_stage = make_stage("final", N, N, N);
 
-  std::vector<Index> ring, en, dn, src;
+  std::vector<Index> ring, en, dn, src, prior;
   std::vector<double> win;  // per corner: x_u, y_u, x_v, y_v, d each
   std::vector<double> acc;  // per slot (see below)
   std::vector<double> memo(std::size_t(6 * (m + 1) * 9), 0.0);
@@ -397,6 +397,14 @@ QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
     if (has_final) {
       row.assign(1, {p, 1.0});
       if (p_is_ev && p < nV) {
+        // The old faces' corners opposite p (two steps along each face from p).
+        prior.clear();
+        const Index c0 = t.vertex_halfedge[p];
+        Index c = c0;
+        do {
+          prior.push_back(t.from[t.next(t.next(c))]);
+          c = t.rotate(c);
+        } while (c != c0);
         EvRowContext ctx;
         ctx.degree = d;
         ctx.stage = m + 1;
@@ -404,6 +412,7 @@ QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
         ctx.target_valence = refined_valence(p);
         ctx.edge_neighbours = en;
         ctx.diagonal_neighbours = dn;
+        ctx.prior_diagonal_neighbours = prior;
         ctx.theta = theta;
         rule.final_row(ctx, row);
       }

@@ -38,8 +38,10 @@ struct EvRowContext {
   Index target = 0;
   int target_valence = 4;
   std::span<const Index> edge_neighbours, diagonal_neighbours;
-  // Final stage only: the product over the level's stages of the target's normalised weight
-  // on itself.
+  // Final stage only: the vertices diagonal to the target in the mesh before the level (the
+  // opposite corners of its old faces, in order), as indices of the refined array; and the
+  // product over the level's stages of the target's normalised weight on itself.
+  std::span<const Index> prior_diagonal_neighbours;
   double theta = 1.0;
 };
 using Row = std::vector<std::pair<Index, double>>;
