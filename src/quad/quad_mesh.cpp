@@ -51,6 +51,11 @@ HH om_canonical(const Mesh& mesh, EH e) {
 
 PolyTopology topology_from_mesh(const Mesh& mesh) {
   if (mesh.n_faces() == 0) throw InputError("the mesh has no faces");
+  // Indices are used as they stand: elements deleted but not yet collected would leave holes.
+  if ((mesh.has_vertex_status() && std::size_t(std::distance(mesh.vertices_sbegin(), mesh.vertices_end())) != mesh.n_vertices()) ||
+      (mesh.has_edge_status() && std::size_t(std::distance(mesh.edges_sbegin(), mesh.edges_end())) != mesh.n_edges()) ||
+      (mesh.has_face_status() && std::size_t(std::distance(mesh.faces_sbegin(), mesh.faces_end())) != mesh.n_faces()))
+    throw InputError("the mesh has deleted elements: call garbage_collection() first");
   // Straight from OpenMesh's link arrays (no circulators): halfedge 2 e and 2 e + 1 are the
   // two halves of edge e.
   PolyTopology t;

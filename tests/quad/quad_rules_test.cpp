@@ -348,3 +348,18 @@ TEST(QuadRules, MeshFromRefinement_EqualsMeshFromRefinedTopology) {
 
 }  // namespace
 }  // namespace nurbsub::test
+
+namespace nurbsub::test {
+namespace {
+
+TEST(QuadRefusals, DeletedElements_AreRefused) {
+  Mesh m = to_mesh(cube(1));
+  m.request_face_status();
+  m.request_edge_status();
+  m.request_vertex_status();
+  m.delete_face(Mesh::FaceHandle(0), false);
+  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(m); }), "deleted elements"));
+}
+
+}  // namespace
+}  // namespace nurbsub::test
