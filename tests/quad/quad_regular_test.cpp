@@ -38,11 +38,10 @@ std::vector<std::vector<Q>> periodic_rows(const std::vector<double>& h0, int d,
     split_at.push_back(at);
     h = nh;
   }
-  // Unwrapped knots: tau_i at input point i (i from -m-1 to N + m), tau_0 = 0.
   auto hh = [&](int c) { return oracle::to_mpq(h0[std::size_t(((c % n) + n) % n)]); };
-  // Standard knots t_k = (knot of unwrapped point k - m - 1), point `base` (input point 0 of
-  // the middle period) at 0.
-  const int base = reach * n;  // unwrapped point `base` is input point 0 of the middle period
+  // Standard knots: t_k is the knot of unwrapped point k - m - 1 (odd degree: a point sits on
+  // its knot), unwrapped point `base` (input point 0 of the middle period) at 0.
+  const int base = reach * n;
   std::vector<Q> t(std::size_t(N + d + 1));
   t[std::size_t(base + m + 1)] = 0;
   for (int k = base + m + 2; k <= N + d; ++k) t[std::size_t(k)] = t[std::size_t(k - 1)] + hh(k - 1 - m - 1);
