@@ -51,6 +51,11 @@ HH om_canonical(const Mesh& mesh, EH e) {
 
 PolyTopology topology_from_mesh(const Mesh& mesh) {
   if (mesh.n_faces() == 0) throw InputError("the mesh has no faces");
+  // Indices are used as they stand: elements deleted but not yet collected would leave holes.
+  if ((mesh.has_vertex_status() && std::size_t(std::distance(mesh.vertices_sbegin(), mesh.vertices_end())) != mesh.n_vertices()) ||
+      (mesh.has_edge_status() && std::size_t(std::distance(mesh.edges_sbegin(), mesh.edges_end())) != mesh.n_edges()) ||
+      (mesh.has_face_status() && std::size_t(std::distance(mesh.faces_sbegin(), mesh.faces_end())) != mesh.n_faces()))
+    throw InputError("the mesh has deleted elements: call garbage_collection() first");
   // Straight from OpenMesh's link arrays (no circulators): halfedge 2 e and 2 e + 1 are the
   // two halves of edge e.
   PolyTopology t;
@@ -64,7 +69,9 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   t.face_start.reserve(mesh.n_faces() + 1);
   t.face_start.push_back(0);
   for (auto f : mesh.faces()) {
-    const HH h0 = mesh.halfedge_handle(f);
+    // From the face's first corner as fv_range lists it (the face halfedge ends there), so
+    // that a mesh made by mesh_from_topology reads back with the same numbering.
+    const HH h0 = mesh.next_halfedge_handle(mesh.halfedge_handle(f));
     HH h = h0;
     Index n = 0;
     do {
