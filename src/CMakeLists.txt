@@ -1,8 +1,8 @@
 # The library's layers, each a folder and a target, dependencies one way only:
 #
-#   kernel (Eigen) <- surface <- mesh (OpenMesh) <- formats (nlohmann-json)
+#   kernel (Eigen) <- surface <- mesh (OpenMesh) <- quad (any quad mesh, extraordinary vertices)
 #                                             \  <- validate (CGAL)
-#                                             \  <- quad (any quad mesh, extraordinary vertices)
+#   quad <- formats (nlohmann-json; the knot data of grids and of quad meshes in every format)
 #   formats, validate <- pipeline (one subdivision job, document to document)
 #
 # Each layer keeps its public headers in <layer>/include/nurbsub/<layer>/ and exposes only that
@@ -69,7 +69,7 @@ endfunction()
 add_subdirectory(kernel)
 add_subdirectory(surface)
 add_subdirectory(mesh)
+add_subdirectory(quad)
 add_subdirectory(formats)
 add_subdirectory(validate)
-add_subdirectory(quad)
 add_subdirectory(pipeline)

@@ -11,6 +11,7 @@
 
 #include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/formats/cad.hpp"
+#include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/evaluate.hpp"
@@ -19,6 +20,10 @@
 #include "nurbsub/mesh/knot_properties.hpp"
 #include "nurbsub/mesh/sample.hpp"
 #include "nurbsub/pipeline/job.hpp"
+#include "nurbsub/quad/ev_rule.hpp"
+#include "nurbsub/quad/quad_level.hpp"
+#include "nurbsub/quad/quad_mesh.hpp"
+#include "nurbsub/quad/topology.hpp"
 #include "nurbsub/validate/validate_mesh.hpp"
 
 namespace nurbsub::cli {
@@ -102,13 +107,23 @@ WriteOptions write_options(const Files& f) {
 MeshDefaults mesh_defaults(const Document& doc, const DegreeArgs& d, bool announce) {
   MeshDefaults m;
   const bool given = d.u || d.v;
-  const bool own_knots = !doc.is_mesh() || has_knot_data(doc.mesh());
+  const bool own_knots = !doc.is_mesh() || knot_kind(doc.mesh()) != KnotKind::none;
+  if (d.u) m.degree_u = *d.u;
+  if (d.v) m.degree_v = *d.v;
+  if (doc.is_mesh() && mesh_path(doc.mesh()) == MeshPath::quad) {
+    if (given && own_knots)
+      throw UsageError(doc.source + " carries its own knot data (degree included): --degree is for meshes "
+                       "without knot data");
+    if (announce && !own_knots)
+      note(doc.source + " has no knot data and is not a grid: uniform intervals, degree " +
+           std::to_string(quad_degree(doc.mesh(), m)) + (given ? "" : " (the default; --degree to change)") +
+           ", through the quad-mesh path");
+    return m;
+  }
   if (given && own_knots)
     throw UsageError(doc.source + " carries its own knot data (" +
                      (doc.is_mesh() ? std::string("degrees included") : std::string("a ") + content_name(doc) + " model") +
                      "): --degree, --degree-u and --degree-v are for meshes without knot data");
-  if (d.u) m.degree_u = *d.u;
-  if (d.v) m.degree_v = *d.v;
   if (announce && !own_knots)
     note(doc.source + " has no knot data: uniform intervals, degree " + std::to_string(m.degree_u) +
          (m.degree_u == m.degree_v ? "" : " x " + std::to_string(m.degree_v)) +
@@ -187,6 +202,54 @@ void print_mesh_topology(const Mesh& m) {
   std::printf("\n");
 }
 
+// The knot data of a mesh for the quad-mesh path: degree, rule, strips and their intervals.
+void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
+  const Mesh& mesh = doc.mesh();
+  const bool own = knot_kind(mesh) == KnotKind::quad;
+  const int degree = quad_degree(mesh, defaults);
+  if (own)
+    std::printf("knots: from the file (quad-mesh knot data, per strip)\n");
+  else
+    std::printf("knots: none in the file; defaults: uniform intervals, degree %d\n", degree);
+  std::printf("degree: %d%s; rule at extraordinary vertices by default: %s\n", degree,
+              stored_degree(mesh) ? " (from the file)" : "", default_ev_rule(degree)->name().c_str());
+  PolyTopology t;
+  try {
+    t = topology_from_mesh(mesh);
+  } catch (const InputError& e) {
+    std::printf("strips: none (%s)\n", located(doc, e).what());
+    return;
+  }
+  const Strips s = find_strips(t);
+  const std::vector<double> iv = edge_intervals(mesh);
+  std::map<double, long> by_interval;
+  for (Index k = 0; k < s.count; ++k) ++by_interval[iv[std::size_t(s.first_edge[std::size_t(k)])]];
+  std::printf("strips: %ld; intervals:", long(s.count));
+  for (auto [h, n] : by_interval) std::printf(" %s (%ld strip%s)", shortest(h).c_str(), n, n == 1 ? "" : "s");
+  std::printf("\n");
+  const std::vector<double> hr = halfedge_ratios(mesh);
+  if (!hr.empty()) {
+    std::vector<char> seen(std::size_t(s.count), 0);
+    long with = 0;
+    for (auto e : mesh.edges()) {
+      const Index k = s.of_edge[std::size_t(e.idx())];
+      if (seen[std::size_t(k)]) continue;
+      if (!std::isnan(hr[std::size_t(2 * e.idx())]) || !std::isnan(hr[std::size_t(2 * e.idx() + 1)])) {
+        seen[std::size_t(k)] = 1;
+        ++with;
+      }
+    }
+    std::printf("ratios: %ld strip%s with a new knot of its own, the others at the midpoint\n", with,
+                with == 1 ? "" : "s");
+  }
+  std::printf("weights: %s\n", vertex_weights(mesh).empty() ? "none (polynomial)" : "per vertex (rational)");
+  try {
+    (void)read_edge_knots(mesh, t, s);
+  } catch (const InputError& e) {
+    std::printf("knot data: not usable for subdivision (%s)\n", located(doc, e).what());
+  }
+}
+
 // Sample counts as points along each direction: one number for a curve, one or two for a surface.
 std::pair<Index, Index> sample_counts(const std::vector<Index>& s, bool curve) {
   if (s.empty()) return {33, 33};
@@ -212,9 +275,15 @@ int run_subdivide(const SubdivideArgs& a) {
   job.level = a.level;
   job.threads = a.threads;
   job.defaults = mesh_defaults(doc, a.degree, true);
+  const bool quad_path = doc.is_mesh() && mesh_path(doc.mesh()) == MeshPath::quad;
   job.validate = a.validate;
   job.check_self_intersections = a.check_self_intersections;
   job.max_points = a.max_points;
+  if (a.ev_rule) {
+    job.ev_rule = ev_rule_from_string(*a.ev_rule);
+    if (!quad_path)
+      note(a.files.input + " has no extraordinary vertices (a model or a grid mesh): --ev-rule has no effect");
+  }
   job.result_as_mesh = is_mesh_format(out_format);
   // Pictures of a surface or mesh show every level side by side.
   job.keep_surface_levels = out_format == Format::svg || out_format == Format::png;
@@ -303,6 +372,10 @@ int run_info(const Files& f, const DegreeArgs& d) {
   const Mesh& mesh = doc.mesh();
   print_mesh_topology(mesh);
   const MeshDefaults defaults = mesh_defaults(doc, d, false);
+  if (mesh_path(mesh) == MeshPath::quad) {
+    print_quad_knots(doc, defaults);
+    return 0;
+  }
   const bool own = has_knot_data(mesh);
   if (own)
     std::printf("knots: from the file\n");
@@ -328,6 +401,27 @@ int run_validate(const Files& f, const DegreeArgs& d, bool self_intersections) {
   Document doc = read_input(f);  // reading checks the knots and points
   if (doc.is_curve()) {
     std::printf("ok   %s: %s\n", doc.source.c_str(), describe(Model(std::get<Curve>(doc.content))).c_str());
+    return 0;
+  }
+  if (doc.is_mesh() && mesh_path(doc.mesh()) == MeshPath::quad) {
+    // A mesh for the quad-mesh path: what subdividing it would check (boundary, strips, knot
+    // data, the default rule's valences), then the mesh itself against its own topology.
+    const Mesh& mesh = doc.mesh();
+    check_quad_input(doc);
+    QuadOptions q;
+    q.degree = quad_degree(mesh, mesh_defaults(doc, d, false));
+    try {
+      (void)plan_quad_level(mesh, q);
+    } catch (const InputError& e) {
+      throw located(doc, e);
+    }
+    ValidationOptions v = topology_expectations(mesh);
+    v.check_self_intersections = self_intersections;
+    bool quads = true;
+    for (auto fh : mesh.faces()) quads = quads && mesh.valence(fh) == 4;
+    const ValidationReport rep = validate_mesh_faces(mesh, v, quads);
+    std::printf("%s", rep.summary().c_str());
+    if (!rep.ok()) throw ValidationError(doc.source + ": the mesh failed validation");
     return 0;
   }
   // A mesh file's own knot data (or the defaults) must describe it, and the mesh must be a valid

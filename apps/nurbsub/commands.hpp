@@ -40,6 +40,9 @@ struct SubdivideArgs {
   bool timings = false;  // print per-phase times on stderr
   std::optional<double> max_points;
   int threads = 1;
+  // --ev-rule: the rule at extraordinary vertices of the quad-mesh path (default: catmull-clark
+  // at degree 3, unmodified otherwise).
+  std::optional<std::string> ev_rule;
 };
 
 struct EvaluateArgs {

@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
 
   SubdivideArgs sub;
   std::string multiplicity = "preserve", variant = "three-point";
-  auto* s = app.add_subcommand("subdivide", "Subdivide a curve, surface or quad-grid mesh");
+  auto* s = app.add_subcommand("subdivide", "Subdivide a curve, surface, grid mesh or closed quad/polygon mesh");
   s->add_option("input", sub.files.input, "Input file (.json, .obj, .off, .om, .ply, .step/.stp, .iges/.igs; - for standard input)")->required();
   s->add_option("-o,--output", sub.files.output,
                 "Output file; format by extension (.json, .obj, .off, .om, .ply, .svg, .png, .step/.stp, .iges/.igs; - for standard output)")
@@ -109,6 +109,10 @@ int main(int argc, char** argv) {
   s->add_option_function<double>("--max-points", [&sub](double n) { sub.max_points = n; },
                                  "Refuse jobs above this many output control points (default: from available memory)")
       ->check(CLI::PositiveNumber);
+  s->add_option_function<std::string>(
+      "--ev-rule", [&sub](const std::string& x) { sub.ev_rule = x; },
+      "Meshes that are not grids: the rule at extraordinary vertices, unmodified, catmull-clark or "
+      "bounded-curvature (default: catmull-clark at degree 3, unmodified otherwise)");
   add_format_options(s, sub.files, true);
   add_obj_options(s, sub.files);
   add_picture_options(s, sub.files);

@@ -1,6 +1,6 @@
 # Every file format: the JSON model, OBJ (polygon meshes and free-form geometry), OFF, PLY,
 # OpenMesh's .om, SVG and PNG pictures, STEP and IGES, and the one atomic writer they all write
-# through.
+# through. The knot data of grids and of quad meshes go through one codec (knot_codec.hpp).
 # OCCT (STEP and IGES) is optional and confined to cad_occt.cpp; without it cad_none.cpp
 # provides the same functions, which say that the build lacks them.
 if(NURBSUB_WITH_OCCT)
@@ -16,9 +16,9 @@ else()
 endif()
 nurbsub_layer(formats
   SOURCES documents.cpp model.cpp json_model.cpp obj_freeform.cpp svg.cpp atomic_file.cpp
-          mesh_files.cpp mesh_text.cpp mesh_om.cpp mesh_ply.cpp mesh_writers.cpp
+          mesh_files.cpp mesh_text.cpp mesh_om.cpp mesh_ply.cpp mesh_writers.cpp knot_codec.cpp
           cad.cpp ${_nurbsub_cad_source} ${_nurbsub_png_source} lsan_suppressions.cpp
-  PUBLIC_DEPS nurbsub_mesh
+  PUBLIC_DEPS nurbsub_mesh nurbsub_quad
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 if(NURBSUB_WITH_OCCT)
   # OCCT's headers are for cad_occt.cpp only (SYSTEM: their warnings are not ours).

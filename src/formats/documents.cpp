@@ -9,6 +9,7 @@
 #include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/formats/cad.hpp"
 #include "nurbsub/formats/json_model.hpp"
+#include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
 #include "nurbsub/formats/obj_freeform.hpp"
 #include "nurbsub/formats/svg.hpp"
@@ -170,7 +171,9 @@ Document read_document(const std::string& path, const ReadOptions& opt) {
   const std::string_view bytes = file.text();
   if (f->format == Format::json) {
     check_looks_like(bytes, Format::json, name);
-    Model m = read_json_model(std::string(bytes), name);
+    JsonDocument j = read_json_document(std::string(bytes), name);
+    if (j.mesh) return {Format::json, MeshPtr(std::move(j.mesh)), name};
+    Model& m = *j.model;
     if (is_curve(m)) return {Format::json, std::move(std::get<Curve>(m)), name};
     return {Format::json, std::move(std::get<Surface>(m)), name};
   }
@@ -229,6 +232,22 @@ void write_document(const std::string& path, const Document& doc, const WriteOpt
   switch (format) {
     case Format::json:
     case Format::obj_freeform: {
+      // A mesh with quad knot data, or without knot data and not a grid: the JSON mesh model
+      // (a grid mesh is written as the surface it describes).
+      if (format == Format::json && doc.is_mesh() && knot_kind(doc.mesh()) != KnotKind::grid) {
+        bool grid = false;
+        if (knot_kind(doc.mesh()) == KnotKind::none) {
+          try {
+            (void)recover_grid(doc.mesh());
+            grid = true;
+          } catch (const InputError&) {
+          }
+        }
+        if (!grid) {
+          write_output(path, write_json_mesh(doc.mesh()));
+          return;
+        }
+      }
       Model m;
       if (doc.is_curve()) m = std::get<Curve>(doc.content);
       else m = document_surface(doc);

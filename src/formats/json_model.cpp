@@ -8,6 +8,8 @@
 #include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/numbers.hpp"
+#include "nurbsub/quad/quad_mesh.hpp"
+#include "knot_json.hpp"
 
 namespace nurbsub {
 
@@ -52,7 +54,48 @@ class Reader {
     const std::string t = type.get<std::string>();
     if (t == "curve") return curve(doc);
     if (t == "surface") return surface(doc);
-    fail("type", "unknown model type \"" + t + "\" (expected \"curve\" or \"surface\")");
+    if (t == "mesh") fail("type", "a mesh, not a curve or surface model (read it with read_json_document)");
+    fail("type", "unknown model type \"" + t + "\" (expected \"curve\", \"surface\" or \"mesh\")");
+  }
+
+  // The JSON mesh model: points and faces through mesh_from_polygons (which names non-manifold
+  // edges, inconsistent orientation, non-orientable surfaces), then the quad knot data.
+  std::shared_ptr<Mesh> mesh(const json& doc) const {
+    for (auto it = doc.begin(); it != doc.end(); ++it)
+      if (it.key() != "type" && it.key() != "degree" && it.key() != "points" && it.key() != "faces" &&
+          it.key() != "intervals" && it.key() != "ratios" && it.key() != "weights")
+        fail(it.key(), "unknown member of a mesh (expected degree, points, faces, intervals, ratios, weights)");
+    const json& pts = array(require(doc, "", "points"), "points", "points [x, y, z]");
+    std::vector<std::array<double, 3>> points;
+    points.reserve(pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const std::string where = element("points", i);
+      const json& p = array(pts[i], where, "coordinates");
+      if (p.size() != 3) fail(where, "expected 3 coordinates [x, y, z], got " + std::to_string(p.size()));
+      points.push_back({number(p[0], element(where, 0)), number(p[1], element(where, 1)),
+                        number(p[2], element(where, 2))});
+    }
+    const json& fs = array(require(doc, "", "faces"), "faces", "faces (lists of vertex indices)");
+    std::vector<std::vector<int>> faces;
+    faces.reserve(fs.size());
+    const int nv = int(std::min<std::size_t>(points.size(), 0x7fffffff));
+    for (std::size_t f = 0; f < fs.size(); ++f) {
+      const std::string where = element("faces", f);
+      const json& c = array(fs[f], where, "vertex indices");
+      std::vector<int> corners;
+      for (std::size_t k = 0; k < c.size(); ++k)
+        corners.push_back(integer(c[k], element(where, k), 0, nv - 1));
+      faces.push_back(std::move(corners));
+    }
+    if (faces.empty()) fail("faces", "a mesh needs at least one face");
+    std::shared_ptr<Mesh> m;
+    try {
+      m = std::make_shared<Mesh>(mesh_from_polygons(points, faces));
+    } catch (const InputError& e) {
+      fail("", e.what());
+    }
+    apply_quad_knots(*m, doc, source_ + ": ");
+    return m;
   }
 
  private:
@@ -513,6 +556,67 @@ Model read_json_model(const std::string& text, const std::string& source_name) {
     throw located_parse_error(text, source_name, e);
   }
   return Reader(source_name).model(doc);
+}
+
+JsonDocument read_json_document(const std::string& text, const std::string& source_name) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::exception& e) {
+    throw located_parse_error(text, source_name, e);
+  }
+  const Reader r(source_name);
+  JsonDocument d;
+  if (doc.is_object()) {
+    auto t = doc.find("type");
+    if (t != doc.end() && t->is_string() && t->get<std::string>() == "mesh") {
+      d.mesh = r.mesh(doc);
+      return d;
+    }
+  }
+  d.model = r.model(doc);
+  return d;
+}
+
+std::string write_json_mesh(const Mesh& mesh) {
+  std::string out = "{\n  \"type\": \"mesh\"";
+  if (const std::optional<int> d = stored_degree(mesh)) out += ",\n  \"degree\": " + std::to_string(*d);
+  // The knot data first: data that cannot be written stops before anything is.
+  std::string knots;
+  append_quad_knots(knots, mesh, true, ",\n  ", false);
+  auto number = [&](double x) {
+    const std::string s = shortest(x);
+    out += s;
+    if (s.find_first_of(".en") == std::string::npos) out += ".0";
+  };
+  out += ",\n  \"points\": [";
+  for (auto v : mesh.vertices()) {
+    const auto& p = mesh.point(v);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throw ValidationError("cannot write JSON: vertex " + std::to_string(v.idx()) + " has a coordinate that is not finite");
+    out += v.idx() ? ",\n    [" : "\n    [";
+    number(p[0]);
+    out += ", ";
+    number(p[1]);
+    out += ", ";
+    number(p[2]);
+    out += ']';
+  }
+  out += "\n  ],\n  \"faces\": [";
+  for (auto f : mesh.faces()) {
+    out += f.idx() ? ",\n    [" : "\n    [";
+    bool first = true;
+    for (auto v : mesh.fv_range(f)) {
+      if (!first) out += ", ";
+      first = false;
+      out += std::to_string(v.idx());
+    }
+    out += ']';
+  }
+  out += "\n  ]";
+  out += knots;
+  out += "\n}\n";
+  return out;
 }
 
 Model load_json_model(const std::string& path) { return read_json_model(read_file(path), path); }

@@ -18,7 +18,9 @@
 #include <unistd.h>
 
 #include "nurbsub/formats/atomic_file.hpp"
+#include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_om.hpp"
+#include "nurbsub/quad/quad_mesh.hpp"
 #include "mesh_text.hpp"
 
 namespace nurbsub {
@@ -36,6 +38,15 @@ std::string lower_extension(const std::string& path) {
 }
 
 std::string system_reason() { return std::strerror(errno); }
+
+// The quad knot properties of a mesh OpenMesh's own reader made (it does not mark them
+// persistent, so they would not be written again).
+void make_quad_knot_data_persistent(Mesh& m) {
+  OpenMesh::HPropHandleT<double> r;
+  if (m.get_property_handle(r, kQuadRatioProperty)) m.property(r).set_persistent(true);
+  OpenMesh::MPropHandleT<int> d;
+  if (m.get_property_handle(d, kQuadDegreeProperty)) m.mproperty(d).set_persistent(true);
+}
 
 // OBJ, OFF and PLY go through our own parsers.
 MeshText parse_file(const std::string& path, MeshFormat format) {
@@ -77,6 +88,7 @@ void read_older_om(const std::string& path, Mesh& m) {
     OpenMesh::IO::Options opt;
     if (!OpenMesh::IO::read_mesh(older, path, opt)) _exit(1);
     make_knot_data_persistent(older);
+    make_quad_knot_data_persistent(older);
     std::FILE* f = fdopen(fd, "wb");
     try {
       if (!f) _exit(2);
@@ -149,6 +161,8 @@ Surface load_mesh_surface(const std::string& path, const MeshDefaults& defaults)
     MeshText text = parse_file(path, format);
     const Mesh mesh = build_plain_mesh(text, path);  // (takes the points)
     try {
+      if (is_quad_knot_comment(text.knot_json))
+        throw InputError("the knot comment holds quad-mesh knot data (per strip), not that of a grid surface");
       return text.knot_json.empty() ? mesh_to_surface(mesh, defaults)
                                     : comment_to_surface(mesh, text.knot_json, LinkCheck::trusted);
     } catch (const MeshElementError& e) {

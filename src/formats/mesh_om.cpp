@@ -16,6 +16,7 @@
 
 #include "nurbsub/mesh/knot_properties.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
+#include "nurbsub/quad/quad_mesh.hpp"
 #include "out_buffer.hpp"
 
 namespace nurbsub {
@@ -452,9 +453,10 @@ class OmReader {
     }
   }
 
-  // A named property: ours (doubles on vertices and edges, the knot string on the mesh) go
-  // straight into persistent properties; others are created the way OpenMesh's reader does,
-  // for the types it knows, and restored by their own code; the rest is skipped.
+  // A named property: ours (doubles on vertices, edges and halfedges, the knot string and the
+  // quad degree on the mesh) go straight into persistent properties; others are created the
+  // way OpenMesh's reader does, for the types it knows, and restored by their own code; the
+  // rest is skipped.
   void custom(const ChunkHeader& h, const std::string& prop) {
     if (h.entity != kVertex && h.entity != kFace && h.entity != kEdge && h.entity != kHalfedge &&
         h.entity != kMesh)
@@ -469,6 +471,7 @@ class OmReader {
     const std::size_t n = elements(h.entity);
     const bool ours_double = type == "double" &&
                              ((h.entity == kEdge && prop == kEdgeIntervalProperty) ||
+                              (h.entity == kHalfedge && prop == kQuadRatioProperty) ||
                               (h.entity == kVertex && (prop == kUIntervalProperty ||
                                                        prop == kVIntervalProperty ||
                                                        prop == kWeightProperty)));
@@ -478,6 +481,7 @@ class OmReader {
              std::to_string(n * sizeof(double)) + " of one double per element");
       std::vector<double>* data = nullptr;
       if (h.entity == kEdge) data = &new_property<OpenMesh::EPropHandleT<double>>(prop);
+      else if (h.entity == kHalfedge) data = &new_property<OpenMesh::HPropHandleT<double>>(prop);
       else data = &new_property<OpenMesh::VPropHandleT<double>>(prop);
       bytes(data->data(), block, "a property");
       return;
@@ -494,6 +498,17 @@ class OmReader {
       std::string& s = m_.property(ph);
       s.resize(len);
       bytes(s.data(), len, "the knot data");
+      return;
+    }
+    if (h.entity == kMesh && prop == kQuadDegreeProperty && type == "int") {
+      if (block != sizeof(int))
+        fail("property '" + prop + "' holds " + std::to_string(block) + " bytes, not the " +
+             std::to_string(sizeof(int)) + " of one int");
+      OpenMesh::MPropHandleT<int> ph;
+      if (m_.get_property_handle(ph, prop)) fail("it has property '" + prop + "' twice");
+      m_.add_property(ph, prop);
+      m_.mproperty(ph).set_persistent(true);
+      bytes(&m_.property(ph), sizeof(int), "the degree");
       return;
     }
     foreign(h.entity, prop, type, block, n);

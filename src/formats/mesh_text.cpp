@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/mesh/knot_properties.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
 #include "text_scan.hpp"
@@ -394,7 +395,7 @@ Mesh build_mesh(MeshText& t, const std::string& name) {
   Mesh m = build_plain_mesh(t, name);
   if (!t.knot_json.empty()) {
     try {
-      set_knot_data_from_comment(m, t.knot_json, LinkCheck::trusted);  // just built
+      decode_knot_comment(m, t.knot_json, LinkCheck::trusted);  // just built
     } catch (const MeshElementError& e) {
       throw locate(e, name, t);
     } catch (const InputError& e) {

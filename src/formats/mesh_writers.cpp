@@ -15,6 +15,7 @@
 #include <optional>
 #include <sstream>
 
+#include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
 #include "nurbsub/formats/mesh_om.hpp"
 #include "out_buffer.hpp"
@@ -54,7 +55,7 @@ void knot_comment(OutBuffer& out, const std::optional<std::string>& knots) {
 void write_mesh_obj(std::FILE* f, const Mesh& m) {
   require_compact(m);
   // The knot comment is computed first: a mesh whose knot data is inconsistent writes nothing.
-  std::optional<std::string> knots = knot_comment_json(m);
+  std::optional<std::string> knots = encode_knot_comment(m);
   OutBuffer out(f);
   points_as_text(out, m, "v ");
   for (auto face : m.faces()) {
@@ -83,7 +84,7 @@ static void faces_counted_as_text(OutBuffer& out, const Mesh& m) {
 
 void write_mesh_off(std::FILE* f, const Mesh& m) {
   require_compact(m);
-  std::optional<std::string> knots = knot_comment_json(m);
+  std::optional<std::string> knots = encode_knot_comment(m);
   OutBuffer out(f);
   // Counts on their own line (OpenMesh misreads them on the OFF line) and no comment before
   // them (its reader then reads nothing).
@@ -122,7 +123,7 @@ void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary) {
   for (auto face : m.faces())
     if (m.valence(face) > 255)
       throw InputError("face " + std::to_string(face.idx()) + " has more than 255 vertices");
-  std::optional<std::string> knots = knot_comment_json(m);
+  std::optional<std::string> knots = encode_knot_comment(m);
   OutBuffer out(f);
   out.text("ply\nformat ");
   out.text(binary ? "binary_little_endian" : "ascii");

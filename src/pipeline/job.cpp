@@ -2,10 +2,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
+#include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/quad/quad_level.hpp"
 
 namespace nurbsub {
 
@@ -20,13 +24,20 @@ double available_memory_bytes() {
 // knot properties); the kernels keep about three arrays of homogeneous points besides.
 constexpr double kMeshBytesPerVertex = 200;
 
+// The quad-mesh path's stage tables and buffers besides the mesh: about 40 bytes per weight,
+// some ten weights per point and stage at degree 3.
+constexpr double kQuadBytesPerPoint = 600;
+
+// `quads`: whether every face of the result must be a quad (not for even degree around
+// extraordinary vertices, whose dual mesh has an n-gon there, nor for a polygon mesh taken
+// through zero levels); when not, a face that is not a quad is a note.
 ValidationReport checked(const Mesh& mesh, ValidationOptions v, const JobOptions& opt,
-                         const std::string& source) {
+                         const std::string& source, bool quads = true) {
   if (opt.progress) opt.progress("validate", opt.levels, opt.levels);
   v.check_self_intersections = opt.check_self_intersections;
   // grow and filter repeat control points on purpose, which makes zero-area faces.
   v.allow_zero_area = may_repeat_points(opt.level.multiplicity);
-  ValidationReport r = validate_mesh(mesh, v);
+  ValidationReport r = validate_mesh_faces(mesh, v, quads);
   if (!r.ok())
     throw ValidationError("the subdivided mesh of " + source + " failed validation:\n" + r.summary());
   return r;
@@ -78,7 +89,43 @@ JobResult surface_job(Document in, const JobOptions& opt) {
   return r;
 }
 
+JobResult quad_job(Document in, const JobOptions& opt) {
+  JobResult r;
+  const Mesh& mesh = in.mesh();
+  if (opt.keep_surface_levels)
+    throw UsageError(in.source + ": pictures (.svg, .png) show grid surfaces; a mesh that is not a grid "
+                     "is written as .obj, .off, .om, .ply or .json");
+  if (opt.level.variant != Variant::three_point || opt.level.multiplicity != Multiplicity::preserve ||
+      !opt.level.ratios.empty())
+    throw UsageError(in.source + ": --variant, --multiplicity and per-interval ratios apply to grids and "
+                     "models; the quad-mesh path (for meshes that are not grids) has one scheme");
+  check_quad_input(in);
+  const ValidationOptions expect = topology_expectations(mesh);
+  QuadOptions q;
+  q.levels = opt.levels;
+  q.degree = quad_degree(mesh, opt.defaults);
+  q.ev_rule = opt.ev_rule;
+  q.ratio = opt.level.ratio;
+  bool all_quads = true;
+  for (auto f : mesh.faces()) all_quads = all_quads && mesh.valence(f) == 4;
+  // The levels run as one call (each level's tables are planned from the last one's topology).
+  if (opt.progress) opt.progress("subdivide", 0, opt.levels);
+  MeshPtr out;
+  try {
+    out = std::make_shared<Mesh>(subdivide_quad_mesh(mesh, q));
+  } catch (const InputError& e) {
+    throw located(in, e);
+  }
+  bool evs = false;
+  for (auto v : mesh.vertices()) evs = evs || mesh.valence(v) != 4;
+  const bool quads = opt.levels == 0 ? all_quads : q.degree % 2 == 1 || (!evs && all_quads);
+  if (opt.validate) r.report = checked(*out, expect, opt, in.source, quads);
+  r.result = Document{in.format, std::move(out), in.source};
+  return r;
+}
+
 JobResult mesh_job(Document in, const JobOptions& opt) {
+  if (mesh_path(in.mesh()) == MeshPath::quad) return quad_job(std::move(in), opt);
   JobResult r;
   const ValidationOptions expect = topology_expectations(in.mesh());
   MeshPtr cur = std::get<MeshPtr>(in.content);
@@ -115,6 +162,18 @@ ResourceEstimate estimate_resources(const Document& input, int levels) {
     const Surface& s = std::get<Surface>(input.content);
     e.points = double(s.points.nu + s.u.degree) * double(s.points.nv + s.v.degree) * growth * growth;
     e.bytes = e.points * (8 * (s.points.dim + 1) * 3 + kMeshBytesPerVertex);
+  } else if (mesh_path(input.mesh()) == MeshPath::quad) {
+    // The first level makes a quad of every corner of every face (as many as the halfedges
+    // with a face), each later one four of every quad; a closed quad mesh has F + chi vertices
+    // (V - E + F = chi and E = 2 F); the even-degree dual mesh has one per quad.
+    const Mesh& m = input.mesh();
+    double corners = 0;
+    for (auto f : m.faces()) corners += double(m.valence(f));
+    const double chi = double(euler_characteristic(m));
+    const double faces = levels == 0 ? double(m.n_faces()) : corners * std::ldexp(1.0, 2 * (levels - 1));
+    e.points = levels == 0 ? double(m.n_vertices()) : std::max(faces + chi, faces);
+    e.bytes = e.points * (8 * 3 + kMeshBytesPerVertex + kQuadBytesPerPoint) +
+              double(m.n_vertices()) * kMeshBytesPerVertex;
   } else {
     // Each level splits every quad into four: about four times the vertices.
     const Mesh& m = input.mesh();
@@ -157,6 +216,71 @@ ValidationOptions topology_expectations(const Mesh& input) {
   v.expect_euler = euler_characteristic(input);
   v.expect_boundary_loops = loops;
   return v;
+}
+
+ValidationReport validate_mesh_faces(const Mesh& mesh, const ValidationOptions& v, bool quads) {
+  ValidationReport r = validate_mesh(mesh, v);
+  if (quads) return r;
+  for (auto it = r.failures.begin(); it != r.failures.end();)
+    if (it->check == kCheckAllQuads) {
+      it->message += " (as expected here)";
+      r.notes.push_back(std::move(*it));
+      it = r.failures.erase(it);
+    } else {
+      ++it;
+    }
+  return r;
+}
+
+MeshPath mesh_path(const Mesh& m) {
+  switch (knot_kind(m)) {
+    case KnotKind::grid:
+      return MeshPath::grid;
+    case KnotKind::quad:
+      return MeshPath::quad;
+    case KnotKind::none:
+      break;
+  }
+  // Without knot data: a grid has quads only, valence 4 inside and at most 3 on the boundary
+  // (whether it is one structured grid is for recover_grid to say, on the grid path, with a
+  // message naming what is wrong).
+  for (auto f : m.faces())
+    if (m.valence(f) != 4) return MeshPath::quad;
+  for (auto v : m.vertices()) {
+    const auto n = m.valence(v);
+    if (m.is_boundary(v) ? n > 3 : n != 4) return MeshPath::quad;
+  }
+  return MeshPath::grid;
+}
+
+void check_quad_input(const Document& input) {
+  const Mesh& m = input.mesh();
+  for (auto e : m.edges()) {
+    if (!m.is_boundary(e)) continue;
+    const auto h = m.halfedge_handle(e, 0);
+    std::ostringstream msg;
+    msg << input.source << ": edge " << e.idx() << " (vertices " << m.from_vertex_handle(h).idx() << " - "
+        << m.to_vertex_handle(h).idx()
+        << ") is on the boundary: the quad-mesh path (for meshes that are not grids) does not handle "
+           "meshes with boundary yet (extraordinary vertices on or near a boundary are not covered by "
+           "the published rules; see docs/quad-meshes.md)";
+    if (knot_kind(m) == KnotKind::none) {
+      try {
+        (void)recover_grid(m);
+      } catch (const InputError& g) {
+        msg << "; nor is it a structured grid (" << located(input, g).what() << ")";
+      }
+    }
+    throw InputError(msg.str());
+  }
+}
+
+int quad_degree(const Mesh& mesh, const MeshDefaults& defaults) {
+  if (const std::optional<int> d = stored_degree(mesh)) return *d;
+  if (defaults.degree_u != defaults.degree_v)
+    throw UsageError("a mesh that is not a grid has one degree, not " + std::to_string(defaults.degree_u) +
+                     " x " + std::to_string(defaults.degree_v) + " (use --degree)");
+  return defaults.degree_u;
 }
 
 JobResult run_job(Document input, const JobOptions& opt) {

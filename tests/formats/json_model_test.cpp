@@ -259,7 +259,7 @@ std::vector<ErrorCase> error_cases() {
       {"TopLevelArray", "[1, 2]", {"top level", "an array"}},
       {"MissingType", R"({"degree": 2})", {"type: missing"}},
       {"TypeNotString", R"({"type": 3})", {"type: ", "the number 3"}},
-      {"UnknownType", R"({"type": "mesh"})", {"type: ", "unknown model type \"mesh\""}},
+      {"UnknownType", R"({"type": "volume"})", {"type: ", "unknown model type \"volume\""}},
       {"MissingDegree", replaced(kCurve, R"("degree": 2, )", ""), {"degree: missing"}},
       {"FractionalDegree", replaced(kCurve, R"("degree": 2)", R"("degree": 2.5)"), {"degree: ", "integer"}},
       {"DegreeZero", replaced(kCurve, R"("degree": 2)", R"("degree": 0)"), {"degree: ", "outside 1..63"}},

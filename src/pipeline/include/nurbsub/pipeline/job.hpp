@@ -1,14 +1,17 @@
 #pragma once
 // One subdivision job, document to document, as the CLI runs it: the resource check before
-// anything is allocated, the levels (meshes through the mesh path, subdivide_mesh, models through
-// the curve and surface kernels), and validation of the result against what the input's topology
-// promises (closed where the input is closed, the same Euler characteristic and boundary loops).
+// anything is allocated, the levels (grid meshes through the grid path, subdivide_mesh; other
+// meshes through the quad-mesh path, subdivide_quad_mesh; models through the curve and surface
+// kernels), and validation of the result against what the input's topology promises (closed
+// where the input is closed, the same Euler characteristic and boundary loops).
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "nurbsub/formats/documents.hpp"
 #include "nurbsub/kernel/level.hpp"
+#include "nurbsub/quad/ev_rule.hpp"
 #include "nurbsub/validate/validate_mesh.hpp"
 
 namespace nurbsub {
@@ -18,6 +21,9 @@ struct JobOptions {
   LevelOptions level;
   int threads = 1;        // surfaces and grid meshes: the result is the same for any number
   MeshDefaults defaults;  // meshes without knot data: these degrees, uniform intervals
+  // The quad-mesh path: the rule at extraordinary vertices (null: default_ev_rule(degree),
+  // catmull-clark at degree 3, unmodified otherwise).
+  std::shared_ptr<const EvRule> ev_rule;
   bool validate = true;   // surfaces and meshes: validate the result's mesh (CGAL)
   bool check_self_intersections = false;
   // Refuse jobs whose output has more control points than this; default: what fits in the
@@ -55,6 +61,26 @@ void check_resources(const Document& input, const JobOptions& opt);
 // What the topology of a mesh promises every subdivision of it: closed exactly where it is
 // closed, the same Euler characteristic and number of boundary loops.
 ValidationOptions topology_expectations(const Mesh& input);
+
+// The path a mesh takes. grid: it has grid knot data, or no knot data and is a structured grid
+// (recover_grid); quad: everything else (quad knot data, extraordinary vertices, faces that are
+// not quads), through subdivide_quad_mesh.
+enum class MeshPath { grid, quad };
+MeshPath mesh_path(const Mesh& mesh);
+
+// Refuses, before any work, a mesh the quad-mesh path cannot take for a reason the pipeline
+// knows better than the quad layer: a boundary (the message names the edge and, for a mesh
+// without knot data, why it is not a grid either), with the document's source and lines.
+void check_quad_input(const Document& input);
+
+// The degree of the quad-mesh path for a mesh: its stored degree, else the defaults' (which
+// must be one degree: UsageError otherwise).
+int quad_degree(const Mesh& mesh, const MeshDefaults& defaults);
+
+// validate_mesh; with `quads` false a face that is not a quad is a note, not a failure (polygon
+// meshes, and the even-degree dual scheme, which makes an n-gon around each extraordinary
+// vertex of valence n).
+ValidationReport validate_mesh_faces(const Mesh& mesh, const ValidationOptions& v, bool quads);
 
 // What a grid surface's topology (open rectangle, tube, torus) promises its control mesh.
 ValidationOptions grid_expectations(const Surface& s);
