@@ -500,7 +500,7 @@ class OmReader {
       bytes(s.data(), len, "the knot data");
       return;
     }
-    if (h.entity == kMesh && prop == kQuadDegreeProperty && type == "int") {
+    if (h.entity == kMesh && prop == kQuadDegreeProperty && (type == "int32_t" || type == "int")) {
       if (block != sizeof(int))
         fail("property '" + prop + "' holds " + std::to_string(block) + " bytes, not the " +
              std::to_string(sizeof(int)) + " of one int");
