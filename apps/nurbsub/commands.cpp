@@ -225,7 +225,11 @@ void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
   std::map<double, long> by_interval;
   for (Index k = 0; k < s.count; ++k) ++by_interval[iv[std::size_t(s.first_edge[std::size_t(k)])]];
   std::printf("strips: %ld; intervals:", long(s.count));
-  for (auto [h, n] : by_interval) std::printf(" %s (%ld strip%s)", shortest(h).c_str(), n, n == 1 ? "" : "s");
+  bool first = true;
+  for (auto [h, n] : by_interval) {
+    std::printf("%s %s (%ld strip%s)", first ? "" : ",", shortest(h).c_str(), n, n == 1 ? "" : "s");
+    first = false;
+  }
   std::printf("\n");
   const std::vector<double> hr = halfedge_ratios(mesh);
   if (!hr.empty()) {

@@ -1,0 +1,66 @@
+"""Writes the bundled meshes with extraordinary vertices (run from the repository root):
+- data/cube-strip.obj: the unit cube with the strip of quads around z (its four vertical
+  edges) at knot interval 2, the others 1, as a quad knot comment (docs/formats-mesh.md);
+- data/icosahedron.obj: 20 triangles, 12 vertices of valence 5 (the first level makes quads:
+  valence 5 at the old vertices, 3 at the face points);
+- data/top-6.obj: a quad "spinning top": a hexagonal prism of 12 vertices around and 3 rings,
+  each end capped by a pole of valence 6; the cap rings alternate valence 3 and 4."""
+import math
+
+CUBE_V = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
+CUBE_F = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+
+
+def num(x):
+    r = repr(float(x))
+    return r[:-2] if r.endswith(".0") else r
+
+
+def write_obj(path, header, points, faces, comment=None):
+    with open(path, "w") as f:
+        for line in header:
+            f.write(f"# {line}\n")
+        for p in points:
+            f.write("v " + " ".join(num(c) for c in p) + "\n")
+        for face in faces:
+            f.write("f " + " ".join(str(i + 1) for i in face) + "\n")
+        if comment:
+            f.write(f"# nurbsub-knots {comment}\n")
+
+
+def icosahedron():
+    t = (1 + math.sqrt(5)) / 2
+    v = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
+         (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
+    f = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2),
+         (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5),
+         (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+    return v, f
+
+
+def top(n, rings):
+    k = 2 * n
+    pts = [(math.cos(2 * math.pi * i / k), math.sin(2 * math.pi * i / k), r - 0.5 * (rings - 1))
+           for r in range(rings) for i in range(k)]
+    ident = lambda r, i: r * k + i % k
+    faces = [(ident(r, i), ident(r, i + 1), ident(r + 1, i + 1), ident(r + 1, i))
+             for r in range(rings - 1) for i in range(k)]
+    bottom = len(pts)
+    pts.append((0, 0, -0.5 * (rings - 1) - 0.8))
+    top_ = len(pts)
+    pts.append((0, 0, 0.5 * (rings - 1) + 0.8))
+    for i in range(n):
+        faces.append((bottom, ident(0, 2 * i + 2), ident(0, 2 * i + 1), ident(0, 2 * i)))
+        faces.append((top_, ident(rings - 1, 2 * i), ident(rings - 1, 2 * i + 1), ident(rings - 1, 2 * i + 2)))
+    return pts, faces
+
+
+if __name__ == "__main__":
+    write_obj("data/cube-strip.obj",
+              ["The unit cube with the strip around z (its vertical edges) at knot interval 2,",
+               "the other two strips 1: quad knot data, one [i, j, h] entry per strip that is not 1."],
+              CUBE_V, CUBE_F, '{"type":"quad","version":1,"degree":3,"intervals":[[0,4,2]]}')
+    v, f = icosahedron()
+    write_obj("data/icosahedron.obj", ["An icosahedron: 20 triangles, 12 vertices of valence 5."], v, f)
+    v, f = top(6, 3)
+    write_obj("data/top-6.obj", ["A quad spinning top: two poles of valence 6, cap rings of valence 3 and 4."], v, f)

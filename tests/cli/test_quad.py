@@ -1,0 +1,354 @@
+"""Meshes that are not grids, end to end: the CLI sends closed quad and polygon meshes with
+extraordinary vertices through the quad-mesh path. Checked against closed forms (face counts,
+Euler characteristic, all quads, every edge between two faces of opposite orientation) and
+against Catmull-Clark written out here from its published rules (face point: centroid; edge
+point: mean of the edge's ends and its two face points; vertex point: (Q + 2R + (n - 3)S) / n),
+independent of the library; the knot data in every output format; the refusals."""
+import json
+import math
+import struct
+
+import pytest
+
+from conftest import DATA
+
+USAGE, INPUT, RESOURCE = 2, 3, 6
+
+
+# ---- reading what the CLI wrote, with nothing but the file formats' own definitions ----------
+
+def read_obj(path):
+    pts, faces, knots = [], [], None
+    for line in path.read_text().splitlines():
+        if line.startswith("v "):
+            pts.append(tuple(float(x) for x in line.split()[1:4]))
+        elif line.startswith("f "):
+            faces.append([int(t.split("/")[0]) - 1 for t in line.split()[1:]])
+        elif line.startswith("# nurbsub-knots "):
+            knots = json.loads(line[len("# nurbsub-knots "):])
+    return pts, faces, knots
+
+
+def read_ply(path):
+    """Binary little-endian PLY as nurbsub writes it: double x, y, z (and any further double
+    vertex properties), faces as `list uchar int` (and any further face properties)."""
+    data = path.read_bytes()
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    header = data[:end].decode().splitlines()
+    assert header[1] == "format binary_little_endian 1.0"
+    knots, elements = "", []
+    for line in header:
+        w = line.split()
+        if w[:2] in (["comment", "nurbsub-knots"], ["comment", "nurbsub-knots+"]):
+            knots += w[2]
+        elif w[0] == "element":
+            elements.append([w[1], int(w[2]), []])
+        elif w[0] == "property":
+            elements[-1][2].append(w[1:])
+    pos, pts, faces = end, [], []
+    for name, count, props in elements:
+        for _ in range(count):
+            row = []
+            for p in props:
+                if p[0] == "list":
+                    (n,) = struct.unpack_from("<B", data, pos)
+                    pos += 1
+                    row.append(list(struct.unpack_from("<%di" % n, data, pos)))
+                    pos += 4 * n
+                elif p[0] == "double":
+                    row.append(struct.unpack_from("<d", data, pos)[0])
+                    pos += 8
+                elif p[0] in ("uchar", "char"):
+                    row.append(data[pos])
+                    pos += 1
+                elif p[0] in ("float",):
+                    row.append(struct.unpack_from("<f", data, pos)[0])
+                    pos += 4
+                else:
+                    raise AssertionError("unexpected PLY property " + str(p))
+            if name == "vertex":
+                pts.append(tuple(row[:3]))
+            else:
+                faces.append(row[0])
+    assert pos == len(data)
+    return pts, faces, (json.loads(knots) if knots else None)
+
+
+def read_json_mesh(path):
+    j = json.loads(path.read_text())
+    assert j["type"] == "mesh"
+    return [tuple(p) for p in j["points"]], j["faces"], j
+
+
+# ---- closed forms ------------------------------------------------------------------------
+
+def check_closed_manifold(pts, faces, euler):
+    directed = {}
+    for f in faces:
+        for a, b in zip(f, f[1:] + f[:1]):
+            assert (a, b) not in directed, f"halfedge {a}->{b} twice (non-manifold or flipped face)"
+            directed[(a, b)] = True
+    for (a, b) in directed:
+        assert (b, a) in directed, f"edge {a}-{b} has one face (a boundary)"
+    edges = len(directed) // 2
+    used = {v for f in faces for v in f}
+    assert len(used) == len(pts)
+    assert len(pts) - edges + len(faces) == euler
+
+
+def strips(faces):
+    """Edges related by 'opposite in a quad', by union-find: the number of strips."""
+    parent = {}
+
+    def find(e):
+        while parent.setdefault(e, e) != e:
+            e = parent[e]
+        return e
+    key = lambda a, b: (min(a, b), max(a, b))
+    for f in faces:
+        for a, b in zip(f, f[1:] + f[:1]):
+            find(key(a, b))
+        if len(f) == 4:
+            for k in range(2):
+                parent[find(key(f[k], f[k + 1]))] = find(key(f[k + 2], f[(k + 3) % 4]))
+    return {e: find(e) for e in parent}
+
+
+# ---- Catmull-Clark from its rules --------------------------------------------------------
+
+def catmull_clark(pts, faces):
+    add = lambda *ps: tuple(sum(c) for c in zip(*ps))
+    scale = lambda p, s: tuple(c * s for c in p)
+    face_pt = [scale(add(*[pts[v] for v in f]), 1 / len(f)) for f in faces]
+    edge_faces = {}
+    for fi, f in enumerate(faces):
+        for a, b in zip(f, f[1:] + f[:1]):
+            edge_faces.setdefault((min(a, b), max(a, b)), []).append(fi)
+    edge_pt = {e: scale(add(pts[e[0]], pts[e[1]], face_pt[fs[0]], face_pt[fs[1]]), 0.25)
+               for e, fs in edge_faces.items()}
+    vert_faces = {v: [] for v in range(len(pts))}
+    vert_edges = {v: [] for v in range(len(pts))}
+    for fi, f in enumerate(faces):
+        for v in f:
+            vert_faces[v].append(fi)
+    for e in edge_faces:
+        vert_edges[e[0]].append(e)
+        vert_edges[e[1]].append(e)
+    new_v = []
+    for v, p in enumerate(pts):
+        n = len(vert_edges[v])
+        q = scale(add(*[face_pt[f] for f in vert_faces[v]]), 1 / len(vert_faces[v]))
+        r = scale(add(*[scale(add(pts[a], pts[b]), 0.5) for a, b in vert_edges[v]]), 1 / n)
+        new_v.append(scale(add(q, scale(r, 2), scale(p, n - 3)), 1 / n))
+    index = {}
+    out_pts = list(new_v)
+    for e in edge_faces:
+        index[("e", e)] = len(out_pts)
+        out_pts.append(edge_pt[e])
+    for fi in range(len(faces)):
+        index[("f", fi)] = len(out_pts)
+        out_pts.append(face_pt[fi])
+    out_faces = []
+    for fi, f in enumerate(faces):
+        m = len(f)
+        for k in range(m):
+            a, b, z = f[k], f[(k + 1) % m], f[(k - 1) % m]
+            out_faces.append([a, index[("e", (min(a, b), max(a, b)))], index[("f", fi)],
+                              index[("e", (min(z, a), max(z, a)))]])
+    return out_pts, out_faces
+
+
+def same_point_sets(a, b, tol):
+    assert len(a) == len(b)
+    rest = sorted(b)
+    for p in sorted(a):
+        # nearest by brute force over a window of the sorted list is not safe; do it plainly
+        best = min(range(len(rest)), key=lambda i: math.dist(p, rest[i]))
+        assert math.dist(p, rest[best]) <= tol, f"{p}: nearest {rest[best]}"
+        rest.pop(best)
+
+
+def bbox(pts):
+    return math.dist([min(c) for c in zip(*pts)], [max(c) for c in zip(*pts)])
+
+
+def read_input(name):
+    pts, faces, _ = read_obj(DATA / name)
+    return pts, faces
+
+
+# ---- the tests -----------------------------------------------------------------------------
+
+def test_cube_three_levels_to_ply_with_no_other_flag(run, tmp_path):
+    out = tmp_path / "cube-3.ply"
+    p = run("subdivide", DATA / "cube.obj", "-o", out, "--levels", "3", check=0)
+    assert "no knot data" in p.stderr and "quad-mesh path" in p.stderr
+    pts, faces, knots = read_ply(out)
+    assert len(faces) == 6 * 4 ** 3 and all(len(f) == 4 for f in faces)
+    check_closed_manifold(pts, faces, 2)
+    assert knots["type"] == "quad" and knots["degree"] == 3
+
+
+@pytest.mark.parametrize("ext", ["obj", "ply", "om", "json", "off"])
+def test_cube_levels_equal_catmull_clark_from_its_rules(run, tmp_path, ext):
+    levels = 2
+    out = tmp_path / f"cube.{ext}"
+    run("subdivide", DATA / "cube.obj", "-o", out, "--levels", str(levels), check=0)
+    if ext == "om":  # read back through the CLI's own .om reader, into a text format
+        back = tmp_path / "cube-from-om.obj"
+        run("convert", out, back, check=0)
+        out, ext = back, "obj"
+    if ext == "off":
+        back = tmp_path / "cube-from-off.obj"
+        run("convert", out, back, check=0)
+        out, ext = back, "obj"
+    pts, faces, _ = {"obj": read_obj, "ply": read_ply, "json": read_json_mesh}[ext](out)
+    assert len(faces) == 6 * 4 ** levels and all(len(f) == 4 for f in faces)
+    check_closed_manifold(pts, faces, 2)
+    ref_pts, ref_faces = read_input("cube.obj")
+    for _ in range(levels):
+        ref_pts, ref_faces = catmull_clark(ref_pts, ref_faces)
+    same_point_sets(pts, ref_pts, 1e-14 * bbox(ref_pts))
+
+
+def test_one_level_vertex_point_at_an_ev_by_hand(run, tmp_path):
+    # Vertex 0 of the unit cube (0, 0, 0), valence 3: its faces' centroids (Q: mean of
+    # (0.5, 0.5, 0), (0.5, 0, 0.5), (0, 0.5, 0.5) = (1/3, 1/3, 1/3)), its edges' midpoints (R:
+    # mean of (0.5, 0, 0), (0, 0.5, 0), (0, 0, 0.5) = (1/6, 1/6, 1/6)), S = (0, 0, 0):
+    # (Q + 2R + 0 S) / 3 = (2/9, 2/9, 2/9). The quad path keeps input vertex v as output vertex v.
+    out = tmp_path / "cube-1.obj"
+    run("subdivide", DATA / "cube.obj", "-o", out, check=0)
+    pts, _, _ = read_obj(out)
+    for c in pts[0]:
+        assert abs(c - 2 / 9) < 1e-15
+    # Vertex 6, (1, 1, 1): by symmetry 1 - 2/9.
+    for c in pts[6]:
+        assert abs(c - 7 / 9) < 1e-15
+
+
+@pytest.mark.parametrize("name,levels", [("icosahedron.obj", 2), ("top-6.obj", 2)])
+def test_polygon_and_valence_6_meshes_equal_catmull_clark(run, tmp_path, name, levels):
+    out = tmp_path / "out.obj"
+    run("subdivide", DATA / name, "-o", out, "--levels", str(levels), check=0)
+    pts, faces, _ = read_obj(out)
+    ref_pts, ref_faces = read_input(name)
+    for _ in range(levels):
+        ref_pts, ref_faces = catmull_clark(ref_pts, ref_faces)
+    assert len(faces) == len(ref_faces) and all(len(f) == 4 for f in faces)
+    check_closed_manifold(pts, faces, 2)
+    same_point_sets(pts, ref_pts, 1e-14 * bbox(ref_pts))
+
+
+def test_strip_knot_data_travels_through_the_comment(run, tmp_path):
+    # cube-strip.obj: the vertical strip at interval 2, the others 1. One level halves every
+    # interval: the comment names the strips that are not 1 (the four horizontal ones, at 0.5).
+    out = tmp_path / "strip-1.obj"
+    run("subdivide", DATA / "cube-strip.obj", "-o", out, check=0)
+    pts, faces, knots = read_obj(out)
+    assert knots["type"] == "quad" and knots["degree"] == 3
+    sets = strips(faces)
+    named = {sets[(min(a, b), max(a, b))] for a, b, _ in knots["intervals"]}
+    assert len(named) == len(knots["intervals"]) == 4
+    assert all(h == 0.5 for _, _, h in knots["intervals"])
+    # The strips left out are the vertical ones (their edges run along z).
+    for e, s in sets.items():
+        if s not in named:
+            assert abs(pts[e[0]][2] - pts[e[1]][2]) > 0.1
+    # Subdivided again from the file equals two levels at once (the same knots read back).
+    again, both = tmp_path / "again.obj", tmp_path / "both.obj"
+    run("subdivide", out, "-o", again, check=0)
+    run("subdivide", DATA / "cube-strip.obj", "-o", both, "--levels", "2", check=0)
+    a, _, ka = read_obj(again)
+    b, _, kb = read_obj(both)
+    same_point_sets(a, b, 1e-15 * bbox(b))
+    assert sorted(h for _, _, h in ka["intervals"]) == sorted(h for _, _, h in kb["intervals"])
+    # Non-uniform knots make it differ from plain Catmull-Clark.
+    cc, cc_faces = read_input("cube.obj")
+    cc, cc_faces = catmull_clark(*catmull_clark(cc, cc_faces))
+    assert max(min(math.dist(p, q) for q in cc) for p in b) > 1e-3
+
+
+def test_json_mesh_model_in_and_out(run, tmp_path):
+    src = tmp_path / "cube.json"
+    pts, faces = read_input("cube-strip.obj")
+    src.write_text(json.dumps({"type": "mesh", "degree": 3, "points": pts, "faces": faces,
+                               "intervals": [[0, 4, 2]]}))
+    out = tmp_path / "cube-1.json"
+    run("subdivide", src, "-o", out, check=0)
+    j = json.loads(out.read_text())
+    assert j["type"] == "mesh" and j["degree"] == 3
+    assert len(j["faces"]) == 24
+    # One intervals entry per strip, each naming an edge of the mesh.
+    sets = strips(j["faces"])
+    assert len({sets[(min(a, b), max(a, b))] for a, b, _ in j["intervals"]}) == len(set(sets.values()))
+    assert len(j["intervals"]) == len(set(sets.values()))
+    # The same as the OBJ with the same knot data in its comment.
+    ref = tmp_path / "ref.obj"
+    run("subdivide", DATA / "cube-strip.obj", "-o", ref, check=0)
+    assert [tuple(p) for p in j["points"]] == read_obj(ref)[0]
+
+
+def test_ev_rules_and_degrees(run, tmp_path):
+    outs = {}
+    for rule in ["catmull-clark", "unmodified", "bounded-curvature"]:
+        out = tmp_path / f"{rule}.obj"
+        run("subdivide", DATA / "cube.obj", "-o", out, "--ev-rule", rule, check=0)
+        outs[rule] = read_obj(out)[0]
+    assert outs["catmull-clark"] != outs["unmodified"] != outs["bounded-curvature"]
+    p = run("subdivide", DATA / "cube.obj", "-o", tmp_path / "x.obj", "--ev-rule", "loop")
+    assert p.returncode == USAGE and "catmull-clark" in p.stderr
+    p = run("subdivide", DATA / "cube.obj", "-o", tmp_path / "x.obj", "--ev-rule", "catmull-clark",
+            "--degree", "5")
+    assert p.returncode == INPUT and "degree" in p.stderr
+    out = tmp_path / "d5.obj"
+    run("subdivide", DATA / "cube.obj", "-o", out, "--degree", "5", "--levels", "2", check=0)
+    pts, faces, knots = read_obj(out)
+    assert knots["degree"] == 5 and len(faces) == 96
+    check_closed_manifold(pts, faces, 2)
+    # Even degree: the dual scheme, an n-gon around each extraordinary vertex (a note, not a failure).
+    out = tmp_path / "d4.obj"
+    p = run("subdivide", DATA / "cube.obj", "-o", out, "--degree", "4", check=0)
+    pts, faces, _ = read_obj(out)
+    assert sorted(len(f) for f in faces).count(3) == 8
+    check_closed_manifold(pts, faces, 2)
+    # --degree for a mesh that carries its own degree is refused.
+    p = run("subdivide", DATA / "cube-strip.obj", "-o", tmp_path / "y.obj", "--degree", "5")
+    assert p.returncode == USAGE and "own knot data" in p.stderr
+
+
+def test_info_and_validate_on_quad_meshes(run):
+    p = run("info", DATA / "top-6.obj", check=0)
+    assert "valences: 3: 12 4: 24 6: 2" in p.stdout
+    assert "36 with 4 sides" in p.stdout
+    assert "strips: 8; intervals: 1 (8 strips)" in p.stdout
+    assert "knots: none in the file" in p.stdout and "catmull-clark" in p.stdout
+    p = run("info", DATA / "cube-strip.obj", check=0)
+    assert "knots: from the file" in p.stdout and "intervals: 1 (2 strips), 2 (1 strip)" in p.stdout
+    p = run("validate", DATA / "icosahedron.obj", check=0)
+    assert "euler: 2, as expected" in p.stdout and "closed, as expected" in p.stdout
+    assert "note all quads" in p.stdout
+
+
+def test_resource_estimate_counts_the_quads(run, tmp_path):
+    # 3 levels of the cube: 24 * 4^2 = 384 quads and 384 + 2 = 386 vertices.
+    p = run("subdivide", DATA / "cube.obj", "-o", tmp_path / "c.ply", "--levels", "3", "--max-points", "385")
+    assert p.returncode == RESOURCE and "386 control points" in p.stderr
+    run("subdivide", DATA / "cube.obj", "-o", tmp_path / "c.ply", "--levels", "3", "--max-points", "386", check=0)
+    # The icosahedron: 60 quads after one level (3 per triangle), 62 vertices.
+    p = run("subdivide", DATA / "icosahedron.obj", "-o", tmp_path / "i.ply", "--max-points", "61")
+    assert p.returncode == RESOURCE and "62 control points" in p.stderr
+
+
+def test_refusals(run, tmp_path):
+    # An open quad mesh with an extraordinary vertex: the boundary is named.
+    open_mesh = tmp_path / "open.obj"
+    pts, faces = read_input("cube.obj")
+    open_mesh.write_text("".join("v %r %r %r\n" % p for p in pts) +
+                         "".join("f " + " ".join(str(i + 1) for i in f) + "\n" for f in faces[1:]))
+    p = run("subdivide", open_mesh, "-o", tmp_path / "o.obj")
+    assert p.returncode == INPUT and "is on the boundary" in p.stderr and "edge " in p.stderr
+    assert not (tmp_path / "o.obj").exists()
+    # Pictures are of grid surfaces.
+    p = run("subdivide", DATA / "cube.obj", "-o", tmp_path / "c.svg")
+    assert p.returncode == USAGE and ".svg" in p.stderr
+    assert not (tmp_path / "c.svg").exists()
