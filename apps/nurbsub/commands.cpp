@@ -321,7 +321,9 @@ int run_convert(const Files& f, const DegreeArgs& d) {
   Document doc = read_input(f);
   const WriteOptions w = write_options(f);
   const Format out = output_format(f.output, doc, w);
-  if (doc.is_mesh() && !is_mesh_format(out)) {
+  // A mesh that is not a grid to JSON: the JSON mesh model, knot data as they are.
+  const bool quad_json = doc.is_mesh() && out == Format::json && mesh_path(doc.mesh()) == MeshPath::quad;
+  if (doc.is_mesh() && !is_mesh_format(out) && !quad_json) {
     // A grid mesh to a model format: its surface, with defaults if it has no knot data.
     const MeshDefaults defaults = mesh_defaults(doc, d, true);
     Document model{doc.format, document_surface(doc, defaults), doc.source};

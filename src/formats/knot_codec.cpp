@@ -3,6 +3,7 @@
 #include "nurbsub/formats/knot_codec.hpp"
 
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -88,16 +89,28 @@ void append_quad_knots(std::string& out, const Mesh& mesh, bool every_strip, con
     const PolyTopology t = topology_from_mesh(mesh);
     const Strips s = find_strips(t);
     const std::vector<double> per_strip = strip_intervals(t, s, iv);
+    // Each strip is named by its edge of smallest (lower, higher) vertex pair, smaller vertex
+    // first, and the strips are listed in that order: the text depends on the vertices and
+    // faces only, not on how edges are numbered.
+    std::vector<std::pair<Index, Index>> name(std::size_t(s.count), {-1, -1});
+    for (Index e = 0; e < t.edge_count; ++e) {
+      const Index he = t.edge_halfedge[e];
+      const std::pair<Index, Index> p{std::min(t.from[he], t.to(he)), std::max(t.from[he], t.to(he))};
+      auto& n = name[std::size_t(s.of_edge[std::size_t(e)])];
+      if (n.first < 0 || p < n) n = p;
+    }
+    std::vector<Index> order(std::size_t(s.count));
+    for (Index k = 0; k < s.count; ++k) order[std::size_t(k)] = k;
+    std::sort(order.begin(), order.end(), [&](Index a, Index b) { return name[std::size_t(a)] < name[std::size_t(b)]; });
     out += sep;
     out += "\"intervals\": [";
     bool first = true;
-    for (Index k = 0; k < s.count; ++k) {
+    for (const Index k : order) {
       const double h = per_strip[std::size_t(k)];
       if (!every_strip && same_bits(h, 1.0)) continue;
-      const Index he = t.edge_halfedge[s.first_edge[std::size_t(k)]];
       out += first ? "[" : ", [";
       first = false;
-      out += std::to_string(t.from[he]) + ", " + std::to_string(t.to(he)) + ", ";
+      out += std::to_string(name[std::size_t(k)].first) + ", " + std::to_string(name[std::size_t(k)].second) + ", ";
       number(out, h);
       out += ']';
     }

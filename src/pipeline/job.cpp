@@ -255,6 +255,17 @@ MeshPath mesh_path(const Mesh& m) {
 
 void check_quad_input(const Document& input) {
   const Mesh& m = input.mesh();
+  // An extraordinary vertex on the boundary (a boundary vertex of a quad mesh is regular with
+  // 3 edges, or 2 at a corner): named first, as the more specific reason.
+  for (auto v : m.vertices())
+    if (m.is_boundary(v) && m.valence(v) > 3) {
+      std::ostringstream msg;
+      msg << input.source << ": vertex " << v.idx() << " is extraordinary (" << m.valence(v)
+          << " edges) and on the boundary: extraordinary vertices on or near a boundary are not "
+             "covered by the published rules (EXTRAORDINARY.md Section 5), and the quad-mesh path "
+             "does not handle meshes with boundary yet";
+      throw InputError(msg.str());
+    }
   for (auto e : m.edges()) {
     if (!m.is_boundary(e)) continue;
     const auto h = m.halfedge_handle(e, 0);

@@ -1,5 +1,6 @@
 // libFuzzer target: the .om reader (ours, and OpenMesh's for what ours leaves to it), through to
-// the surface the mesh describes. Anything malformed must be an InputError. The reader takes a
+// the surface the mesh describes (or, for quad knot data, the knot comment and the quad-mesh
+// path). Anything malformed must be an InputError. The reader takes a
 // path, so each input is written to one scratch file first.
 #include <csignal>
 #include <cstdint>
@@ -14,7 +15,9 @@
 extern "C" void __sanitizer_set_death_callback(void (*callback)(void)) __attribute__((weak));
 
 #include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
+#include "nurbsub/quad/quad_level.hpp"
 
 namespace {
 
@@ -48,6 +51,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!f || std::fwrite(data, 1, size, f) != size || std::fclose(f) != 0) std::abort();
   try {
     const nurbsub::Mesh mesh = nurbsub::read_mesh(path);
+    if (nurbsub::knot_kind(mesh) == nurbsub::KnotKind::quad) {
+      // Quad knot data (any doubles, NaN included, in .om): encoded for a comment, or
+      // refused; a small mesh subdivides, or is refused.
+      (void)nurbsub::encode_knot_comment(mesh);
+      if (mesh.n_faces() < 500) (void)nurbsub::subdivide_quad_mesh(mesh, {});
+      return 0;
+    }
     nurbsub::Surface s = nurbsub::mesh_to_surface(mesh);
     if (s.points.nu * s.points.nv < 4000) nurbsub::subdivide(s);
   } catch (const nurbsub::InputError&) {
