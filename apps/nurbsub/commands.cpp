@@ -104,13 +104,15 @@ WriteOptions write_options(const Files& f) {
 
 // The degrees for a mesh without knot data. --degree for an input that carries its own knots is
 // an error: the file's degrees are the ones used, and silently ignoring the option would mislead.
-MeshDefaults mesh_defaults(const Document& doc, const DegreeArgs& d, bool announce) {
+// `path`: the mesh's path when the caller has it (mesh_path scans the mesh).
+MeshDefaults mesh_defaults(const Document& doc, const DegreeArgs& d, bool announce,
+                           std::optional<MeshPath> path = std::nullopt) {
   MeshDefaults m;
   const bool given = d.u || d.v;
   const bool own_knots = !doc.is_mesh() || knot_kind(doc.mesh()) != KnotKind::none;
   if (d.u) m.degree_u = *d.u;
   if (d.v) m.degree_v = *d.v;
-  if (doc.is_mesh() && mesh_path(doc.mesh()) == MeshPath::quad) {
+  if (doc.is_mesh() && (path ? *path : mesh_path(doc.mesh())) == MeshPath::quad) {
     if (given && own_knots)
       throw UsageError(doc.source + " carries its own knot data (degree included): --degree is for meshes "
                        "without knot data");
@@ -278,8 +280,8 @@ int run_subdivide(const SubdivideArgs& a) {
   job.levels = a.levels;
   job.level = a.level;
   job.threads = a.threads;
-  job.defaults = mesh_defaults(doc, a.degree, true);
   const bool quad_path = doc.is_mesh() && mesh_path(doc.mesh()) == MeshPath::quad;
+  job.defaults = mesh_defaults(doc, a.degree, true, quad_path ? MeshPath::quad : MeshPath::grid);
   job.validate = a.validate;
   job.check_self_intersections = a.check_self_intersections;
   job.max_points = a.max_points;

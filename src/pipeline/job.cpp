@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <sstream>
 
@@ -124,8 +125,8 @@ JobResult quad_job(Document in, const JobOptions& opt) {
   return r;
 }
 
-JobResult mesh_job(Document in, const JobOptions& opt) {
-  if (mesh_path(in.mesh()) == MeshPath::quad) return quad_job(std::move(in), opt);
+JobResult mesh_job(Document in, const JobOptions& opt, MeshPath path) {
+  if (path == MeshPath::quad) return quad_job(std::move(in), opt);
   JobResult r;
   const ValidationOptions expect = topology_expectations(in.mesh());
   MeshPtr cur = std::get<MeshPtr>(in.content);
@@ -149,9 +150,7 @@ JobResult mesh_job(Document in, const JobOptions& opt) {
   return r;
 }
 
-}  // namespace
-
-ResourceEstimate estimate_resources(const Document& input, int levels) {
+ResourceEstimate estimate(const Document& input, int levels, std::optional<MeshPath> path) {
   ResourceEstimate e;
   const double growth = std::ldexp(1.0, levels);
   if (input.is_curve()) {
@@ -162,7 +161,7 @@ ResourceEstimate estimate_resources(const Document& input, int levels) {
     const Surface& s = std::get<Surface>(input.content);
     e.points = double(s.points.nu + s.u.degree) * double(s.points.nv + s.v.degree) * growth * growth;
     e.bytes = e.points * (8 * (s.points.dim + 1) * 3 + kMeshBytesPerVertex);
-  } else if (mesh_path(input.mesh()) == MeshPath::quad) {
+  } else if ((path ? *path : mesh_path(input.mesh())) == MeshPath::quad) {
     // The first level makes a quad of every corner of every face (as many as the halfedges
     // with a face), each later one four of every quad; a closed quad mesh has F + chi vertices
     // (V - E + F = chi and E = 2 F); the even-degree dual mesh has one per quad.
@@ -184,9 +183,9 @@ ResourceEstimate estimate_resources(const Document& input, int levels) {
   return e;
 }
 
-void check_resources(const Document& input, const JobOptions& opt) {
+void check(const Document& input, const JobOptions& opt, std::optional<MeshPath> path) {
   if (opt.levels < 0) throw UsageError("the number of levels must be 0 or more");
-  const ResourceEstimate e = estimate_resources(input, opt.levels);
+  const ResourceEstimate e = estimate(input, opt.levels, path);
   const double memory = available_memory_bytes();
   const double bytes_per_point = e.points > 0 ? e.bytes / e.points : 1;
   const double limit = opt.max_points ? *opt.max_points : memory / bytes_per_point;
@@ -199,6 +198,8 @@ void check_resources(const Document& input, const JobOptions& opt) {
   msg << "; use --max-points to change it";
   throw ResourceError(msg.str());
 }
+
+}  // namespace
 
 ValidationOptions grid_expectations(const Surface& s) {
   ValidationOptions v;
@@ -243,13 +244,24 @@ MeshPath mesh_path(const Mesh& m) {
   }
   // Without knot data: a grid has quads only, valence 4 inside and at most 3 on the boundary
   // (whether it is one structured grid is for recover_grid to say, on the grid path, with a
-  // message naming what is wrong).
-  for (auto f : m.faces())
-    if (m.valence(f) != 4) return MeshPath::quad;
-  for (auto v : m.vertices()) {
-    const auto n = m.valence(v);
-    if (m.is_boundary(v) ? n > 3 : n != 4) return MeshPath::quad;
+  // message naming what is wrong). One pass through the halfedge arrays, in memory order.
+  std::vector<std::uint8_t> sides(m.n_faces(), 0), edges(m.n_vertices(), 0), open(m.n_vertices(), 0);
+  for (std::size_t h = 0; h < m.n_halfedges(); ++h) {
+    const Mesh::HalfedgeHandle hh{int(h)};
+    const auto f = m.face_handle(hh);
+    const auto v = std::size_t(m.to_vertex_handle(hh).idx());
+    if (f.is_valid()) {
+      auto& n = sides[std::size_t(f.idx())];
+      if (++n > 4) return MeshPath::quad;
+    } else {
+      open[v] = 1;
+    }
+    if (++edges[v] > 4) return MeshPath::quad;  // (each edge counts once at each end)
   }
+  for (std::uint8_t n : sides)
+    if (n != 4) return MeshPath::quad;
+  for (std::size_t v = 0; v < edges.size(); ++v)
+    if (open[v] ? edges[v] > 3 : edges[v] != 4) return MeshPath::quad;
   return MeshPath::grid;
 }
 
@@ -294,11 +306,19 @@ int quad_degree(const Mesh& mesh, const MeshDefaults& defaults) {
   return defaults.degree_u;
 }
 
+ResourceEstimate estimate_resources(const Document& input, int levels) {
+  return estimate(input, levels, std::nullopt);
+}
+
+void check_resources(const Document& input, const JobOptions& opt) { check(input, opt, std::nullopt); }
+
 JobResult run_job(Document input, const JobOptions& opt) {
-  check_resources(input, opt);
+  const std::optional<MeshPath> path =
+      input.is_mesh() ? std::optional<MeshPath>(mesh_path(input.mesh())) : std::nullopt;
+  check(input, opt, path);
   if (input.is_curve()) return curve_job(std::move(input), opt);
   if (input.is_surface()) return surface_job(std::move(input), opt);
-  return mesh_job(std::move(input), opt);
+  return mesh_job(std::move(input), opt, *path);
 }
 
 }  // namespace nurbsub
