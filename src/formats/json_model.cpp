@@ -61,10 +61,7 @@ class Reader {
   // The JSON mesh model: points and faces through mesh_from_polygons (which names non-manifold
   // edges, inconsistent orientation, non-orientable surfaces), then the quad knot data.
   std::shared_ptr<Mesh> mesh(const json& doc) const {
-    for (auto it = doc.begin(); it != doc.end(); ++it)
-      if (it.key() != "type" && it.key() != "degree" && it.key() != "points" && it.key() != "faces" &&
-          it.key() != "intervals" && it.key() != "ratios" && it.key() != "weights")
-        fail(it.key(), "unknown member of a mesh (expected degree, points, faces, intervals, ratios, weights)");
+    // Unknown keys are ignored, as in the curve and surface models.
     const json& pts = array(require(doc, "", "points"), "points", "points [x, y, z]");
     std::vector<std::array<double, 3>> points;
     points.reserve(pts.size());

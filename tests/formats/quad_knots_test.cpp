@@ -277,8 +277,8 @@ TEST(JsonMeshModel, Errors_NameTheElement) {
             std::string::npos);
   EXPECT_NE(json_mesh_error(R"({"type":"mesh",)" + pts + R"(,"faces":[[0,1,2]],"intervals":[[0,3,1]]})").find("m.json: intervals[0]: edge (0, 3) is not an edge"),
             std::string::npos);
-  EXPECT_NE(json_mesh_error(R"({"type":"mesh",)" + pts + R"(,"faces":[[0,1,2]],"colour":1})").find("m.json: colour: unknown member"),
-            std::string::npos);
+  // Unknown keys are ignored, as in the curve and surface models.
+  EXPECT_EQ(json_mesh_error(R"({"type":"mesh",)" + pts + R"(,"faces":[[0,1,2]],"colour":1})"), "(no error)");
   EXPECT_NE(json_mesh_error(R"({"type":"mesh","points":[[0,0]],"faces":[]})").find("m.json: points[0]: expected 3 coordinates"),
             std::string::npos);
 }

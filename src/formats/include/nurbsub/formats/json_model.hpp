@@ -17,7 +17,8 @@ Model read_json_model(const std::string& text, const std::string& source_name);
 // A JSON document: a model, or (type "mesh", the JSON mesh model of docs/formats-json.md) a
 // polygon mesh with its quad knot data: {"type": "mesh", "degree": d, "points": [[x, y, z], ...],
 // "faces": [[i, j, k, l], ...], "intervals": [[i, j, h], ...], "ratios": [[i, j, r], ...],
-// "weights": [w, ...]}, indices from 0, every key but "type", "points" and "faces" optional.
+// "weights": [w, ...]}, indices from 0, every key but "type", "points" and "faces" optional
+// (unknown keys are ignored).
 // Mesh errors name the element (face index, edge (i, j), intervals[k]) after `source_name`.
 struct JsonDocument {
   std::optional<Model> model;
