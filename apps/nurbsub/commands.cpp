@@ -523,12 +523,29 @@ int run_knots(const KnotsArgs& a) {
                                                            orig.source + " (nor part of one)")).what());
     }
     for (auto v : knots.vertices()) knots.set_point(v, mesh.point(v));
-    if (!has_knot_data(knots)) note(orig.source + " has no knot data: only the points were carried over");
+    if (knot_kind(knots) == KnotKind::none) note(orig.source + " has no knot data: only the points were carried over");
     Document result{orig.format, std::get<MeshPtr>(orig.content), doc.source};
     doc = std::move(result);
   }
   Mesh& target = *std::get<MeshPtr>(doc.content);
-  if (!a.set_intervals.empty()) {
+  if (!a.set_intervals.empty() && mesh_path(target) == MeshPath::quad) {
+    // A mesh that is not a grid: the strip through each named edge, as quad knot data.
+    const MeshDefaults defaults = mesh_defaults(doc, a.degree, true, MeshPath::quad);
+    if (!stored_degree(target)) set_degree(target, quad_degree(target, defaults));
+    for (const auto& [fi, fj, h] : a.set_intervals) {
+      const long vi = std::lround(fi), vj = std::lround(fj);
+      const auto n = long(target.n_vertices());
+      const std::string edge = "edge " + std::to_string(vi) + "-" + std::to_string(vj);
+      if (vi < 0 || vj < 0 || vi >= n || vj >= n || double(vi) != fi || double(vj) != fj)
+        throw UsageError("--set-interval: " + edge + ": vertices are numbered 0 to " + std::to_string(n - 1));
+      if (!std::isfinite(h) || h <= 0)
+        throw UsageError("--set-interval: " + edge + ": the interval of a strip of a mesh that is not a grid must "
+                         "be positive (zero intervals, multiple knots, are not supported there yet)");
+      const auto he = target.find_halfedge(Mesh::VertexHandle(int(vi)), Mesh::VertexHandle(int(vj)));
+      if (!he.is_valid()) throw UsageError("--set-interval: " + edge + " is not an edge of the mesh");
+      set_strip_interval(target, target.edge_handle(he), h);
+    }
+  } else if (!a.set_intervals.empty()) {
     const MeshDefaults defaults = mesh_defaults(doc, a.degree, true);
     Surface s = document_surface(doc, defaults);
     const GridTopology g = recover_grid(target, stored_orientation(target));

@@ -8,6 +8,7 @@
 
 #include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/formats/cad.hpp"
+#include "nurbsub/formats/json_mesh.hpp"
 #include "nurbsub/formats/json_model.hpp"
 #include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_files.hpp"

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "nurbsub/formats/atomic_file.hpp"
+#include "nurbsub/formats/json_mesh.hpp"
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/numbers.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"

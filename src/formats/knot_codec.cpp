@@ -4,6 +4,7 @@
 
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -253,6 +254,27 @@ void apply_quad_knots(Mesh& mesh, const json& obj, const std::string& prefix) {
     }
     set_weights(mesh, w);
   }
+}
+
+std::vector<double> quad_face_areas(const Mesh& mesh) {
+  std::vector<double> out;
+  if (knot_kind(mesh) != KnotKind::quad) return out;
+  const std::vector<double> iv = edge_intervals(mesh);
+  out.reserve(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    double sum = 0;
+    int n = 0;
+    std::array<double, 2> first{};
+    for (auto h : mesh.fh_range(f)) {
+      const double x = iv[std::size_t(mesh.edge_handle(h).idx())];
+      if (n < 2) first[std::size_t(n)] = x;
+      sum += x;
+      ++n;
+    }
+    const double mean = n ? sum / n : 0.0;
+    out.push_back(n == 4 ? first[0] * first[1] : mean * mean);
+  }
+  return out;
 }
 
 bool is_quad_knot_comment(const std::string& text) {

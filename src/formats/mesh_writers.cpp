@@ -140,8 +140,10 @@ void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary) {
     }
   }
   // What MeshLab keeps of a PLY file's attributes: per-face quality (the face's parameter area
-  // h_u x h_v) and colour (a map of that area), per-vertex quality (for even degrees).
-  const KnotAreas areas = knot_areas(m);
+  // h_u x h_v, or the product of a quad's two adjacent strip intervals) and colour (a map of
+  // that area), per-vertex quality (for even grid degrees).
+  KnotAreas areas = knot_areas(m);
+  if (areas.face.empty()) areas.face = quad_face_areas(m);  // quad knot data: per strip
   const bool face_quality = !areas.face.empty(), vertex_quality = !areas.vertex.empty();
   const double largest = face_quality ? *std::max_element(areas.face.begin(), areas.face.end()) : 0.0;
   out.text("element vertex ");

@@ -352,3 +352,38 @@ def test_refusals(run, tmp_path):
     p = run("subdivide", DATA / "cube.obj", "-o", tmp_path / "c.svg")
     assert p.returncode == USAGE and ".svg" in p.stderr
     assert not (tmp_path / "c.svg").exists()
+
+
+def test_knots_set_interval_on_a_quad_mesh(run, tmp_path):
+    # The strip of the cube's vertical edge (0, 4) at interval 2: the same knot data as
+    # data/cube-strip.obj carries, so the same result.
+    out = tmp_path / "strip.obj"
+    run("knots", DATA / "cube.obj", "--set-interval", "0", "4", "2", "-o", out, check=0)
+    _, _, knots = read_obj(out)
+    assert knots["type"] == "quad" and knots["degree"] == 3 and knots["intervals"] == [[0, 4, 2]]
+    a, b = tmp_path / "a.obj", tmp_path / "b.obj"
+    run("subdivide", out, "-o", a, check=0)
+    run("subdivide", DATA / "cube-strip.obj", "-o", b, check=0)
+    assert read_obj(a)[0] == read_obj(b)[0]
+    p = run("knots", DATA / "cube.obj", "--set-interval", "0", "6", "2", "-o", tmp_path / "x.obj")
+    assert p.returncode == USAGE and "not an edge" in p.stderr
+    p = run("knots", DATA / "cube.obj", "--set-interval", "0", "4", "0", "-o", tmp_path / "x.obj")
+    assert p.returncode == USAGE and "positive" in p.stderr
+
+
+def test_ply_face_quality_is_the_strip_area(run, tmp_path):
+    # cube-strip.obj: the side faces span the vertical strip (2) and a horizontal one (1): area 2;
+    # the top and bottom faces two horizontal strips: area 1.
+    out = tmp_path / "strip.ply"
+    run("convert", DATA / "cube-strip.obj", out, check=0)
+    data = out.read_bytes()
+    header = data[:data.index(b"end_header\n")].decode()
+    assert "property double quality" in header
+    pos = data.index(b"end_header\n") + len(b"end_header\n") + 8 * 24  # 8 vertices of 3 doubles
+    areas = []
+    for _ in range(6):
+        n = data[pos]
+        pos += 1 + 4 * n
+        areas.append(struct.unpack_from("<d", data, pos)[0])
+        pos += 8 + 3  # quality, red, green, blue
+    assert sorted(areas) == [1.0, 1.0, 2.0, 2.0, 2.0, 2.0]

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "nurbsub/formats/documents.hpp"
+#include "nurbsub/formats/json_mesh.hpp"
 #include "nurbsub/formats/json_model.hpp"
 #include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_files.hpp"

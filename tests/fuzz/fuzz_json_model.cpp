@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 
+#include "nurbsub/formats/json_mesh.hpp"
 #include "nurbsub/formats/json_model.hpp"
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/quad/quad_level.hpp"

@@ -11,6 +11,7 @@
 // .om files store both kinds as persistent properties, as they are in memory.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "nurbsub/mesh/grid_mesh.hpp"
 #include "nurbsub/mesh/mesh_types.hpp"
@@ -31,6 +32,11 @@ std::optional<std::string> encode_knot_comment(const Mesh& mesh);
 // Sets the knot properties a comment describes (grid or quad, by its "type"). Throws InputError
 // (without the file's name) for malformed JSON or data that does not fit the mesh.
 void decode_knot_comment(Mesh& mesh, const std::string& json, LinkCheck links = LinkCheck::full);
+
+// The parameter area of each face of a mesh with quad knot data, for viewers (PLY quality and
+// colour, as knot_areas gives for grids): a quad's two adjacent edges' intervals multiplied, a
+// face that is not a quad the square of its edges' mean interval. Empty for other meshes.
+std::vector<double> quad_face_areas(const Mesh& mesh);
 
 // Whether a comment's JSON holds quad knot data (its "type" is "quad"); false for anything else,
 // including text that is not JSON.
