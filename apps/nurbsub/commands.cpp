@@ -256,6 +256,15 @@ void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
   }
 }
 
+// Refuses, as a usage error, a format or command that needs a grid surface for a mesh that takes
+// the quad-mesh path (extraordinary vertices, faces that are not quads, quad knot data).
+void refuse_non_grid(const Document& doc, const std::string& what) {
+  if (!doc.is_mesh() || mesh_path(doc.mesh()) != MeshPath::quad) return;
+  throw UsageError(doc.source + " is a mesh that is not a grid (extraordinary vertices, faces that are not quads "
+                   "or per-strip knot data): " + what + " needs a grid surface; it can be subdivided and written as "
+                   ".obj, .off, .om, .ply or .json");
+}
+
 // Sample counts as points along each direction: one number for a curve, one or two for a surface.
 std::pair<Index, Index> sample_counts(const std::vector<Index>& s, bool curve) {
   if (s.empty()) return {33, 33};
@@ -281,6 +290,8 @@ int run_subdivide(const SubdivideArgs& a) {
   job.level = a.level;
   job.threads = a.threads;
   const bool quad_path = doc.is_mesh() && mesh_path(doc.mesh()) == MeshPath::quad;
+  if (quad_path && !is_mesh_format(out_format) && out_format != Format::json)
+    refuse_non_grid(doc, std::string(to_string(out_format)) + " output");
   job.defaults = mesh_defaults(doc, a.degree, true, quad_path ? MeshPath::quad : MeshPath::grid);
   job.validate = a.validate;
   job.check_self_intersections = a.check_self_intersections;
@@ -326,6 +337,7 @@ int run_convert(const Files& f, const DegreeArgs& d) {
   // A mesh that is not a grid to JSON: the JSON mesh model, knot data as they are.
   const bool quad_json = doc.is_mesh() && out == Format::json && mesh_path(doc.mesh()) == MeshPath::quad;
   if (doc.is_mesh() && !is_mesh_format(out) && !quad_json) {
+    refuse_non_grid(doc, std::string(to_string(out)) + " output");
     // A grid mesh to a model format: its surface, with defaults if it has no knot data.
     const MeshDefaults defaults = mesh_defaults(doc, d, true);
     Document model{doc.format, document_surface(doc, defaults), doc.source};
@@ -480,6 +492,7 @@ int run_evaluate(const EvaluateArgs& a) {
     write_output(out, text);
     return 0;
   }
+  refuse_non_grid(doc, "evaluate (the exact limit surface)");
   const Surface s = document_surface(doc, mesh_defaults(doc, a.degree, true));
   const auto [su, sv] = sample_counts(a.samples, false);
   if (su < 2 || sv < 2) throw UsageError("--samples needs at least 2 points in each direction");

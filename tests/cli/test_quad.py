@@ -350,7 +350,7 @@ def test_refusals(run, tmp_path):
     assert not (tmp_path / "o.obj").exists()
     # Pictures are of grid surfaces.
     p = run("subdivide", DATA / "cube.obj", "-o", tmp_path / "c.svg")
-    assert p.returncode == USAGE and ".svg" in p.stderr
+    assert p.returncode == USAGE and "SVG" in p.stderr and "not a grid" in p.stderr
     assert not (tmp_path / "c.svg").exists()
 
 
@@ -387,3 +387,13 @@ def test_ply_face_quality_is_the_strip_area(run, tmp_path):
         areas.append(struct.unpack_from("<d", data, pos)[0])
         pos += 8 + 3  # quality, red, green, blue
     assert sorted(areas) == [1.0, 1.0, 2.0, 2.0, 2.0, 2.0]
+
+
+@pytest.mark.parametrize("cmd", [["evaluate", "{cube}", "-o", "{out}.ply"], ["convert", "{cube}", "{out}.step"],
+                                 ["convert", "{cube}", "{out}.svg"], ["subdivide", "{cube}", "-o", "{out}.obj", "--freeform"],
+                                 ["subdivide", "{cube}", "-o", "{out}.png"]])
+def test_grid_only_outputs_refused_before_any_work(run, tmp_path, cmd):
+    args = [a.format(cube=DATA / "cube.obj", out=tmp_path / "x") for a in cmd]
+    p = run(*args)
+    assert p.returncode == USAGE and "not a grid" in p.stderr, p.stderr
+    assert list(tmp_path.iterdir()) == []
