@@ -134,14 +134,38 @@ QuadLevel plan_dual_level(const PolyTopology& t, const EdgeKnots& knots, int d,
 
 namespace {
 
+// A level as plan_level_impl returns it. In compact form (uniform knots, odd degree) the stage
+// tables hold the rows of `listed` points only, in increasing order: the points whose
+// neighbourhood is not regular (an extraordinary vertex or a face that is not a quad among
+// the point and its neighbours) and the first regular point of each type. Every other point
+// is regular, and its rows are `regular[type]`: with uniform knots they depend only on the
+// point's type (old vertex, edge point, face point), its sources being the point itself, its
+// edge neighbours and its diagonal neighbours in ring order (regular_sources).
+struct RegularRow {
+  int terms = 0;
+  std::array<int, 9> slot{};  // 0 the point, 1 + k edge neighbour k, 5 + k diagonal neighbour k
+  std::array<double, 9> weight{};
+};
+struct PlannedLevel {
+  QuadLevel level;
+  bool compact = false;
+  std::vector<Index> listed;
+  std::array<std::vector<RegularRow>, 3> regular;  // per type, per stage (final: a copy)
+};
+
 // with_output: whether QuadLevel::output is built (the planning itself reads only the input
-// topology: the refined links, intervals and rings are formulas of it).
-QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
-                          const EvRule& rule, bool with_output) {
+// topology: the refined links, intervals and rings are formulas of it). compact: see
+// PlannedLevel (only taken with uniform knots).
+PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
+                             const EvRule& rule, bool with_output, bool compact = false) {
   if (d < 1 || d > kMaxDegree)
     throw InputError("degree " + std::to_string(d) + " is out of range (1 .. " +
                      std::to_string(kMaxDegree) + ")");
-  if (d % 2 == 0) return plan_dual_level(t, knots, d, rule);
+  if (d % 2 == 0) {
+    PlannedLevel dual;
+    dual.level = plan_dual_level(t, knots, d, rule);
+    return dual;
+  }
   for (Index h = 0; h < t.halfedge_count(); ++h)
     if (t.twin[h] < 0)
       throw InputError(edge_name(t, t.edge[h]) +
@@ -159,7 +183,8 @@ QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
     for (Index f = 0; f < t.face_count(); ++f) check(int(t.face_size(f)));
   }
   const int m = (d - 1) / 2;
-  QuadLevel L;
+  PlannedLevel planned;
+  QuadLevel& L = planned.level;
   L.degree = d;
   if (with_output) L.output = refine_topology(t);
   const Index nV = t.vertex_count, nE = t.edge_count, N = nV + nE + t.face_count();
@@ -180,6 +205,35 @@ QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
   bool uniform = true;
   for (Index e = 0; e < nE && uniform; ++e)
     uniform = knots.left[e] == part && knots.right[e] == part;
+  planned.compact = compact && uniform;
+  // Compact form: the points with an extraordinary vertex or a non-quad face point among
+  // themselves and their sources (an EV's refined ring, and everything around a non-quad
+  // face), which are planned one by one.
+  std::vector<char> irregular;
+  if (planned.compact) {
+    irregular.assign(std::size_t(N), 0);
+    const Index E0 = nV, F0 = nV + nE;
+    for (Index v = 0; v < nV; ++v) {
+      if (t.valence[v] == 4) continue;
+      irregular[v] = 1;
+      const Index h0 = t.vertex_halfedge[v];
+      Index h = h0;
+      do {
+        irregular[E0 + t.edge[h]] = 1;
+        irregular[F0 + t.face(h)] = 1;
+        h = t.rotate(h);
+      } while (h != h0);
+    }
+    for (Index f = 0; f < t.face_count(); ++f) {
+      if (t.face_size(f) == 4) continue;
+      irregular[F0 + f] = 1;
+      for (Index k = 0; k < t.face_size(f); ++k) {
+        const Index h = t.first_halfedge(f) + k;
+        irregular[E0 + t.edge[h]] = 1;
+        irregular[t.from[h]] = 1;
+      }
+    }
+  }
   // Otherwise the refined interval of every refined halfedge: quad h has sides near(h) (V-E
   // and F-E) and far(prev h) (E-F and E-V).
   std::vector<double> len;
@@ -227,10 +281,12 @@ QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
 
   const bool has_final = rule.has_final_stage(d);
   const bool overrides = rule.overrides_rows();
-  L.stages.push_back(make_stage("refine", nV, N, 3 * N));
-  for (int s = 1; s <= m; ++s) L.stages.push_back(make_stage("smooth " + std::to_string(s), N, N, 9 * N));
+  const Index rows = planned.compact ? 0 : N;  // reserved: compact tables are short
+  L.stages.push_back(make_stage("refine", nV, rows, 3 * rows));
+  for (int s = 1; s <= m; ++s)
+    L.stages.push_back(make_stage("smooth " + std::to_string(s), N, rows, 9 * rows));
   Stage final_stage;
-  if (has_final) final_stage = make_stage("final", N, N, N);
+  if (has_final) final_stage = make_stage("final", N, rows, rows);
 
   std::vector<Index> ring, en, dn, src, prior;
   std::vector<double> win;  // per corner: x_u, y_u, x_v, y_v, d each
@@ -247,10 +303,14 @@ QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
     return ty == 0 ? t.valence[v] : ty == 1 ? 4 : int(t.face_size(v - nV - nE));
   };
   for (Index p = 0; p < N; ++p) {
+    const int tp = vertex_of_type(p);
+    if (planned.compact) {
+      if (!irregular[p] && !planned.regular[tp].empty()) continue;
+      planned.listed.push_back(p);
+    }
     ring.clear();
     en.clear();
     dn.clear();
-    const int tp = vertex_of_type(p);
     if (tp == 0) {
       const Index h0 = t.vertex_halfedge[p];
       Index h = h0;
@@ -366,6 +426,17 @@ QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
         std::copy(acc.begin(), acc.end(), mw);
         if (s == m) memo_ok[std::size_t(key)] = 1;
       }
+      if (planned.compact && !irregular[p]) {
+        auto& regular_rows = planned.regular[std::size_t(tp)];
+        RegularRow rr;
+        for (std::size_t j = 0; j < acc.size(); ++j)
+          if (acc[j] != 0) {
+            rr.slot[std::size_t(rr.terms)] = int(j);
+            rr.weight[std::size_t(rr.terms++)] = acc[j];
+          }
+        regular_rows.push_back(rr);
+        if (s == m && has_final) regular_rows.push_back({1, {0}, {1.0}});
+      }
       double self = acc[0];
       if (s > 0 && overrides && (p_is_ev || ev_source)) {
         row.clear();
@@ -420,14 +491,87 @@ QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
     }
   }
   if (has_final) L.stages.push_back(std::move(final_stage));
-  return L;
+  return planned;
+}
+
+// The sources of a regular refined point p in slot order (see RegularRow), by formula from the
+// input topology, as the planner's ring walk lists them.
+inline void regular_sources(const PolyTopology& t, Index p, int type, Index* src) {
+  const Index nV = t.vertex_count, E0 = nV, F0 = nV + t.edge_count;
+  src[0] = p;
+  if (type == 0) {
+    Index h = t.vertex_halfedge[p];
+    for (int k = 0; k < 4; ++k) {
+      src[1 + k] = E0 + t.edge[h];
+      src[5 + k] = F0 + t.face(h);
+      h = t.twin[t.prev(h)];
+    }
+  } else if (type == 1) {
+    const Index c = t.edge_halfedge[p - E0], tw = t.twin[c];
+    const Index nc = t.next(c), nt = t.next(tw);
+    src[1] = F0 + t.face(c);
+    src[2] = t.from[c];
+    src[3] = F0 + t.face(tw);
+    src[4] = t.from[nc];
+    src[5] = E0 + t.edge[t.prev(c)];
+    src[6] = E0 + t.edge[nt];
+    src[7] = E0 + t.edge[t.prev(tw)];
+    src[8] = E0 + t.edge[nc];
+  } else {
+    const Index h0 = t.first_halfedge(p - F0);
+    for (Index k = 0; k < 4; ++k) {
+      src[1 + k] = E0 + t.edge[t.prev(h0 + k)];
+      src[5 + k] = t.from[h0 + k];
+    }
+  }
+}
+
+// Applies a compact level (PlannedLevel) to the input's points stage by stage: listed points
+// by their table rows, the others by their type's regular row. The sums run in the order the
+// table rows would list them, so the result is the one apply_stages gives with full tables.
+template <class P, class Ops = PointOps<P>>
+std::vector<P> apply_compact(const PolyTopology& t, const PlannedLevel& pl, std::vector<P> pts) {
+  const Index nV = t.vertex_count, nE = t.edge_count, N = nV + nE + t.face_count();
+  const Index type_end[3] = {nV, nV + nE, N};
+  std::vector<P> next;
+  for (std::size_t s = 0; s < pl.level.stages.size(); ++s) {
+    const Stage& st = pl.level.stages[s];
+    next.resize(std::size_t(N));
+    const std::span<const P> in(pts);
+    std::size_t i = 0;
+    Index p = 0;
+    for (int type = 0; type < 3; ++type) {
+      const RegularRow& rr = pl.regular[std::size_t(type)].empty()
+                                 ? RegularRow{}
+                                 : pl.regular[std::size_t(type)][s];
+      for (; p < type_end[type]; ++p) {
+        if (i < pl.listed.size() && pl.listed[i] == p) {
+          next[std::size_t(p)] = combine_row<P, Ops>(st, Index(i), in);
+          ++i;
+          continue;
+        }
+        if (rr.terms == 1 && rr.slot[0] == 0 && rr.weight[0] == 1.0) {  // a copy
+          next[std::size_t(p)] = in[std::size_t(p)];
+          continue;
+        }
+        Index src[9];
+        regular_sources(t, p, type, src);
+        P acc = Ops::scaled(rr.weight[0], in[std::size_t(src[rr.slot[0]])]);
+        for (int k = 1; k < rr.terms; ++k)
+          Ops::add_scaled(acc, rr.weight[std::size_t(k)], in[std::size_t(src[rr.slot[std::size_t(k)]])]);
+        next[std::size_t(p)] = acc;
+      }
+    }
+    pts.swap(next);
+  }
+  return pts;
 }
 
 }  // namespace
 
 QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
                           const EvRule& rule) {
-  return plan_level_impl(t, knots, d, rule, true);
+  return plan_level_impl(t, knots, d, rule, true).level;
 }
 
 namespace {
@@ -444,8 +588,7 @@ Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
   p.degree = opt.degree != 0 ? opt.degree : stored_degree(mesh).value_or(3);
   p.rule = opt.ev_rule ? opt.ev_rule : default_ev_rule(p.degree);
   p.topology = topology_from_mesh(mesh);
-  const Strips s = find_strips(p.topology);
-  p.knots = read_edge_knots(mesh, p.topology, s, opt.ratio);
+  p.knots = read_edge_knots(mesh, p.topology, opt.ratio);
   return p;
 }
 
@@ -471,14 +614,20 @@ std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels,
   refined = true;
   for (int l = 0; l < levels; ++l) {
     const bool last_odd = l + 1 == levels && pr.degree % 2 == 1;
-    QuadLevel L = plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !last_odd);
-    // Stage by stage between two buffers (apply_stages would copy the input first).
-    std::vector<P> next;
-    for (const Stage& st : L.stages) {
-      next.resize(std::size_t(st.output_size()));
-      const std::span<const P> in(pts);
-      for (Index row = 0; row < st.output_size(); ++row) next[std::size_t(row)] = combine_row<P>(st, row, in);
-      pts.swap(next);
+    PlannedLevel planned =
+        plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !last_odd, true);
+    QuadLevel& L = planned.level;
+    if (planned.compact) {
+      pts = apply_compact<P>(pr.topology, planned, std::move(pts));
+    } else {
+      // Stage by stage between two buffers (apply_stages would copy the input first).
+      std::vector<P> next;
+      for (const Stage& st : L.stages) {
+        next.resize(std::size_t(st.output_size()));
+        const std::span<const P> in(pts);
+        for (Index row = 0; row < st.output_size(); ++row) next[std::size_t(row)] = combine_row<P>(st, row, in);
+        pts.swap(next);
+      }
     }
     if (last_odd)
       refined = false;
@@ -625,6 +774,26 @@ Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<do
   return m;
 }
 
+namespace {
+
+// The mesh of the last level with its knot data: intervals only where they say something (a
+// mesh without them means uniform knots), its degree and weights.
+Mesh output_mesh(const Prepared& pr, const std::vector<std::array<double, 3>>& points,
+                 const std::vector<double>& weights, const std::vector<double>& intervals,
+                 bool refined, bool input_had_intervals) {
+  Mesh res = refined ? mesh_from_topology(pr.topology, points)
+                     : mesh_from_refinement(pr.topology, points);
+  bool equal = true;
+  for (double h : intervals) equal = equal && h == intervals[0];
+  if (!equal || input_had_intervals)
+    set_edge_intervals(res, intervals);  // mesh_from_topology keeps the edge numbering
+  set_degree(res, pr.degree);
+  if (!weights.empty()) set_weights(res, weights);
+  return res;
+}
+
+}  // namespace
+
 Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
   if (opt.levels < 0) throw InputError("levels must not be negative");
   Prepared pr = prepare(mesh, opt);
@@ -659,16 +828,11 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
     }
   }
   if (opt.levels == 0) return mesh;
-  Mesh res = refined ? mesh_from_topology(pr.topology, out) : mesh_from_refinement(pr.topology, out);
-  // Intervals only where they say something: a mesh without them means uniform knots.
-  bool equal = true;
-  for (double h : intervals) equal = equal && h == intervals[0];
-  if (!equal || OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(const_cast<Mesh&>(mesh),
-                                                                    kQuadIntervalProperty))
-    set_edge_intervals(res, intervals);  // mesh_from_topology keeps the edge numbering
-  set_degree(res, pr.degree);
-  if (!out_w.empty()) set_weights(res, out_w);
-  return res;
+  // A prvalue, so that the result is built in place: OpenMesh's kernels have no move
+  // constructor, and a named mesh returned beside another return statement is copied.
+  return output_mesh(pr, out, out_w, intervals, refined,
+                     OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(const_cast<Mesh&>(mesh),
+                                                                         kQuadIntervalProperty));
 }
 
 }  // namespace nurbsub

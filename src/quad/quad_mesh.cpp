@@ -158,8 +158,7 @@ EdgeKnots split_intervals(const PolyTopology& t, const Strips& s, std::vector<do
   return k;
 }
 
-EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, const Strips& s,
-                          double default_ratio) {
+EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double default_ratio) {
   std::vector<double> interval = edge_intervals(mesh);
   for (auto e : mesh.edges()) {
     const double h = interval[e.idx()];
@@ -193,10 +192,23 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, const Strips&
                            "): a face that is not a quad needs uniform knots");
     }
   }
+  const bool has_ratios = OpenMesh::hasProperty<HH, double>(const_cast<Mesh&>(mesh), kQuadRatioProperty);
+  if (!has_ratios && default_ratio == 0.5) {
+    // Midpoints everywhere: no strips needed (0.5 h is exact, so both parts are equal).
+    EdgeKnots k;
+    k.left.resize(interval.size());
+    k.right.resize(interval.size());
+    for (std::size_t e = 0; e < interval.size(); ++e) {
+      k.left[e] = 0.5 * interval[e];
+      k.right[e] = interval[e] - k.left[e];
+    }
+    k.interval = std::move(interval);
+    return k;
+  }
+  const Strips s = find_strips(t);
   std::vector<double> strip_ratio(std::size_t(s.count), std::nan(""));
   std::vector<Index> ratio_edge(std::size_t(s.count), -1);
   const std::vector<double> hr = halfedge_ratios(mesh);
-  const bool has_ratios = OpenMesh::hasProperty<HH, double>(const_cast<Mesh&>(mesh), kQuadRatioProperty);
   for (auto e : mesh.edges()) {
     if (!has_ratios) break;
     // Read the halfedge that runs along the strip's orientation first, so that a ratio set

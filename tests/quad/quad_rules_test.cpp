@@ -124,6 +124,49 @@ TEST(QuadRules, LevelMatrix_TimesPoints_GivesTheLevel) {
   }
 }
 
+// With uniform knots subdivide_quad_mesh does not build full tables: regular points take their
+// type's row, computed once. It must give exactly what the full stage tables give, for every
+// rule (with and without a final stage) and odd degree, around EVs and non-quad faces.
+TEST(QuadRules, UniformKnots_CompactLevel_EqualsTheFullTables) {
+  struct Case {
+    Poly poly;
+    int degree;
+    std::shared_ptr<const EvRule> rule;
+  };
+  Poly prism;  // a pentagonal prism: two pentagons, five quads
+  for (int z = 0; z < 2; ++z)
+    for (int k = 0; k < 5; ++k)
+      prism.points.push_back({std::cos(1.3 * k), std::sin(1.3 * k + 0.1 * z), double(z)});
+  prism.faces = {{4, 3, 2, 1, 0}, {5, 6, 7, 8, 9}};
+  for (int k = 0; k < 5; ++k) prism.faces.push_back({k, (k + 1) % 5, 5 + (k + 1) % 5, 5 + k});
+  const std::vector<Case> cases = {
+      {cube(11), 3, catmull_clark_rule()},        {spinning_top(5, 3, 12), 3, catmull_clark_rule()},
+      {spinning_top(3, 4, 13), 3, bounded_curvature_rule()},
+      {spinning_top(6, 4, 14), 5, bounded_curvature_rule()},
+      {spinning_top(8, 5, 15), 7, unmodified_rule()}, {cube_ring(16), 5, unmodified_rule()},
+      {prism, 3, catmull_clark_rule()},           {torus(6, 7, 17), 3, unmodified_rule()}};
+  for (const Case& c : cases) {
+    const Mesh mesh = to_mesh(c.poly);
+    for (int levels : {1, 2}) {
+      QuadOptions opt{.levels = levels, .degree = c.degree, .ev_rule = c.rule};
+      const auto fast = points_of(subdivide_quad_mesh(mesh, opt));
+      // The same levels from the full tables.
+      Mesh cur = mesh;
+      for (int l = 0; l < levels; ++l) {
+        const QuadLevel L = plan_quad_level(cur, {.levels = 1, .degree = c.degree, .ev_rule = c.rule});
+        const auto pts = apply_stages<P3>(L.stages, points_of(cur));
+        cur = mesh_from_topology(L.output, pts);
+      }
+      const auto full = points_of(cur);
+      ASSERT_EQ(fast.size(), full.size());
+      std::size_t differing = 0;
+      for (std::size_t i = 0; i < fast.size(); ++i) differing += fast[i] != full[i];
+      EXPECT_EQ(differing, 0u) << c.poly.faces.size() << " faces, degree " << c.degree << ", "
+                               << c.rule->name() << ", " << levels << " levels";
+    }
+  }
+}
+
 TEST(QuadRules, RationalWeights_AreSubdividedHomogeneously) {
   // Equal weights give the polynomial result and weight 1 everywhere.
   Poly c = cube(3);

@@ -54,9 +54,9 @@ EdgeKnots split_intervals(const PolyTopology& t, const Strips& s, std::vector<do
 // Reads and checks the mesh's knot data: intervals finite, positive and equal along every
 // strip (the error names the face and both edges), ratios inside (0, 1), consistent along each
 // strip and 0.5 on a non-orientable one. A face that is not a quad needs all its edges to have
-// one interval and the midpoint. Zero intervals (multiple knots) are refused for now.
-EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, const Strips& s,
-                          double default_ratio = 0.5);
+// one interval and the midpoint. Zero intervals (multiple knots) are refused for now. The
+// strips are found only when ratios are stored or `default_ratio` is not the midpoint.
+EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double default_ratio = 0.5);
 
 // The degree stored on the mesh, if any.
 std::optional<int> stored_degree(const Mesh& mesh);
