@@ -633,7 +633,7 @@ int main(int argc, char** argv) {
       run(r, [&](Runner& x) { job_cgal(x, n); });
     }
   if (wanted(s, "quadmesh"))
-    run(r, [&](Runner& x) { job_quadmesh(x, s.quick ? 2 : 9, s.quick ? 16 : 1254); });
+    run(r, [&](Runner& x) { job_quadmesh(x, s.quick ? 2 : 9, s.quick ? 16 : 1254, s.threads); });
   if (wanted(s, "cli")) run(r, [&](Runner& x) { job_cli(x, p.cli_grid); });
   if (wanted(s, "io")) run(r, [&](Runner& x) { job_io(x, p.io_grid); });
   const double wall = now_s() - t0;

@@ -115,7 +115,7 @@ struct OsdVertex {
 
 }  // namespace
 
-void job_quadmesh(Runner& r, int cube_levels, Index torus_n) {
+void job_quadmesh(Runner& r, int cube_levels, Index torus_n, int threads) {
   const Mesh base = cube_mesh(cube_levels);
   const int trials = base.n_faces() > 100000 ? 3 : 5;
   const std::size_t out_n = base.n_vertices() + base.n_edges() + base.n_faces();
@@ -127,6 +127,15 @@ void job_quadmesh(Runner& r, int cube_levels, Index torus_n) {
     r.time(rec, trials, [&] { ours.reset(new Mesh(subdivide_quad_mesh(base, {.levels = 1, .degree = d, .ev_rule = nullptr}))); },
            [&] { ours.reset(); });
     if (d == 3) ours3 = points_of(*ours);
+  }
+  if (threads > 1) {  // the same level with its rows split among threads
+    Record rec = quad_record("nurbsub", 3, base, out_n);
+    rec.variant = std::to_string(threads) + " threads";
+    rec.threads = threads;
+    rec.note = "subdivide_quad_mesh, rule catmull-clark, QuadOptions::threads = " + std::to_string(threads);
+    r.time(rec, trials, [&] { ours.reset(new Mesh(subdivide_quad_mesh(base, {.levels = 1, .degree = 3, .ev_rule = nullptr, .ratio = 0.5, .threads = threads}))); },
+           [&] { ours.reset(); });
+    if (r.checking() && points_of(*ours) != ours3) r.fail("quadmesh: threads change the result");
   }
   ours.reset();
   const double size = std::sqrt(3.0);
@@ -255,6 +264,13 @@ void report_quadmesh(std::ostream& o, const std::vector<Record>& rs) {
       std::snprintf(buf, sizeof buf, "- degree %d at most 2x degree 3 per output point: %.2fx (%s)\n", d, ratio, ratio <= 2 ? "met" : "missed");
       o << buf;
     }
+  for (const Record& x : rs)
+    if (x.case_name == "quadmesh" && x.impl == "nurbsub" && x.threads > 1)
+      for (const char* peer : {"openmesh-cc", "cgal-cc", "opensubdiv"})
+        if (const Record* p = get(peer, "", 3)) {
+          std::snprintf(buf, sizeof buf, "- with %d threads, against %s (single-threaded): %.2fx\n", x.threads, peer, p->median_s / x.median_s);
+          o << buf;
+        }
   const Record* gp = get("grid path", "torus", 3);
   const Record* qp = get("nurbsub", "torus", 3);
   if (gp && qp) {

@@ -10,7 +10,7 @@
 namespace bench {
 
 // A cube refined linearly `cube_levels` times (6 * 4^cube_levels quads), and a torus_n^2 torus.
-void job_quadmesh(Runner& r, int cube_levels, Index torus_n);
+void job_quadmesh(Runner& r, int cube_levels, Index torus_n, int threads);
 // Its table and targets, if the case ran.
 void report_quadmesh(std::ostream& o, const std::vector<Record>& rs);
 

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
@@ -526,45 +527,90 @@ inline void regular_sources(const PolyTopology& t, Index p, int type, Index* src
   }
 }
 
-// Applies a compact level (PlannedLevel) to the input's points stage by stage: listed points
-// by their table rows, the others by their type's regular row. The sums run in the order the
-// table rows would list them, so the result is the one apply_stages gives with full tables.
-template <class P, class Ops = PointOps<P>>
-std::vector<P> apply_compact(const PolyTopology& t, const PlannedLevel& pl, std::vector<P> pts) {
-  const Index nV = t.vertex_count, nE = t.edge_count, N = nV + nE + t.face_count();
-  const Index type_end[3] = {nV, nV + nE, N};
-  std::vector<P> next;
-  for (std::size_t s = 0; s < pl.level.stages.size(); ++s) {
-    const Stage& st = pl.level.stages[s];
-    next.resize(std::size_t(N));
-    const std::span<const P> in(pts);
-    std::size_t i = 0;
-    Index p = 0;
-    for (int type = 0; type < 3; ++type) {
-      const RegularRow& rr = pl.regular[std::size_t(type)].empty()
-                                 ? RegularRow{}
-                                 : pl.regular[std::size_t(type)][s];
-      for (; p < type_end[type]; ++p) {
-        if (i < pl.listed.size() && pl.listed[i] == p) {
-          next[std::size_t(p)] = combine_row<P, Ops>(st, Index(i), in);
-          ++i;
-          continue;
-        }
-        if (rr.terms == 1 && rr.slot[0] == 0 && rr.weight[0] == 1.0) {  // a copy
-          next[std::size_t(p)] = in[std::size_t(p)];
-          continue;
-        }
-        Index src[9];
-        regular_sources(t, p, type, src);
-        P acc = Ops::scaled(rr.weight[0], in[std::size_t(src[rr.slot[0]])]);
-        for (int k = 1; k < rr.terms; ++k)
-          Ops::add_scaled(acc, rr.weight[std::size_t(k)], in[std::size_t(src[rr.slot[std::size_t(k)]])]);
-        next[std::size_t(p)] = acc;
-      }
-    }
-    pts.swap(next);
+// Rows [begin, end) of stage s, each handed to sink(row, value). A compact level (PlannedLevel)
+// takes listed points from the table rows and the others from their type's regular row; the
+// sums run in the order the table rows would list them, so the result is the one the full
+// tables give.
+template <class P, class Ops, class Sink>
+void run_stage(const PolyTopology& t, const PlannedLevel& pl, std::size_t s, const P* in,
+               Index begin, Index end, Sink& sink) {
+  const Stage& st = pl.level.stages[s];
+  const std::span<const P> input(in, std::size_t(st.input_size));
+  if (!pl.compact) {
+    for (Index r = begin; r < end; ++r) sink(r, combine_row<P, Ops>(st, r, input));
+    return;
   }
-  return pts;
+  const Index nV = t.vertex_count, nE = t.edge_count;
+  const Index type_end[3] = {nV, nV + nE, nV + nE + t.face_count()};
+  std::size_t i = std::size_t(std::lower_bound(pl.listed.begin(), pl.listed.end(), begin) -
+                              pl.listed.begin());
+  Index p = begin;
+  for (int type = 0; type < 3; ++type) {
+    const RegularRow rr = pl.regular[std::size_t(type)].empty()
+                              ? RegularRow{}
+                              : pl.regular[std::size_t(type)][s];
+    const bool copy = rr.terms == 1 && rr.slot[0] == 0 && rr.weight[0] == 1.0;
+    for (const Index type_stop = std::min(end, type_end[type]); p < type_stop; ++p) {
+      if (i < pl.listed.size() && pl.listed[i] == p) {
+        sink(p, combine_row<P, Ops>(st, Index(i), input));
+        ++i;
+        continue;
+      }
+      if (copy) {
+        sink(p, in[p]);
+        continue;
+      }
+      Index src[9];
+      regular_sources(t, p, type, src);
+      P acc = Ops::scaled(rr.weight[0], in[src[rr.slot[0]]]);
+      for (int k = 1; k < rr.terms; ++k)
+        Ops::add_scaled(acc, rr.weight[std::size_t(k)], in[src[rr.slot[std::size_t(k)]]]);
+      sink(p, acc);
+    }
+  }
+}
+
+// Applies a planned level to `input` (one point per vertex of t) stage by stage; the last
+// stage's rows go to last(row, value), the others to scratch buffers. Rows are split among
+// `threads` threads (each row is written once, so the result does not depend on their number).
+template <class P, class Ops = PointOps<P>, class Sink>
+void apply_level(const PolyTopology& t, const PlannedLevel& pl, std::span<const P> input,
+                 int threads, Sink&& last) {
+  const auto& stages = pl.level.stages;
+  // A compact level's tables are short: each of its stages has a row per refined point.
+  const Index refined = t.vertex_count + t.edge_count + t.face_count();
+  auto rows_of = [&](const Stage& st) { return pl.compact ? refined : st.output_size(); };
+  Index largest = 0;
+  for (const Stage& st : stages) largest = std::max(largest, rows_of(st));
+  std::unique_ptr<P[]> buffer[2];
+  const P* in = input.data();
+  for (std::size_t s = 0; s < stages.size(); ++s) {
+    const Index rows = rows_of(stages[s]);
+    P* out = nullptr;
+    if (s + 1 < stages.size()) {
+      auto& b = buffer[s % 2];
+      if (!b) b = std::make_unique_for_overwrite<P[]>(std::size_t(largest));
+      out = b.get();
+    }
+    auto to_buffer = [out](Index r, const P& v) { out[r] = v; };
+    auto part = [&](Index begin, Index end) {
+      if (out)
+        run_stage<P, Ops>(t, pl, s, in, begin, end, to_buffer);
+      else
+        run_stage<P, Ops>(t, pl, s, in, begin, end, last);
+    };
+    const int n = rows < 65536 ? 1 : std::max(1, threads);
+    if (n == 1) {
+      part(0, rows);
+    } else {
+      std::vector<std::thread> pool;
+      for (int k = 1; k < n; ++k)
+        pool.emplace_back(part, rows * k / n, rows * (k + 1) / n);
+      part(0, rows / n);
+      for (auto& th : pool) th.join();
+    }
+    in = out;
+  }
 }
 
 }  // namespace
@@ -606,36 +652,18 @@ EdgeKnots next_knots(const PolyTopology& t, std::vector<double> intervals, doubl
   return split_intervals(t, find_strips(t), std::move(intervals), ratio);
 }
 
-// After run_levels, pr.topology is the last level's output, or (refined == false) the input
-// of the last level, whose refinement mesh_from_refinement writes without building it.
+// `levels` levels, each giving a new topology (pr.topology) and knots (pr.knots).
 template <class P>
-std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels,
-                          std::vector<double>& intervals, double ratio, bool& refined) {
-  refined = true;
+std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels, double ratio,
+                          int threads) {
   for (int l = 0; l < levels; ++l) {
-    const bool last_odd = l + 1 == levels && pr.degree % 2 == 1;
-    PlannedLevel planned =
-        plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !last_odd, true);
-    QuadLevel& L = planned.level;
-    if (planned.compact) {
-      pts = apply_compact<P>(pr.topology, planned, std::move(pts));
-    } else {
-      // Stage by stage between two buffers (apply_stages would copy the input first).
-      std::vector<P> next;
-      for (const Stage& st : L.stages) {
-        next.resize(std::size_t(st.output_size()));
-        const std::span<const P> in(pts);
-        for (Index row = 0; row < st.output_size(); ++row) next[std::size_t(row)] = combine_row<P>(st, row, in);
-        pts.swap(next);
-      }
-    }
-    if (last_odd)
-      refined = false;
-    else
-      pr.topology = std::move(L.output);
-    if (l + 1 < levels)
-      pr.knots = next_knots(pr.topology, L.output_intervals, ratio);
-    intervals = std::move(L.output_intervals);
+    PlannedLevel planned = plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, true, true);
+    std::vector<P> next(std::size_t(planned.level.output.vertex_count));
+    apply_level<P>(pr.topology, planned, std::span<const P>(pts), threads,
+                   [&next](Index r, const P& v) { next[std::size_t(r)] = v; });
+    pts = std::move(next);
+    pr.topology = std::move(planned.level.output);
+    pr.knots = next_knots(pr.topology, std::move(planned.level.output_intervals), ratio);
   }
   return pts;
 }
@@ -671,9 +699,10 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> quad_level_matrix(const QuadLevel& 
   return acc;
 }
 
-Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
-  if (Index(points.size()) != t.vertex_count)
-    throw std::logic_error("mesh_from_topology: one point per vertex is needed");
+namespace {
+
+// The connectivity of mesh_from_topology and mesh_from_refinement, with points to be written.
+Mesh topology_connectivity(const PolyTopology& t) {
   if (2 * t.edge_count + t.vertex_count + t.face_count() > Index(std::numeric_limits<int>::max()))
     throw InputError("the refined mesh (" + std::to_string(t.face_count()) +
                      " faces) is too large for OpenMesh's 32-bit handles");
@@ -684,10 +713,6 @@ Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<doub
   Mesh m;
   size_fresh_mesh(m, std::size_t(t.vertex_count), std::size_t(t.edge_count),
                   std::size_t(t.face_count()));
-  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
-  double* xyz = m.property(m.points_pph()).data_vector().data()->data();
-  for (std::size_t v = 0; v < points.size(); ++v)
-    for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = points[v][k];
   auto om = [&](Index h) {
     return Mesh::HalfedgeHandle(int(2 * t.edge[h] + (t.edge_halfedge[t.edge[h]] == h ? 0 : 1)));
   };
@@ -712,10 +737,8 @@ Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<doub
   return m;
 }
 
-Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
+Mesh refinement_connectivity(const PolyTopology& t) {
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
-  if (Index(points.size()) != nV + nE + nF)
-    throw std::logic_error("mesh_from_refinement: one point per refined vertex is needed");
   if (4 * nE + 2 * nH + nV + nE + nF + nH > Index(std::numeric_limits<int>::max()))
     throw InputError("the refined mesh (" + std::to_string(nH) +
                      " faces) is too large for OpenMesh's 32-bit handles");
@@ -725,10 +748,6 @@ Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<do
   using VH = Mesh::VertexHandle;
   Mesh m;
   size_fresh_mesh(m, std::size_t(nV + nE + nF), std::size_t(2 * nE + nH), std::size_t(nH));
-  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
-  double* xyz = m.property(m.points_pph()).data_vector().data()->data();
-  for (std::size_t v = 0; v < points.size(); ++v)
-    for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = points[v][k];
   // OpenMesh halfedge of refined halfedge 4 h + j: edge as refine_topology numbers it, side 0
   // for the edge's canonical halfedge (as mesh_from_topology writes it).
   auto om = [&](Index h, Index j) {
@@ -774,22 +793,76 @@ Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<do
   return m;
 }
 
+// Writes one point per vertex into a mesh made by the builders above.
+void write_points(Mesh& m, const std::vector<std::array<double, 3>>& points) {
+  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+  double* xyz = m.property(m.points_pph()).data_vector().data()->data();
+  for (std::size_t v = 0; v < points.size(); ++v)
+    for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = points[v][k];
+}
+
+}  // namespace
+
+Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
+  if (Index(points.size()) != t.vertex_count)
+    throw std::logic_error("mesh_from_topology: one point per vertex is needed");
+  Mesh m = topology_connectivity(t);
+  write_points(m, points);
+  return m;
+}
+
+Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
+  if (Index(points.size()) != t.vertex_count + t.edge_count + t.face_count())
+    throw std::logic_error("mesh_from_refinement: one point per refined vertex is needed");
+  Mesh m = refinement_connectivity(t);
+  write_points(m, points);
+  return m;
+}
+
 namespace {
 
-// The mesh of the last level with its knot data: intervals only where they say something (a
-// mesh without them means uniform knots), its degree and weights.
-Mesh output_mesh(const Prepared& pr, const std::vector<std::array<double, 3>>& points,
-                 const std::vector<double>& weights, const std::vector<double>& intervals,
-                 bool refined, bool input_had_intervals) {
-  Mesh res = refined ? mesh_from_topology(pr.topology, points)
-                     : mesh_from_refinement(pr.topology, points);
+// The last level, written straight into the output mesh: odd degree on the refinement of the
+// level's input (built by formula), even degree on the level's output topology; with its knot
+// data: intervals only where they say something (a mesh without them means uniform knots),
+// its degree and weights.
+template <class P>
+Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
+                bool input_had_intervals) {
+  const bool odd = pr.degree % 2 == 1;
+  const PlannedLevel planned =
+      plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !odd, true);
+  Mesh res = odd ? refinement_connectivity(pr.topology) : topology_connectivity(planned.level.output);
+  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+  double* xyz = res.property(res.points_pph()).data_vector().data()->data();
+  std::vector<double> weights;
+  if constexpr (std::tuple_size_v<P> == 3) {
+    apply_level<P>(pr.topology, planned, std::span<const P>(pts), opt.threads,
+                   [xyz](Index r, const P& v) {
+                     for (std::size_t k = 0; k < 3; ++k) xyz[3 * r + Index(k)] = v[k];
+                   });
+  } else {
+    weights.resize(res.n_vertices());
+    apply_level<P>(pr.topology, planned, std::span<const P>(pts), opt.threads,
+                   [xyz, w = weights.data()](Index r, const P& v) {
+                     for (std::size_t k = 0; k < 3; ++k) xyz[3 * r + Index(k)] = v[k] / v[3];
+                     w[r] = v[3];
+                   });
+  }
+  const std::vector<double>& intervals = planned.level.output_intervals;
   bool equal = true;
   for (double h : intervals) equal = equal && h == intervals[0];
   if (!equal || input_had_intervals)
-    set_edge_intervals(res, intervals);  // mesh_from_topology keeps the edge numbering
+    set_edge_intervals(res, intervals);  // both builders keep the level's edge numbering
   set_degree(res, pr.degree);
   if (!weights.empty()) set_weights(res, weights);
   return res;
+}
+
+template <class P>
+Mesh subdivide_points(Prepared& pr, std::vector<P> pts, const QuadOptions& opt,
+                      bool input_had_intervals) {
+  pts = run_levels(pr, std::move(pts), opt.levels - 1, opt.ratio, opt.threads);
+  return last_level(pr, pts, opt, input_had_intervals);
 }
 
 }  // namespace
@@ -802,37 +875,26 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
     if (!(weights[i] > 0) || !std::isfinite(weights[i]))
       throw InputError("vertex " + std::to_string(i) + ": weight " + std::to_string(weights[i]) +
                        " is not a positive finite number");
-  std::vector<double> intervals = edge_intervals(mesh);
-  std::vector<std::array<double, 3>> out;
-  std::vector<double> out_w;
-  bool refined = true;
-  if (weights.empty()) {
-    std::vector<std::array<double, 3>> pts;
-    pts.reserve(mesh.n_vertices());
-    for (auto v : mesh.vertices()) {
-      const auto& q = mesh.point(v);
-      pts.push_back({q[0], q[1], q[2]});
-    }
-    out = run_levels(pr, std::move(pts), opt.levels, intervals, opt.ratio, refined);
-  } else {
-    std::vector<std::array<double, 4>> pts;
-    for (auto v : mesh.vertices()) {
-      const auto& q = mesh.point(v);
-      const double w = weights[std::size_t(v.idx())];
-      pts.push_back({w * q[0], w * q[1], w * q[2], w});
-    }
-    auto h = run_levels(pr, std::move(pts), opt.levels, intervals, opt.ratio, refined);
-    for (const auto& q : h) {
-      out.push_back({q[0] / q[3], q[1] / q[3], q[2] / q[3]});
-      out_w.push_back(q[3]);
-    }
-  }
   if (opt.levels == 0) return mesh;
-  // A prvalue, so that the result is built in place: OpenMesh's kernels have no move
+  const bool had_intervals = OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(
+      const_cast<Mesh&>(mesh), kQuadIntervalProperty);
+  // Prvalues, so that the result is built in place: OpenMesh's kernels have no move
   // constructor, and a named mesh returned beside another return statement is copied.
-  return output_mesh(pr, out, out_w, intervals, refined,
-                     OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(const_cast<Mesh&>(mesh),
-                                                                         kQuadIntervalProperty));
+  if (weights.empty()) {
+    std::vector<std::array<double, 3>> pts(mesh.n_vertices());
+    for (auto v : mesh.vertices()) {
+      const auto& q = mesh.point(v);
+      pts[std::size_t(v.idx())] = {q[0], q[1], q[2]};
+    }
+    return subdivide_points(pr, std::move(pts), opt, had_intervals);
+  }
+  std::vector<std::array<double, 4>> pts(mesh.n_vertices());
+  for (auto v : mesh.vertices()) {
+    const auto& q = mesh.point(v);
+    const double w = weights[std::size_t(v.idx())];
+    pts[std::size_t(v.idx())] = {w * q[0], w * q[1], w * q[2], w};
+  }
+  return subdivide_points(pr, std::move(pts), opt, had_intervals);
 }
 
 }  // namespace nurbsub

@@ -167,6 +167,18 @@ TEST(QuadRules, UniformKnots_CompactLevel_EqualsTheFullTables) {
   }
 }
 
+// Rows are split among threads only for large levels: a cube refined to 24576 quads, whose
+// next level has about 98000 points.
+TEST(QuadRules, Threads_GiveTheSamePoints) {
+  const Mesh base = subdivide_quad_mesh(to_mesh(cube(21)), {.levels = 6, .degree = 1, .ev_rule = nullptr});
+  for (int d : {3, 5}) {
+    const auto one = points_of(subdivide_quad_mesh(base, {.levels = 1, .degree = d, .ev_rule = nullptr}));
+    const auto two = points_of(subdivide_quad_mesh(base, {.levels = 1, .degree = d, .ev_rule = nullptr, .ratio = 0.5, .threads = 2}));
+    ASSERT_GT(one.size(), 65536u);
+    EXPECT_TRUE(one == two) << "degree " << d;
+  }
+}
+
 TEST(QuadRules, RationalWeights_AreSubdividedHomogeneously) {
   // Equal weights give the polynomial result and weight 1 everywhere.
   Poly c = cube(3);

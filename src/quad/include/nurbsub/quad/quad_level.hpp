@@ -21,6 +21,7 @@ struct QuadOptions {
   int degree = 0;                         // 0: the mesh's "nurbsub:degree", else 3
   std::shared_ptr<const EvRule> ev_rule;  // null: default_ev_rule(degree)
   double ratio = 0.5;                     // new knot of strips without a "nurbsub:ratio"
+  int threads = 1;                        // the result is the same for any number
 };
 
 struct QuadLevel {
