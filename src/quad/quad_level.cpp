@@ -1,12 +1,7 @@
-// The per-face rules of EXTRAORDINARY.md Section 2 as weight tables.
-//
-// For a refined point p and a refined quad g = (p, q_u, q_uv, q_v) at it, each of the two
-// directions p -> q_u and p -> q_v has a parity (whether p is an old or a new knot along it)
-// and two knot windows: x, the refined intervals along the line p -> q -> ... read on g's side
-// (walking quad to quad, turning around extraordinary vertices), and y, the same line the
-// other way from p, read on the same side. The half rule gives (s, w) per direction, g
-// contributes s_u s_v p + w_u s_v q_u + s_u w_v q_v + w_u w_v q_uv, and the row of p is the sum
-// over its quads divided by the sum of their weights.
+// One level of the per-face rules (EXTRAORDINARY.md Section 2) as weight tables: the rows of
+// each refined point come from point_rules.hpp (written once for any scalar type); regular
+// points with uniform knots share their type's rows, planned once. The level is applied stage
+// by stage, the last stage straight into the output mesh.
 #include "nurbsub/quad/quad_level.hpp"
 
 #include <algorithm>
@@ -19,32 +14,10 @@
 #include "nurbsub/mesh/mesh_build.hpp"
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 #include "nurbsub/quad/quad_mesh.hpp"
+#include "point_rules.hpp"
 
 namespace nurbsub {
 namespace {
-
-// (half of the self weight, weight of the neighbour) of one direction.
-struct Half {
-  double s, w;
-};
-
-double sum(const double* v, int from, int to) {
-  double a = 0;
-  for (int i = from; i < to; ++i) a += v[i];
-  return a;
-}
-
-// The half rule of stage L (0: refine) for a direction of parity `par`, windows x and y.
-Half half_rule(int L, int par, int d, const double* x, const double* y) {
-  if (L == 0) {
-    if (par == 0) return {0.5, 0.0};
-    const double sy = sum(y, 0, d);
-    return {0.0, sy / (sum(x, 0, d) + sy)};
-  }
-  if (par == L % 2) return {0.5, 0.0};
-  const double den = sum(x, 0, d - L) + sum(y, 0, d - L);
-  return {(sum(x, 0, L) + sum(y, 0, L)) / (2 * den), sum(y, L, d - L) / den};
-}
 
 void append(Stage& s, const Row& row) {
   for (const auto& [src, w] : row) {
@@ -190,22 +163,8 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
   if (with_output) L.output = refine_topology(t);
   const Index nV = t.vertex_count, nE = t.edge_count, N = nV + nE + t.face_count();
   const Index nH = t.halfedge_count(), nE2 = 2 * nE + nH;  // refined edges
-  // refine_topology's twin of refined halfedge 4 h + j, by formula.
-  auto rtwin = [&](Index x) -> Index {
-    const Index h = x >> 2;
-    switch (x & 3) {
-      case 0: return 4 * t.next(t.twin[h]) + 3;
-      case 1: return 4 * t.next(h) + 2;
-      case 2: return 4 * t.prev(h) + 1;
-      default: return 4 * t.twin[t.prev(h)];
-    }
-  };
-  // Equal parts everywhere (uniform knots, midpoints): every refined interval and so every
-  // window is one constant, and the walks, most of the planning's memory traffic, are skipped.
-  const double part = knots.left.empty() ? 0.0 : knots.left[0];
-  bool uniform = true;
-  for (Index e = 0; e < nE && uniform; ++e)
-    uniform = knots.left[e] == part && knots.right[e] == part;
+  const per_face::RefinedIntervals<double> ri(t, d, knots.left, knots.right);
+  const bool uniform = ri.uniform;
   planned.compact = compact && uniform;
   // Compact form: the points with an extraordinary vertex or a non-quad face point among
   // themselves and their sources (an EV's refined ring, and everything around a non-quad
@@ -235,260 +194,82 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
       }
     }
   }
-  // Otherwise the refined interval of every refined halfedge: quad h has sides near(h) (V-E
-  // and F-E) and far(prev h) (E-F and E-V).
-  std::vector<double> len;
+  // Refined edges 2 e and 2 e + 1 are the parts of edge e, 2 nE + h the inner edge of quad h
+  // (refine_topology's numbering), whose interval is the far part of the previous edge.
   if (uniform) {
-    L.output_intervals.assign(std::size_t(nE2), part);
+    L.output_intervals.assign(std::size_t(nE2), ri.part);
   } else {
-    len.resize(std::size_t(4 * nH));
-    for (Index h = 0; h < nH; ++h) {
-      const double a = knots.near(t, h), b = knots.far(t, t.prev(h));
-      len[4 * h + 0] = a;
-      len[4 * h + 1] = b;
-      len[4 * h + 2] = a;
-      len[4 * h + 3] = b;
-    }
-    // Refined edges 2 e and 2 e + 1 are the parts of edge e, 2 nE + h the inner edge of quad h
-    // (refine_topology's numbering).
     L.output_intervals.resize(std::size_t(nE2));
     for (Index e = 0; e < nE; ++e) {
       L.output_intervals[2 * e] = knots.left[e];
       L.output_intervals[2 * e + 1] = knots.right[e];
     }
-    for (Index h = 0; h < nH; ++h) L.output_intervals[2 * nE + h] = len[4 * h + 1];
+    for (Index h = 0; h < nH; ++h) L.output_intervals[2 * nE + h] = knots.far(t, t.prev(h));
   }
 
-  auto type = [&](Index v) { return v < nV ? 0 : v < nV + nE ? 1 : 2; };
-  auto parity = [&](Index p, Index q) {
-    const int tp = type(p);
-    return tp == 0 ? 0 : tp == 2 ? 1 : (type(q) == 0 ? 1 : 0);
-  };
-  auto qnext = [](Index h) { return (h & ~Index(3)) | ((h + 1) & 3); };
-  auto qprev = [](Index h) { return (h & ~Index(3)) | ((h + 3) & 3); };
-  // x_j forward from halfedge h (along its direction, on its face's side) and backward.
-  auto walk_fwd = [&](Index h, double* out) {
-    for (int j = 0; j < d; ++j) {
-      out[j] = len[h];
-      h = qnext(rtwin(qnext(h)));
-    }
-  };
-  auto walk_rev = [&](Index h, double* out) {
-    for (int j = 0; j < d; ++j) {
-      out[j] = len[h];
-      h = qprev(rtwin(qprev(h)));
-    }
-  };
-
   const bool has_final = rule.has_final_stage(d);
-  const bool overrides = rule.overrides_rows();
   const Index rows = planned.compact ? 0 : N;  // reserved: compact tables are short
   L.stages.push_back(make_stage("refine", nV, rows, 3 * rows));
   for (int s = 1; s <= m; ++s)
     L.stages.push_back(make_stage("smooth " + std::to_string(s), N, rows, 9 * rows));
   Stage final_stage;
   if (has_final) final_stage = make_stage("final", N, rows, rows);
-
-  std::vector<Index> ring, en, dn, src, prior;
-  std::vector<double> win;  // per corner: x_u, y_u, x_v, y_v, d each
-  std::vector<double> acc;  // per slot (see below)
-  std::vector<double> memo(std::size_t(6 * (m + 1) * 9), 0.0);
-  std::vector<char> memo_ok(6, 0);
-  Row row;
-  // The ring of every refined point, its neighbours and their valences come from the input
-  // topology by formula (refine_topology's numbering), which reads the input arrays in order
-  // instead of chasing the refined links.
-  auto vertex_of_type = [&](Index v) { return v < nV ? 0 : v < nV + nE ? 1 : 2; };
-  auto refined_valence = [&](Index v) -> int {
-    const int ty = vertex_of_type(v);
-    return ty == 0 ? t.valence[v] : ty == 1 ? 4 : int(t.face_size(v - nV - nE));
+  auto stage_of = [&](std::size_t s) -> Stage& {
+    return s < L.stages.size() ? L.stages[s] : final_stage;
   };
+
+  per_face::Neighbourhood nb;
+  per_face::PointScratch<double> scratch;
+  std::vector<Row> point;
+  // With uniform knots a regular point's rows depend only on its type: planned once per type,
+  // then reused with the point's own sources (slot order: the point, its edge neighbours, its
+  // diagonal neighbours).
+  std::array<std::vector<RegularRow>, 3> memo;
+  Index slot_src[9];
   for (Index p = 0; p < N; ++p) {
-    const int tp = vertex_of_type(p);
+    const int tp = per_face::point_type(t, p);
     if (planned.compact) {
-      if (!irregular[p] && !planned.regular[tp].empty()) continue;
+      if (!irregular[p] && !planned.regular[std::size_t(tp)].empty()) continue;
       planned.listed.push_back(p);
     }
-    ring.clear();
-    en.clear();
-    dn.clear();
-    if (tp == 0) {
-      const Index h0 = t.vertex_halfedge[p];
-      Index h = h0;
-      do {
-        ring.push_back(4 * h);
-        en.push_back(nV + t.edge[h]);
-        dn.push_back(nV + nE + t.face(h));
-        h = t.twin[t.prev(h)];
-      } while (h != h0 && Index(ring.size()) <= t.halfedge_count());
-    } else if (tp == 1) {
-      const Index c = t.edge_halfedge[p - nV], tw = t.twin[c];
-      const Index nc = t.next(c), nt = t.next(tw);
-      ring = {4 * c + 1, 4 * nt + 3, 4 * tw + 1, 4 * nc + 3};
-      en = {nV + nE + t.face(c), t.from[c], nV + nE + t.face(tw), t.from[nc]};
-      dn = {nV + t.edge[t.prev(c)], nV + t.edge[nt], nV + t.edge[t.prev(tw)], nV + t.edge[nc]};
-    } else {
-      const Index f = p - nV - nE, h0 = t.first_halfedge(f);
-      for (Index k = 0; k < t.face_size(f); ++k) {
-        const Index h = h0 + k;
-        ring.push_back(4 * h + 2);
-        en.push_back(nV + t.edge[t.prev(h)]);
-        dn.push_back(t.from[h]);
+    per_face::neighbourhood(t, p, nb);
+    bool regular = uniform && nb.ring.size() == 4 && per_face::refined_valence(t, p) == 4;
+    for (std::size_t k = 0; k < nb.en.size() && regular; ++k)
+      regular = per_face::refined_valence(t, nb.en[k]) == 4 &&
+                per_face::refined_valence(t, nb.dn[k]) == 4;
+    auto& pattern = memo[std::size_t(tp)];
+    if (regular && !pattern.empty()) {
+      slot_src[0] = p;
+      for (std::size_t k = 0; k < 4; ++k) {
+        slot_src[1 + k] = nb.en[k];
+        slot_src[5 + k] = nb.dn[k];
       }
-    }
-    const Index n = Index(ring.size());
-    win.resize(std::size_t(4 * d * n));
-    for (Index k = 0; k < n; ++k) {
-      const Index c = ring[k];
-      double* w = win.data() + 4 * d * k;
-      if (uniform) {
-        std::fill(w, w + 4 * d, part);
-      } else {
-        walk_fwd(c, w);
-        walk_rev(qprev(rtwin(qprev(c))), w + d);
-        walk_rev(qprev(c), w + 2 * d);
-        walk_fwd(qnext(rtwin(c)), w + 3 * d);
-      }
-    }
-    const bool p_is_ev = refined_valence(p) != 4;
-    double theta = 1.0;
-    // Sources by slot: 0 the point itself, 1 + k edge neighbour k, 1 + n + k diagonal
-    // neighbour k; corner k contributes to slots 0, 1 + k, 1 + (k + 1) % n and 1 + n + k (its
-    // q_v is the next corner's q_u).
-    src.resize(std::size_t(1 + 2 * n));
-    src[0] = p;
-    bool ring_ev = false;
-    for (Index k = 0; k < n; ++k) {
-      src[std::size_t(1 + k)] = en[k];
-      src[std::size_t(1 + n + k)] = dn[k];
-      ring_ev = ring_ev || refined_valence(en[k]) != 4 || refined_valence(dn[k]) != 4;
-    }
-    // With uniform knots a regular point's rows depend only on its type and on the parity of
-    // its first direction: computed once, then reused.
-    const int key = uniform && n == 4 && !p_is_ev && !ring_ev ? 2 * type(p) + parity(p, en[0]) : -1;
-    for (int s = 0; s <= m; ++s) {
-      Stage& st = L.stages[std::size_t(s)];
-      if (key >= 0 && memo_ok[std::size_t(key)]) {
-        const double* mw = memo.data() + (std::size_t(key) * std::size_t(m + 1) + std::size_t(s)) * 9;
-        for (std::size_t j = 0; j < 9; ++j)
-          if (mw[j] != 0) {
-            st.source.push_back(src[j]);
-            st.weight.push_back(mw[j]);
-          }
-        st.row_start.push_back(Index(st.source.size()));
-        continue;
-      }
-      acc.assign(std::size_t(1 + 2 * n), 0.0);
-      bool ev_source = false;
-      for (Index k = 0; k < n; ++k) {
-        const Index qu = en[k], qv = en[k + 1 == n ? 0 : k + 1];
-        const double* w = win.data() + 4 * d * k;
-        const Half hu = half_rule(s, parity(p, qu), d, w, w + d);
-        const Half hv = half_rule(s, parity(p, qv), d, w + 2 * d, w + 3 * d);
-        const std::array<double, 4> wt0{hu.s * hv.s, hu.w * hv.s, hu.s * hv.w, hu.w * hv.w};
-        const std::array<std::size_t, 4> slot{0, std::size_t(1 + k),
-                                              std::size_t(1 + (k + 1 == n ? 0 : k + 1)),
-                                              std::size_t(1 + n + k)};
-        for (std::size_t j = 0; j < 4; ++j) {
-          double wt = wt0[j];
-          if (wt == 0) continue;
-          const int val = refined_valence(src[slot[j]]);
-          if (val != 4) {
-            ev_source = true;
-            EvTerm term;
-            term.degree = d;
-            term.stage = s;
-            term.source_valence = val;
-            term.relation = j == 0 ? EvRelation::self : j == 3 ? EvRelation::diagonal
-                                                               : EvRelation::edge;
-            term.x_u = {w, std::size_t(d)};
-            term.y_u = {w + d, std::size_t(d)};
-            term.x_v = {w + 2 * d, std::size_t(d)};
-            term.y_v = {w + 3 * d, std::size_t(d)};
-            wt *= rule.multiplier(term);
-          }
-          acc[slot[j]] += wt;
+      for (std::size_t s = 0; s < pattern.size(); ++s) {
+        Stage& st = stage_of(s);
+        const RegularRow& rr = pattern[s];
+        for (int k = 0; k < rr.terms; ++k) {
+          st.source.push_back(slot_src[rr.slot[std::size_t(k)]]);
+          st.weight.push_back(rr.weight[std::size_t(k)]);
         }
-      }
-      // A copy stays a copy whatever the multiplier on the point itself (Catmull-Clark's alpha
-      // is 0 at valence 3: it must not empty the refine stage's copy of the old vertex).
-      bool copy = true;
-      for (std::size_t j = 1; j < acc.size(); ++j) copy = copy && acc[j] == 0;
-      if (copy) acc[0] = 1.0;
-      double total = 0;
-      for (double a : acc) total += a;
-      if (!(total > 0) || !std::isfinite(total))
-        throw InputError("vertex " + std::to_string(p) + " of the refined mesh gets no usable "
-                         "weights in stage " + std::to_string(s) + " (sum " +
-                         std::to_string(total) + ")");
-      for (double& a : acc) a /= total;
-      if (key >= 0) {
-        double* mw = memo.data() + (std::size_t(key) * std::size_t(m + 1) + std::size_t(s)) * 9;
-        std::copy(acc.begin(), acc.end(), mw);
-        if (s == m) memo_ok[std::size_t(key)] = 1;
-      }
-      if (planned.compact && !irregular[p]) {
-        auto& regular_rows = planned.regular[std::size_t(tp)];
-        RegularRow rr;
-        for (std::size_t j = 0; j < acc.size(); ++j)
-          if (acc[j] != 0) {
-            rr.slot[std::size_t(rr.terms)] = int(j);
-            rr.weight[std::size_t(rr.terms++)] = acc[j];
-          }
-        regular_rows.push_back(rr);
-        if (s == m && has_final) regular_rows.push_back({1, {0}, {1.0}});
-      }
-      double self = acc[0];
-      if (s > 0 && overrides && (p_is_ev || ev_source)) {
-        row.clear();
-        for (std::size_t j = 0; j < acc.size(); ++j)
-          if (acc[j] != 0) row.push_back({src[j], acc[j]});
-        EvRowContext ctx;
-        ctx.degree = d;
-        ctx.stage = s;
-        ctx.target = p;
-        ctx.target_valence = refined_valence(p);
-        ctx.edge_neighbours = en;
-        ctx.diagonal_neighbours = dn;
-        rule.override_row(ctx, row);
-        self = 0;
-        for (auto& tw : row)
-          if (tw.first == p) self += tw.second;
-        append(st, row);
-      } else {
-        for (std::size_t j = 0; j < acc.size(); ++j)
-          if (acc[j] != 0) {
-            st.source.push_back(src[j]);
-            st.weight.push_back(acc[j]);
-          }
         st.row_start.push_back(Index(st.source.size()));
       }
-      // In the refine stage only old vertices keep themselves (V is a copy of the old vertex).
-      theta *= s == 0 ? (p < nV ? 1.0 : 0.0) : self;
+      continue;
     }
-    if (has_final) {
-      row.assign(1, {p, 1.0});
-      if (p_is_ev && p < nV) {
-        // The old faces' corners opposite p (two steps along each face from p).
-        prior.clear();
-        const Index c0 = t.vertex_halfedge[p];
-        Index c = c0;
-        do {
-          prior.push_back(t.from[t.next(t.next(c))]);
-          c = t.rotate(c);
-        } while (c != c0);
-        EvRowContext ctx;
-        ctx.degree = d;
-        ctx.stage = m + 1;
-        ctx.target = p;
-        ctx.target_valence = refined_valence(p);
-        ctx.edge_neighbours = en;
-        ctx.diagonal_neighbours = dn;
-        ctx.prior_diagonal_neighbours = prior;
-        ctx.theta = theta;
-        rule.final_row(ctx, row);
+    per_face::point_rows<double>(t, ri, rule, p, nb, scratch, point);
+    for (std::size_t s = 0; s < point.size(); ++s) append(stage_of(s), point[s]);
+    if (regular) {
+      // The same rows by slot, for the next regular points of this type.
+      for (const Row& row : point) {
+        RegularRow rr;
+        for (const auto& [src, w] : row) {
+          int j = 0;
+          while (scratch.src[std::size_t(j)] != src) ++j;
+          rr.slot[std::size_t(rr.terms)] = j;
+          rr.weight[std::size_t(rr.terms++)] = w;
+        }
+        pattern.push_back(rr);
       }
-      append(final_stage, row);
+      if (planned.compact) planned.regular[std::size_t(tp)] = pattern;
     }
   }
   if (has_final) L.stages.push_back(std::move(final_stage));

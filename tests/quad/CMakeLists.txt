@@ -1,9 +1,11 @@
 # The quad layer: regular meshes against the exact oracle and the grid path, rules and
 # refusals, and whole meshes with extraordinary vertices against OpenSubdiv and CGAL.
 add_executable(quad_tests quad_regular_test.cpp quad_rules_test.cpp custom_rule_test.cpp
-                          even_degree_test.cpp ev_analysis_test.cpp)
+                          even_degree_test.cpp ev_analysis_test.cpp exact_rules_test.cpp)
 target_link_libraries(quad_tests PRIVATE nurbsub_quad nurbsub_surface nurbsub_oracle
                       GTest::gtest_main nurbsub_warnings)
+# exact_rules_test builds the internal per-face rules (quad/point_rules.hpp) in rationals.
+target_include_directories(quad_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 gtest_discover_tests(quad_tests DISCOVERY_TIMEOUT 60)
 
 find_path(NURBSUB_QUAD_OSD_INCLUDE_DIR NAMES opensubdiv/far/topologyRefiner.h)
