@@ -9,7 +9,7 @@ set(NURBSUB_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/nurbsub)
 set_target_properties(nurbsub_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${NURBSUB_PYTHON_PACKAGE_DIR})
-target_link_libraries(nurbsub_python PRIVATE nurbsub_formats nurbsub_mesh nurbsub_warnings)
+target_link_libraries(nurbsub_python PRIVATE nurbsub_formats nurbsub_mesh nurbsub_quad nurbsub_warnings)
 target_compile_definitions(nurbsub_python PRIVATE NURBSUB_PYTHON_VERSION="${PROJECT_VERSION}")
 
 set(package_files __init__.py _core.pyi py.typed)

@@ -1,6 +1,6 @@
 # Type hints for nurbsub._core (the compiled module); nurbsub re-exports all of it.
 from os import PathLike
-from typing import Optional, Sequence, Tuple, Union
+from typing import List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -93,8 +93,10 @@ def read(path: Path, degree: int = 3, *, degree_u: Optional[int] = None,
 def write(model: Union[Curve, Surface], path: Path, *, freeform: Optional[bool] = None,
           levels: Sequence[Curve] = ...) -> None: ...
 
-def subdivide_mesh(points: ArrayLike, faces: ArrayLike, intervals: Optional[ArrayLike] = None,
+def subdivide_mesh(points: ArrayLike, faces: Union[ArrayLike, Sequence[Sequence[int]]],
+                   intervals: Optional[ArrayLike] = None,
                    degree: int = 3, levels: int = 1, ev_rule: Optional[str] = None, *,
                    ratio: float = 0.5, multiplicity: str = "preserve"
-                   ) -> Tuple[FloatArray, npt.NDArray[np.int64], FloatArray]:
-    """Returns (points (N, 3) read-only view, faces (M, 4) int64, intervals (K, 3) rows (i, j, h))."""
+                   ) -> Tuple[FloatArray, Union[npt.NDArray[np.int64], List[npt.NDArray[np.int64]]], FloatArray]:
+    """Returns (points (N, 3) read-only view, faces ((M, 4) int64, or a list of index arrays when
+    not every face is a quad), intervals (K, 3) rows (i, j, h), one per strip)."""

@@ -1,7 +1,7 @@
-// nurbsub.subdivide_mesh: a quad mesh given as arrays, knot intervals per strip of edges, over
-// the mesh layer's grid path (recover_grid, set_knot_data, subdivide_mesh). Grid meshes only
-// until the quad layer (issue 11) lands; then this file calls it for any quad mesh and takes
-// `ev_rule`.
+// nurbsub.subdivide_mesh: a mesh given as arrays, knot intervals per strip of edges. A
+// structured grid (a rectangle, a tube, a torus) takes the mesh layer's grid path
+// (recover_grid, set_knot_data, subdivide_mesh); any other closed polygon mesh the quad layer's
+// path (subdivide_quad_mesh) with its extraordinary-vertex rule, as the CLI does.
 #include <pybind11/stl.h>
 
 #include <map>
@@ -12,6 +12,8 @@
 #include "nurbsub/mesh/grid_mesh.hpp"
 #include "nurbsub/mesh/knot_properties.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
+#include "nurbsub/quad/quad_level.hpp"
+#include "nurbsub/quad/quad_mesh.hpp"
 
 namespace nurbsub::python {
 
@@ -41,20 +43,14 @@ Index step(Index p, Index q, Index n, bool periodic) {
   return -1;
 }
 
-std::unique_ptr<Mesh> build_mesh(const InArray<double>& pts, const InArray<std::int64_t>& faces) {
+std::unique_ptr<Mesh> build_mesh(const InArray<double>& pts, const std::vector<std::vector<int>>& faces) {
   auto mesh = std::make_unique<Mesh>();
   const Index nv = Index(pts.shape[0]);
   for (Index k = 0; k < nv; ++k) mesh->add_vertex(Mesh::Point(pts.data[3 * k], pts.data[3 * k + 1], pts.data[3 * k + 2]));
   QuietOpenMeshErrors quiet;  // our message names the face
   std::vector<Mesh::VertexHandle> corners(4);
-  for (py::ssize_t f = 0; f < faces.shape[0]; ++f) {
-    for (int c = 0; c < 4; ++c) {
-      const std::int64_t v = faces.data[4 * f + c];
-      if (v < 0 || v >= nv)
-        throw InputError("face " + std::to_string(f) + ": vertex index " + std::to_string(v) +
-                         " is out of range (" + std::to_string(nv) + " points)");
-      corners[std::size_t(c)] = Mesh::VertexHandle(int(v));
-    }
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    for (std::size_t c = 0; c < 4; ++c) corners[c] = Mesh::VertexHandle(faces[f][c]);
     if (!mesh->add_face(corners).is_valid())
       throw InputError("face " + std::to_string(f) +
                        ": cannot be added (a repeated vertex, a non-manifold edge or an orientation "
@@ -63,22 +59,169 @@ std::unique_ptr<Mesh> build_mesh(const InArray<double>& pts, const InArray<std::
   return mesh;
 }
 
+// Whether a quad mesh looks like one structured grid: every inner vertex of valence 4, every
+// boundary vertex of at most 3 (recover_grid has the last word).
+bool grid_like(const Mesh& m) {
+  for (auto v : m.vertices())
+    if (m.is_boundary(v) ? m.valence(v) > 3 : m.valence(v) != 4) return false;
+  return true;
+}
+
+// Faces as given: an (m, k) integer array, or a sequence of index sequences of any lengths
+// (which numpy cannot make one rectangular array of).
+std::vector<std::vector<int>> face_lists(const py::object& faces, Index n_points) {
+  std::vector<std::vector<int>> out;
+  auto add = [&](const std::int64_t* c, py::ssize_t k) {
+    std::vector<int> f;
+    for (py::ssize_t j = 0; j < k; ++j) {
+      if (c[j] < 0 || c[j] >= n_points)
+        throw InputError("face " + std::to_string(out.size()) + ": vertex index " +
+                         std::to_string(c[j]) + " is out of range (" + std::to_string(n_points) +
+                         " points)");
+      f.push_back(int(c[j]));
+    }
+    out.push_back(std::move(f));
+  };
+  std::optional<InArray<std::int64_t>> rect;
+  try {
+    rect = in_int64(faces, "faces", 2);
+  } catch (const py::error_already_set&) {
+    rect.reset();  // ragged: face by face below
+  }
+  if (rect) {
+    const py::ssize_t k = rect->size() > 0 ? rect->shape[1] : 0;
+    for (py::ssize_t f = 0; k > 0 && f < rect->shape[0]; ++f) add(rect->data + k * f, k);
+    return out;
+  }
+  for (py::handle f : faces) {
+    const InArray<std::int64_t> c = in_int64(f, "faces[" + std::to_string(out.size()) + "]", 1);
+    add(c.data, c.shape[0]);
+  }
+  return out;
+}
+
+// The quad-mesh path: any closed polygon mesh, strip intervals by edge, the EV rule by name.
+py::tuple subdivide_quad_py(const InArray<double>& pts, const std::vector<std::vector<int>>& faces,
+                            const py::object& intervals, int degree, int levels,
+                            const py::object& ev_rule, double ratio, const std::string& multiplicity) {
+  if (multiplicity != "preserve")
+    throw py::value_error("multiplicity: the quad-mesh path (meshes that are not structured grids) "
+                          "has no zero intervals, so only 'preserve' applies");
+  std::vector<std::array<double, 3>> points(std::size_t(pts.shape[0]));
+  for (std::size_t k = 0; k < points.size(); ++k)
+    points[k] = {pts.data[3 * k], pts.data[3 * k + 1], pts.data[3 * k + 2]};
+  Mesh mesh = mesh_from_polygons(points, faces);
+  if (!intervals.is_none()) {
+    InArray<double> rows = in_float64(intervals, "intervals", 2);
+    if (rows.size() > 0 && rows.shape[1] != 3) throw py::value_error("intervals: expected rows (i, j, h)");
+    const PolyTopology t = topology_from_mesh(mesh);
+    const Strips strips = find_strips(t);
+    std::vector<double> per_strip(std::size_t(strips.count), 1.0);
+    std::vector<py::ssize_t> set_by(std::size_t(strips.count), -1);
+    for (py::ssize_t r = 0; r < (rows.size() > 0 ? rows.shape[0] : 0); ++r) {
+      const double fi = rows.data[3 * r], fj = rows.data[3 * r + 1], h = rows.data[3 * r + 2];
+      const std::string row = "intervals row " + std::to_string(r);
+      if (fi != std::floor(fi) || fj != std::floor(fj) || fi < 0 || fj < 0 ||
+          fi >= double(mesh.n_vertices()) || fj >= double(mesh.n_vertices()))
+        throw py::value_error(row + ": i and j must be vertex indices");
+      const auto he = mesh.find_halfedge(Mesh::VertexHandle(int(fi)), Mesh::VertexHandle(int(fj)));
+      if (!he.is_valid())
+        throw py::value_error(row + ": vertices " + std::to_string(std::int64_t(fi)) + " and " +
+                              std::to_string(std::int64_t(fj)) + " share no edge");
+      const Index st = strips.of_edge[std::size_t(mesh.edge_handle(he).idx())];
+      if (set_by[std::size_t(st)] >= 0 && !(per_strip[std::size_t(st)] == h))
+        throw py::value_error(row + ": the strip through edge (" + std::to_string(std::int64_t(fi)) +
+                              ", " + std::to_string(std::int64_t(fj)) + ") already has interval " +
+                              std::to_string(per_strip[std::size_t(st)]) + " (row " +
+                              std::to_string(set_by[std::size_t(st)]) + ")");
+      per_strip[std::size_t(st)] = h;
+      set_by[std::size_t(st)] = r;
+    }
+    std::vector<double> per_edge(mesh.n_edges());
+    for (std::size_t e = 0; e < per_edge.size(); ++e) per_edge[e] = per_strip[std::size_t(strips.of_edge[e])];
+    set_edge_intervals(mesh, per_edge);
+  }
+  QuadOptions opt;
+  opt.levels = levels;
+  opt.degree = degree;
+  opt.ratio = ratio;
+  if (!ev_rule.is_none()) opt.ev_rule = ev_rule_from_string(py::cast<std::string>(ev_rule));
+  std::shared_ptr<Mesh> out;
+  {
+    py::gil_scoped_release release;
+    out = std::make_shared<Mesh>(subdivide_quad_mesh(mesh, opt));
+  }
+  // Faces: an (M, 4) array when every face is a quad (odd degree), else a list of arrays (the
+  // even-degree dual scheme has an n-gon around each extraordinary vertex of valence n).
+  bool quads = true;
+  for (auto fh : out->faces()) quads = quads && out->valence(fh) == 4;
+  py::object face_out;
+  if (quads) {
+    std::vector<std::int64_t> f;
+    f.reserve(out->n_faces() * 4);
+    for (auto fh : out->faces())
+      for (auto vh : out->fv_range(fh)) f.push_back(vh.idx());
+    face_out = owned_array(std::move(f), {py::ssize_t(out->n_faces()), 4});
+  } else {
+    py::list l;
+    for (auto fh : out->faces()) {
+      std::vector<std::int64_t> f;
+      for (auto vh : out->fv_range(fh)) f.push_back(vh.idx());
+      const py::ssize_t n = py::ssize_t(f.size());
+      l.append(owned_array(std::move(f), {n}));
+    }
+    face_out = std::move(l);
+  }
+  // One row per strip: its edge of lowest index and the strip's interval.
+  const PolyTopology t = topology_from_mesh(*out);
+  const Strips strips = find_strips(t);
+  const std::vector<double> iv = edge_intervals(*out);
+  std::vector<double> rows;
+  for (Index st = 0; st < strips.count; ++st) {
+    const Index e = strips.first_edge[std::size_t(st)], h = t.edge_halfedge[std::size_t(e)];
+    rows.insert(rows.end(), {double(t.from[std::size_t(h)]), double(t.to(h)), iv[std::size_t(e)]});
+  }
+  const py::ssize_t nrows = py::ssize_t(rows.size() / 3), np_ = py::ssize_t(out->n_vertices());
+  const double* data = out->points()[0].data();
+  return py::make_tuple(shared_array(out, data, {np_, 3}, false), face_out,
+                        owned_array(std::move(rows), {nrows, 3}));
+}
+
 py::tuple subdivide_mesh_py(const py::object& points, const py::object& faces, const py::object& intervals,
                             int degree, int levels, const py::object& ev_rule, double ratio,
                             const std::string& multiplicity) {
-  if (!ev_rule.is_none())
-    throw py::value_error("ev_rule: extraordinary-vertex rules need the quad-mesh layer (issue 11), "
-                          "which is not built yet; grid meshes take no rule (ev_rule=None)");
   if (levels < 0) throw py::value_error("levels must be 0 or more, got " + std::to_string(levels));
   if (degree < 1 || degree > kMaxDegree)
     throw py::value_error("degree " + std::to_string(degree) + " is outside 1.." + std::to_string(kMaxDegree));
   InArray<double> pts = in_float64(points, "points", 2);
   if (pts.shape[1] != 3) throw py::value_error("points: expected shape (n, 3)");
-  InArray<std::int64_t> fs = in_int64(faces, "faces", 2);
-  if (fs.shape[1] != 4) throw py::value_error("faces: expected shape (m, 4): quads, four vertex indices each");
-
-  std::unique_ptr<Mesh> mesh = build_mesh(pts, fs);
-  const GridTopology grid = recover_grid(*mesh, std::nullopt, LinkCheck::trusted);
+  if (!ev_rule.is_none()) (void)ev_rule_from_string(py::cast<std::string>(ev_rule));  // a known name
+  // A structured grid of quads takes the grid path, anything else the quad-mesh path.
+  std::unique_ptr<Mesh> mesh;
+  std::optional<GridTopology> found;
+  const std::vector<std::vector<int>> polygons = face_lists(faces, Index(pts.shape[0]));
+  bool quads = !polygons.empty();
+  for (const auto& f : polygons) quads = quads && f.size() == 4;
+  if (quads) {
+    try {
+      mesh = build_mesh(pts, polygons);
+    } catch (const InputError&) {
+      mesh.reset();  // mesh_from_polygons, on the quad-mesh path, names the fault precisely
+    }
+    if (mesh && grid_like(*mesh)) {
+      try {
+        found = recover_grid(*mesh, std::nullopt, LinkCheck::trusted);
+      } catch (const InputError&) {
+        // An open quad mesh that is not one grid: the grid path's message says why (the quad
+        // path does not take boundaries). A closed one goes to the quad path.
+        for (auto e : mesh->edges())
+          if (mesh->is_boundary(e)) throw;
+      }
+    }
+  }
+  if (!found)
+    return subdivide_quad_py(pts, polygons, intervals, degree, levels, ev_rule, ratio, multiplicity);
+  const GridTopology& grid = *found;
   // The defaults of a mesh without knot data: uniform, clamped open sides.
   Direction u = Direction::uniform(degree, grid.nu, grid.periodic_u, true);
   Direction v = Direction::uniform(degree, grid.nv, grid.periodic_v, true);
@@ -161,17 +304,21 @@ void bind_mesh(py::module_& m) {
         py::arg("intervals") = py::none(), py::arg("degree") = 3, py::arg("levels") = 1,
         py::arg("ev_rule") = py::none(), py::kw_only(), py::arg("ratio") = 0.5,
         py::arg("multiplicity") = "preserve",
-        R"(Subdivides a quad mesh given as arrays; returns (points, faces, intervals).
+        R"(Subdivides a mesh given as arrays; returns (points, faces, intervals).
 
-points: (n, 3) vertex positions; faces: (m, 4) vertex indices of each quad, consistently
-oriented. The mesh must be one structured grid for now (a rectangle, a tube or a torus; any quad
-mesh once the quad layer lands). intervals: rows (i, j, h), each giving the strip of parallel
-edges through the edge between vertices i and j the knot interval h (odd degrees; strips not
-named: uniform, 1, with clamped open sides). ev_rule: must be None until extraordinary
-vertices are supported.
+points: (n, 3) vertex positions; faces: (m, k) vertex indices of each face, or a list of index
+lists of any lengths, consistently oriented. A structured quad grid (a rectangle, a tube or a
+torus) takes the grid path; any other closed polygon mesh (extraordinary vertices, faces that
+are not quads) the quad-mesh path, whose first level makes every face a quad. intervals: rows
+(i, j, h), each giving the strip of edges through the edge between vertices i and j the knot
+interval h (odd degrees; strips not named: uniform, 1, grids with clamped open sides).
+ev_rule: the rule at extraordinary vertices ("unmodified", "catmull-clark",
+"bounded-curvature"; default catmull-clark at degree 3, unmodified otherwise).
 
-Returns the new points ((N, 3), a read-only view of the new mesh's own storage), faces ((M, 4),
-int64) and intervals (one row (i, j, h) per strip, odd degrees; empty for even degrees).)");
+Returns the new points ((N, 3), a read-only view of the new mesh's own storage), faces ((M, 4)
+int64, or a list of index arrays when not every face is a quad) and intervals (one row
+(i, j, h) per strip, odd degrees; empty for even-degree grids; uniform knots on the quad path
+are stored as none and come back as 1).)");
 }
 
 }  // namespace nurbsub::python
