@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <system_error>
 #include <thread>
 
 #include "nurbsub/kernel/errors.hpp"
@@ -42,6 +43,32 @@ std::string edge_name(const PolyTopology& t, Index e) {
   const Index h = t.edge_halfedge[e];
   m << "edge " << e << " (vertices " << t.from[h] << " - " << t.to(h) << ")";
   return m.str();
+}
+
+}  // namespace
+
+namespace {
+
+// Runs body(begin, end) over [0, n) split among `threads` threads (one part when n is small or
+// a thread cannot be started). The parts must write disjoint data and not throw.
+template <class F>
+void parallel_for(int threads, Index n, const F& body) {
+  const int k = n < 65536 ? 1 : std::max(1, threads);
+  if (k == 1) {
+    body(Index(0), n);
+    return;
+  }
+  std::vector<std::thread> pool;
+  int started = 1;
+  try {
+    for (; started < k; ++started)
+      pool.emplace_back([&body, n, started, k] { body(n * started / k, n * (started + 1) / k); });
+  } catch (const std::system_error&) {
+    // run the parts left over here
+  }
+  body(Index(0), n / k);
+  for (int i = started; i < k; ++i) body(n * i / k, n * (i + 1) / k);
+  for (auto& th : pool) th.join();
 }
 
 }  // namespace
@@ -380,16 +407,7 @@ void apply_level(const PolyTopology& t, const PlannedLevel& pl, std::span<const 
       else
         run_stage<P, Ops>(t, pl, s, in, begin, end, last);
     };
-    const int n = rows < 65536 ? 1 : std::max(1, threads);
-    if (n == 1) {
-      part(0, rows);
-    } else {
-      std::vector<std::thread> pool;
-      for (int k = 1; k < n; ++k)
-        pool.emplace_back(part, rows * k / n, rows * (k + 1) / n);
-      part(0, rows / n);
-      for (auto& th : pool) th.join();
-    }
+    parallel_for(threads, rows, part);
     in = out;
   }
 }
@@ -518,7 +536,7 @@ Mesh topology_connectivity(const PolyTopology& t) {
   return m;
 }
 
-Mesh refinement_connectivity(const PolyTopology& t) {
+Mesh refinement_connectivity(const PolyTopology& t, int threads) {
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
   if (4 * nE + 2 * nH + nV + nE + nF + nH > Index(std::numeric_limits<int>::max()))
     throw InputError("the refined mesh (" + std::to_string(nH) +
@@ -542,35 +560,43 @@ Mesh refinement_connectivity(const PolyTopology& t) {
       }
     }
   };
-  for (Index e = 0; e < nE; ++e) {
-    const Index c = t.edge_halfedge[e];
-    const VH ev(int(nV + e));
-    m.set_vertex_handle(HH(int(4 * e)), ev);
-    m.set_vertex_handle(HH(int(4 * e + 1)), VH(int(t.from[c])));
-    m.set_vertex_handle(HH(int(4 * e + 2)), VH(int(t.to(c))));
-    m.set_vertex_handle(HH(int(4 * e + 3)), ev);
-  }
-  for (Index h = 0; h < nH; ++h) {
-    m.set_vertex_handle(HH(int(2 * (2 * nE + h))), VH(int(nV + nE + t.face(h))));
-    m.set_vertex_handle(HH(int(2 * (2 * nE + h) + 1)), VH(int(nV + t.edge[h])));
-  }
-  for (Index h = 0; h < nH; ++h) {
-    const auto fh = Mesh::FaceHandle(int(h));
-    const HH hs[4] = {om(h, 0), om(h, 1), om(h, 2), om(h, 3)};
-    for (int j = 0; j < 4; ++j) {
-      m.set_face_handle(hs[j], fh);
-      m.set_next_halfedge_handle(hs[j], hs[(j + 1) & 3]);  // sets the prev link too
+  // Every write below belongs to one edge, halfedge, face or vertex of the loop, so the loops
+  // split among threads.
+  parallel_for(threads, nE, [&](Index begin, Index end) {
+    for (Index e = begin; e < end; ++e) {
+      const Index c = t.edge_halfedge[e];
+      const VH ev(int(nV + e));
+      m.set_vertex_handle(HH(int(4 * e)), ev);
+      m.set_vertex_handle(HH(int(4 * e + 1)), VH(int(t.from[c])));
+      m.set_vertex_handle(HH(int(4 * e + 2)), VH(int(t.to(c))));
+      m.set_vertex_handle(HH(int(4 * e + 3)), ev);
+      // The edge point's outgoing halfedge of lowest refined index, as refine_topology picks it.
+      const Index tw = t.twin[c];
+      const Index lo = std::min({4 * c + 1, 4 * t.next(c) + 3, 4 * tw + 1, 4 * t.next(tw) + 3});
+      m.set_halfedge_handle(VH(int(nV + e)), om(lo >> 2, lo & 3));
     }
-    m.set_halfedge_handle(fh, hs[3]);  // ends at the face's first corner, as add_face does
-  }
-  // Each vertex's outgoing halfedge of lowest refined index, as refine_topology picks it.
-  for (Index v = 0; v < nV; ++v) m.set_halfedge_handle(VH(int(v)), om(t.vertex_halfedge[v], 0));
-  for (Index e = 0; e < nE; ++e) {
-    const Index c = t.edge_halfedge[e], tw = t.twin[c];
-    Index lo = std::min({4 * c + 1, 4 * t.next(c) + 3, 4 * tw + 1, 4 * t.next(tw) + 3});
-    m.set_halfedge_handle(VH(int(nV + e)), om(lo >> 2, lo & 3));
-  }
-  for (Index f = 0; f < nF; ++f) m.set_halfedge_handle(VH(int(nV + nE + f)), om(t.first_halfedge(f), 2));
+  });
+  parallel_for(threads, nH, [&](Index begin, Index end) {
+    for (Index h = begin; h < end; ++h) {
+      m.set_vertex_handle(HH(int(2 * (2 * nE + h))), VH(int(nV + nE + t.face(h))));
+      m.set_vertex_handle(HH(int(2 * (2 * nE + h) + 1)), VH(int(nV + t.edge[h])));
+      const auto fh = Mesh::FaceHandle(int(h));
+      const HH hs[4] = {om(h, 0), om(h, 1), om(h, 2), om(h, 3)};
+      for (int j = 0; j < 4; ++j) {
+        m.set_face_handle(hs[j], fh);
+        m.set_next_halfedge_handle(hs[j], hs[(j + 1) & 3]);  // sets the prev link too
+      }
+      m.set_halfedge_handle(fh, hs[3]);  // ends at the face's first corner, as add_face does
+    }
+  });
+  // Each input vertex's outgoing halfedge of lowest refined index; each face point's.
+  parallel_for(threads, nV, [&](Index begin, Index end) {
+    for (Index v = begin; v < end; ++v) m.set_halfedge_handle(VH(int(v)), om(t.vertex_halfedge[v], 0));
+  });
+  parallel_for(threads, nF, [&](Index begin, Index end) {
+    for (Index f = begin; f < end; ++f)
+      m.set_halfedge_handle(VH(int(nV + nE + f)), om(t.first_halfedge(f), 2));
+  });
   return m;
 }
 
@@ -595,7 +621,7 @@ Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<doub
 Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
   if (Index(points.size()) != t.vertex_count + t.edge_count + t.face_count())
     throw std::logic_error("mesh_from_refinement: one point per refined vertex is needed");
-  Mesh m = refinement_connectivity(t);
+  Mesh m = refinement_connectivity(t, 1);
   write_points(m, points);
   return m;
 }
@@ -612,7 +638,8 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
   const bool odd = pr.degree % 2 == 1;
   const PlannedLevel planned =
       plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !odd, true);
-  Mesh res = odd ? refinement_connectivity(pr.topology) : topology_connectivity(planned.level.output);
+  Mesh res = odd ? refinement_connectivity(pr.topology, opt.threads)
+                 : topology_connectivity(planned.level.output);
   static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
   double* xyz = res.property(res.points_pph()).data_vector().data()->data();
   std::vector<double> weights;

@@ -169,13 +169,23 @@ TEST(QuadRules, UniformKnots_CompactLevel_EqualsTheFullTables) {
 
 // Rows are split among threads only for large levels: a cube refined to 24576 quads, whose
 // next level has about 98000 points.
-TEST(QuadRules, Threads_GiveTheSamePoints) {
+TEST(QuadRules, Threads_GiveTheSameMesh) {
   const Mesh base = subdivide_quad_mesh(to_mesh(cube(21)), {.levels = 6, .degree = 1, .ev_rule = nullptr});
   for (int d : {3, 5}) {
-    const auto one = points_of(subdivide_quad_mesh(base, {.levels = 1, .degree = d, .ev_rule = nullptr}));
-    const auto two = points_of(subdivide_quad_mesh(base, {.levels = 1, .degree = d, .ev_rule = nullptr, .ratio = 0.5, .threads = 2}));
-    ASSERT_GT(one.size(), 65536u);
-    EXPECT_TRUE(one == two) << "degree " << d;
+    const Mesh one = subdivide_quad_mesh(base, {.levels = 1, .degree = d, .ev_rule = nullptr});
+    const Mesh two = subdivide_quad_mesh(base, {.levels = 1, .degree = d, .ev_rule = nullptr, .ratio = 0.5, .threads = 2});
+    ASSERT_GT(one.n_vertices(), 65536u);
+    EXPECT_TRUE(points_of(one) == points_of(two)) << "degree " << d;
+    // The same connectivity, link for link.
+    ASSERT_EQ(one.n_halfedges(), two.n_halfedges());
+    std::size_t differing = 0;
+    for (auto h : one.halfedges())
+      differing += one.to_vertex_handle(h) != two.to_vertex_handle(h) ||
+                   one.next_halfedge_handle(h) != two.next_halfedge_handle(h) ||
+                   one.face_handle(h) != two.face_handle(h);
+    for (auto v : one.vertices()) differing += one.halfedge_handle(v) != two.halfedge_handle(v);
+    for (auto f : one.faces()) differing += one.halfedge_handle(f) != two.halfedge_handle(f);
+    EXPECT_EQ(differing, 0u) << "degree " << d;
   }
 }
 
