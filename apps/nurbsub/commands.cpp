@@ -250,7 +250,7 @@ void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
   }
   std::printf("weights: %s\n", vertex_weights(mesh).empty() ? "none (polynomial)" : "per vertex (rational)");
   try {
-    (void)read_edge_knots(mesh, t, s);
+    (void)read_edge_knots(mesh, t);
   } catch (const InputError& e) {
     std::printf("knot data: not usable for subdivision (%s)\n", located(doc, e).what());
   }

@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
   s->add_flag("--check-self-intersections", sub.check_self_intersections, "Also check the output for self-intersections");
   s->add_flag("--timings", sub.timings, "Print the time of each phase on stderr");
   s->add_option("-j,--threads", sub.threads,
-                "Threads for a surface's levels (default 1; the result is the same for any number)")
+                "Threads for the levels of a surface or a mesh that is not a grid (default 1; the result is the same for any number)")
       ->check(CLI::Range(1, 256));
   s->add_option_function<double>("--max-points", [&sub](double n) { sub.max_points = n; },
                                  "Refuse jobs above this many output control points (default: from available memory)")

@@ -107,6 +107,7 @@ JobResult quad_job(Document in, const JobOptions& opt) {
   q.degree = quad_degree(mesh, opt.defaults);
   q.ev_rule = opt.ev_rule;
   q.ratio = opt.level.ratio;
+  q.threads = opt.threads;
   bool all_quads = true;
   for (auto f : mesh.faces()) all_quads = all_quads && mesh.valence(f) == 4;
   // The levels run as one call (each level's tables are planned from the last one's topology).

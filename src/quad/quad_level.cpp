@@ -1,49 +1,24 @@
-// The per-face rules of EXTRAORDINARY.md Section 2 as weight tables.
-//
-// For a refined point p and a refined quad g = (p, q_u, q_uv, q_v) at it, each of the two
-// directions p -> q_u and p -> q_v has a parity (whether p is an old or a new knot along it)
-// and two knot windows: x, the refined intervals along the line p -> q -> ... read on g's side
-// (walking quad to quad, turning around extraordinary vertices), and y, the same line the
-// other way from p, read on the same side. The half rule gives (s, w) per direction, g
-// contributes s_u s_v p + w_u s_v q_u + s_u w_v q_v + w_u w_v q_uv, and the row of p is the sum
-// over its quads divided by the sum of their weights.
+// One level of the per-face rules (EXTRAORDINARY.md Section 2) as weight tables: the rows of
+// each refined point come from point_rules.hpp (written once for any scalar type); regular
+// points with uniform knots share their type's rows, planned once. The level is applied stage
+// by stage, the last stage straight into the output mesh.
 #include "nurbsub/quad/quad_level.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <system_error>
+#include <thread>
 
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 #include "nurbsub/quad/quad_mesh.hpp"
+#include "point_rules.hpp"
 
 namespace nurbsub {
 namespace {
-
-// (half of the self weight, weight of the neighbour) of one direction.
-struct Half {
-  double s, w;
-};
-
-double sum(const double* v, int from, int to) {
-  double a = 0;
-  for (int i = from; i < to; ++i) a += v[i];
-  return a;
-}
-
-// The half rule of stage L (0: refine) for a direction of parity `par`, windows x and y.
-Half half_rule(int L, int par, int d, const double* x, const double* y) {
-  if (L == 0) {
-    if (par == 0) return {0.5, 0.0};
-    const double sy = sum(y, 0, d);
-    return {0.0, sy / (sum(x, 0, d) + sy)};
-  }
-  if (par == L % 2) return {0.5, 0.0};
-  const double den = sum(x, 0, d - L) + sum(y, 0, d - L);
-  return {(sum(x, 0, L) + sum(y, 0, L)) / (2 * den), sum(y, L, d - L) / den};
-}
 
 void append(Stage& s, const Row& row) {
   for (const auto& [src, w] : row) {
@@ -68,6 +43,32 @@ std::string edge_name(const PolyTopology& t, Index e) {
   const Index h = t.edge_halfedge[e];
   m << "edge " << e << " (vertices " << t.from[h] << " - " << t.to(h) << ")";
   return m.str();
+}
+
+}  // namespace
+
+namespace {
+
+// Runs body(begin, end) over [0, n) split among `threads` threads (one part when n is small or
+// a thread cannot be started). The parts must write disjoint data and not throw.
+template <class F>
+void parallel_for(int threads, Index n, const F& body) {
+  const int k = n < 65536 ? 1 : std::max(1, threads);
+  if (k == 1) {
+    body(Index(0), n);
+    return;
+  }
+  std::vector<std::thread> pool;
+  int started = 1;
+  try {
+    for (; started < k; ++started)
+      pool.emplace_back([&body, n, started, k] { body(n * started / k, n * (started + 1) / k); });
+  } catch (const std::system_error&) {
+    // run the parts left over here
+  }
+  body(Index(0), n / k);
+  for (int i = started; i < k; ++i) body(n * i / k, n * (i + 1) / k);
+  for (auto& th : pool) th.join();
 }
 
 }  // namespace
@@ -134,14 +135,38 @@ QuadLevel plan_dual_level(const PolyTopology& t, const EdgeKnots& knots, int d,
 
 namespace {
 
+// A level as plan_level_impl returns it. In compact form (uniform knots, odd degree) the stage
+// tables hold the rows of `listed` points only, in increasing order: the points whose
+// neighbourhood is not regular (an extraordinary vertex or a face that is not a quad among
+// the point and its neighbours) and the first regular point of each type. Every other point
+// is regular, and its rows are `regular[type]`: with uniform knots they depend only on the
+// point's type (old vertex, edge point, face point), its sources being the point itself, its
+// edge neighbours and its diagonal neighbours in ring order (regular_sources).
+struct RegularRow {
+  int terms = 0;
+  std::array<int, 9> slot{};  // 0 the point, 1 + k edge neighbour k, 5 + k diagonal neighbour k
+  std::array<double, 9> weight{};
+};
+struct PlannedLevel {
+  QuadLevel level;
+  bool compact = false;
+  std::vector<Index> listed;
+  std::array<std::vector<RegularRow>, 3> regular;  // per type, per stage (final: a copy)
+};
+
 // with_output: whether QuadLevel::output is built (the planning itself reads only the input
-// topology: the refined links, intervals and rings are formulas of it).
-QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
-                          const EvRule& rule, bool with_output) {
+// topology: the refined links, intervals and rings are formulas of it). compact: see
+// PlannedLevel (only taken with uniform knots).
+PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
+                             const EvRule& rule, bool with_output, bool compact = false) {
   if (d < 1 || d > kMaxDegree)
     throw InputError("degree " + std::to_string(d) + " is out of range (1 .. " +
                      std::to_string(kMaxDegree) + ")");
-  if (d % 2 == 0) return plan_dual_level(t, knots, d, rule);
+  if (d % 2 == 0) {
+    PlannedLevel dual;
+    dual.level = plan_dual_level(t, knots, d, rule);
+    return dual;
+  }
   for (Index h = 0; h < t.halfedge_count(); ++h)
     if (t.twin[h] < 0)
       throw InputError(edge_name(t, t.edge[h]) +
@@ -159,275 +184,239 @@ QuadLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
     for (Index f = 0; f < t.face_count(); ++f) check(int(t.face_size(f)));
   }
   const int m = (d - 1) / 2;
-  QuadLevel L;
+  PlannedLevel planned;
+  QuadLevel& L = planned.level;
   L.degree = d;
   if (with_output) L.output = refine_topology(t);
   const Index nV = t.vertex_count, nE = t.edge_count, N = nV + nE + t.face_count();
   const Index nH = t.halfedge_count(), nE2 = 2 * nE + nH;  // refined edges
-  // refine_topology's twin of refined halfedge 4 h + j, by formula.
-  auto rtwin = [&](Index x) -> Index {
-    const Index h = x >> 2;
-    switch (x & 3) {
-      case 0: return 4 * t.next(t.twin[h]) + 3;
-      case 1: return 4 * t.next(h) + 2;
-      case 2: return 4 * t.prev(h) + 1;
-      default: return 4 * t.twin[t.prev(h)];
+  const per_face::RefinedIntervals<double> ri(t, d, knots.left, knots.right);
+  const bool uniform = ri.uniform;
+  planned.compact = compact && uniform;
+  // Compact form: the points with an extraordinary vertex or a non-quad face point among
+  // themselves and their sources (an EV's refined ring, and everything around a non-quad
+  // face), which are planned one by one.
+  std::vector<char> irregular;
+  if (planned.compact) {
+    irregular.assign(std::size_t(N), 0);
+    const Index E0 = nV, F0 = nV + nE;
+    for (Index v = 0; v < nV; ++v) {
+      if (t.valence[v] == 4) continue;
+      irregular[v] = 1;
+      const Index h0 = t.vertex_halfedge[v];
+      Index h = h0;
+      do {
+        irregular[E0 + t.edge[h]] = 1;
+        irregular[F0 + t.face(h)] = 1;
+        h = t.rotate(h);
+      } while (h != h0);
     }
-  };
-  // Equal parts everywhere (uniform knots, midpoints): every refined interval and so every
-  // window is one constant, and the walks, most of the planning's memory traffic, are skipped.
-  const double part = knots.left.empty() ? 0.0 : knots.left[0];
-  bool uniform = true;
-  for (Index e = 0; e < nE && uniform; ++e)
-    uniform = knots.left[e] == part && knots.right[e] == part;
-  // Otherwise the refined interval of every refined halfedge: quad h has sides near(h) (V-E
-  // and F-E) and far(prev h) (E-F and E-V).
-  std::vector<double> len;
+    for (Index f = 0; f < t.face_count(); ++f) {
+      if (t.face_size(f) == 4) continue;
+      irregular[F0 + f] = 1;
+      for (Index k = 0; k < t.face_size(f); ++k) {
+        const Index h = t.first_halfedge(f) + k;
+        irregular[E0 + t.edge[h]] = 1;
+        irregular[t.from[h]] = 1;
+      }
+    }
+  }
+  // Refined edges 2 e and 2 e + 1 are the parts of edge e, 2 nE + h the inner edge of quad h
+  // (refine_topology's numbering), whose interval is the far part of the previous edge.
   if (uniform) {
-    L.output_intervals.assign(std::size_t(nE2), part);
+    L.output_intervals.assign(std::size_t(nE2), ri.part);
   } else {
-    len.resize(std::size_t(4 * nH));
-    for (Index h = 0; h < nH; ++h) {
-      const double a = knots.near(t, h), b = knots.far(t, t.prev(h));
-      len[4 * h + 0] = a;
-      len[4 * h + 1] = b;
-      len[4 * h + 2] = a;
-      len[4 * h + 3] = b;
-    }
-    // Refined edges 2 e and 2 e + 1 are the parts of edge e, 2 nE + h the inner edge of quad h
-    // (refine_topology's numbering).
     L.output_intervals.resize(std::size_t(nE2));
     for (Index e = 0; e < nE; ++e) {
       L.output_intervals[2 * e] = knots.left[e];
       L.output_intervals[2 * e + 1] = knots.right[e];
     }
-    for (Index h = 0; h < nH; ++h) L.output_intervals[2 * nE + h] = len[4 * h + 1];
+    for (Index h = 0; h < nH; ++h) L.output_intervals[2 * nE + h] = knots.far(t, t.prev(h));
   }
 
-  auto type = [&](Index v) { return v < nV ? 0 : v < nV + nE ? 1 : 2; };
-  auto parity = [&](Index p, Index q) {
-    const int tp = type(p);
-    return tp == 0 ? 0 : tp == 2 ? 1 : (type(q) == 0 ? 1 : 0);
-  };
-  auto qnext = [](Index h) { return (h & ~Index(3)) | ((h + 1) & 3); };
-  auto qprev = [](Index h) { return (h & ~Index(3)) | ((h + 3) & 3); };
-  // x_j forward from halfedge h (along its direction, on its face's side) and backward.
-  auto walk_fwd = [&](Index h, double* out) {
-    for (int j = 0; j < d; ++j) {
-      out[j] = len[h];
-      h = qnext(rtwin(qnext(h)));
-    }
-  };
-  auto walk_rev = [&](Index h, double* out) {
-    for (int j = 0; j < d; ++j) {
-      out[j] = len[h];
-      h = qprev(rtwin(qprev(h)));
-    }
-  };
-
   const bool has_final = rule.has_final_stage(d);
-  const bool overrides = rule.overrides_rows();
-  L.stages.push_back(make_stage("refine", nV, N, 3 * N));
-  for (int s = 1; s <= m; ++s) L.stages.push_back(make_stage("smooth " + std::to_string(s), N, N, 9 * N));
+  const Index rows = planned.compact ? 0 : N;  // reserved: compact tables are short
+  L.stages.push_back(make_stage("refine", nV, rows, 3 * rows));
+  for (int s = 1; s <= m; ++s)
+    L.stages.push_back(make_stage("smooth " + std::to_string(s), N, rows, 9 * rows));
   Stage final_stage;
-  if (has_final) final_stage = make_stage("final", N, N, N);
-
-  std::vector<Index> ring, en, dn, src, prior;
-  std::vector<double> win;  // per corner: x_u, y_u, x_v, y_v, d each
-  std::vector<double> acc;  // per slot (see below)
-  std::vector<double> memo(std::size_t(6 * (m + 1) * 9), 0.0);
-  std::vector<char> memo_ok(6, 0);
-  Row row;
-  // The ring of every refined point, its neighbours and their valences come from the input
-  // topology by formula (refine_topology's numbering), which reads the input arrays in order
-  // instead of chasing the refined links.
-  auto vertex_of_type = [&](Index v) { return v < nV ? 0 : v < nV + nE ? 1 : 2; };
-  auto refined_valence = [&](Index v) -> int {
-    const int ty = vertex_of_type(v);
-    return ty == 0 ? t.valence[v] : ty == 1 ? 4 : int(t.face_size(v - nV - nE));
+  if (has_final) final_stage = make_stage("final", N, rows, rows);
+  auto stage_of = [&](std::size_t s) -> Stage& {
+    return s < L.stages.size() ? L.stages[s] : final_stage;
   };
+
+  per_face::Neighbourhood nb;
+  per_face::PointScratch<double> scratch;
+  std::vector<Row> point;
+  // With uniform knots a regular point's rows depend only on its type: planned once per type,
+  // then reused with the point's own sources (slot order: the point, its edge neighbours, its
+  // diagonal neighbours).
+  std::array<std::vector<RegularRow>, 3> memo;
+  Index slot_src[9];
   for (Index p = 0; p < N; ++p) {
-    ring.clear();
-    en.clear();
-    dn.clear();
-    const int tp = vertex_of_type(p);
-    if (tp == 0) {
-      const Index h0 = t.vertex_halfedge[p];
-      Index h = h0;
-      do {
-        ring.push_back(4 * h);
-        en.push_back(nV + t.edge[h]);
-        dn.push_back(nV + nE + t.face(h));
-        h = t.twin[t.prev(h)];
-      } while (h != h0 && Index(ring.size()) <= t.halfedge_count());
-    } else if (tp == 1) {
-      const Index c = t.edge_halfedge[p - nV], tw = t.twin[c];
-      const Index nc = t.next(c), nt = t.next(tw);
-      ring = {4 * c + 1, 4 * nt + 3, 4 * tw + 1, 4 * nc + 3};
-      en = {nV + nE + t.face(c), t.from[c], nV + nE + t.face(tw), t.from[nc]};
-      dn = {nV + t.edge[t.prev(c)], nV + t.edge[nt], nV + t.edge[t.prev(tw)], nV + t.edge[nc]};
-    } else {
-      const Index f = p - nV - nE, h0 = t.first_halfedge(f);
-      for (Index k = 0; k < t.face_size(f); ++k) {
-        const Index h = h0 + k;
-        ring.push_back(4 * h + 2);
-        en.push_back(nV + t.edge[t.prev(h)]);
-        dn.push_back(t.from[h]);
-      }
+    const int tp = per_face::point_type(t, p);
+    if (planned.compact) {
+      if (!irregular[p] && !planned.regular[std::size_t(tp)].empty()) continue;
+      planned.listed.push_back(p);
     }
-    const Index n = Index(ring.size());
-    win.resize(std::size_t(4 * d * n));
-    for (Index k = 0; k < n; ++k) {
-      const Index c = ring[k];
-      double* w = win.data() + 4 * d * k;
-      if (uniform) {
-        std::fill(w, w + 4 * d, part);
-      } else {
-        walk_fwd(c, w);
-        walk_rev(qprev(rtwin(qprev(c))), w + d);
-        walk_rev(qprev(c), w + 2 * d);
-        walk_fwd(qnext(rtwin(c)), w + 3 * d);
+    per_face::neighbourhood(t, p, nb);
+    bool regular = uniform && nb.ring.size() == 4 && per_face::refined_valence(t, p) == 4;
+    for (std::size_t k = 0; k < nb.en.size() && regular; ++k)
+      regular = per_face::refined_valence(t, nb.en[k]) == 4 &&
+                per_face::refined_valence(t, nb.dn[k]) == 4;
+    auto& pattern = memo[std::size_t(tp)];
+    if (regular && !pattern.empty()) {
+      slot_src[0] = p;
+      for (std::size_t k = 0; k < 4; ++k) {
+        slot_src[1 + k] = nb.en[k];
+        slot_src[5 + k] = nb.dn[k];
       }
-    }
-    const bool p_is_ev = refined_valence(p) != 4;
-    double theta = 1.0;
-    // Sources by slot: 0 the point itself, 1 + k edge neighbour k, 1 + n + k diagonal
-    // neighbour k; corner k contributes to slots 0, 1 + k, 1 + (k + 1) % n and 1 + n + k (its
-    // q_v is the next corner's q_u).
-    src.resize(std::size_t(1 + 2 * n));
-    src[0] = p;
-    bool ring_ev = false;
-    for (Index k = 0; k < n; ++k) {
-      src[std::size_t(1 + k)] = en[k];
-      src[std::size_t(1 + n + k)] = dn[k];
-      ring_ev = ring_ev || refined_valence(en[k]) != 4 || refined_valence(dn[k]) != 4;
-    }
-    // With uniform knots a regular point's rows depend only on its type and on the parity of
-    // its first direction: computed once, then reused.
-    const int key = uniform && n == 4 && !p_is_ev && !ring_ev ? 2 * type(p) + parity(p, en[0]) : -1;
-    for (int s = 0; s <= m; ++s) {
-      Stage& st = L.stages[std::size_t(s)];
-      if (key >= 0 && memo_ok[std::size_t(key)]) {
-        const double* mw = memo.data() + (std::size_t(key) * std::size_t(m + 1) + std::size_t(s)) * 9;
-        for (std::size_t j = 0; j < 9; ++j)
-          if (mw[j] != 0) {
-            st.source.push_back(src[j]);
-            st.weight.push_back(mw[j]);
-          }
-        st.row_start.push_back(Index(st.source.size()));
-        continue;
-      }
-      acc.assign(std::size_t(1 + 2 * n), 0.0);
-      bool ev_source = false;
-      for (Index k = 0; k < n; ++k) {
-        const Index qu = en[k], qv = en[k + 1 == n ? 0 : k + 1];
-        const double* w = win.data() + 4 * d * k;
-        const Half hu = half_rule(s, parity(p, qu), d, w, w + d);
-        const Half hv = half_rule(s, parity(p, qv), d, w + 2 * d, w + 3 * d);
-        const std::array<double, 4> wt0{hu.s * hv.s, hu.w * hv.s, hu.s * hv.w, hu.w * hv.w};
-        const std::array<std::size_t, 4> slot{0, std::size_t(1 + k),
-                                              std::size_t(1 + (k + 1 == n ? 0 : k + 1)),
-                                              std::size_t(1 + n + k)};
-        for (std::size_t j = 0; j < 4; ++j) {
-          double wt = wt0[j];
-          if (wt == 0) continue;
-          const int val = refined_valence(src[slot[j]]);
-          if (val != 4) {
-            ev_source = true;
-            EvTerm term;
-            term.degree = d;
-            term.stage = s;
-            term.source_valence = val;
-            term.relation = j == 0 ? EvRelation::self : j == 3 ? EvRelation::diagonal
-                                                               : EvRelation::edge;
-            term.x_u = {w, std::size_t(d)};
-            term.y_u = {w + d, std::size_t(d)};
-            term.x_v = {w + 2 * d, std::size_t(d)};
-            term.y_v = {w + 3 * d, std::size_t(d)};
-            wt *= rule.multiplier(term);
-          }
-          acc[slot[j]] += wt;
+      for (std::size_t s = 0; s < pattern.size(); ++s) {
+        Stage& st = stage_of(s);
+        const RegularRow& rr = pattern[s];
+        for (int k = 0; k < rr.terms; ++k) {
+          st.source.push_back(slot_src[rr.slot[std::size_t(k)]]);
+          st.weight.push_back(rr.weight[std::size_t(k)]);
         }
-      }
-      // A copy stays a copy whatever the multiplier on the point itself (Catmull-Clark's alpha
-      // is 0 at valence 3: it must not empty the refine stage's copy of the old vertex).
-      bool copy = true;
-      for (std::size_t j = 1; j < acc.size(); ++j) copy = copy && acc[j] == 0;
-      if (copy) acc[0] = 1.0;
-      double total = 0;
-      for (double a : acc) total += a;
-      if (!(total > 0) || !std::isfinite(total))
-        throw InputError("vertex " + std::to_string(p) + " of the refined mesh gets no usable "
-                         "weights in stage " + std::to_string(s) + " (sum " +
-                         std::to_string(total) + ")");
-      for (double& a : acc) a /= total;
-      if (key >= 0) {
-        double* mw = memo.data() + (std::size_t(key) * std::size_t(m + 1) + std::size_t(s)) * 9;
-        std::copy(acc.begin(), acc.end(), mw);
-        if (s == m) memo_ok[std::size_t(key)] = 1;
-      }
-      double self = acc[0];
-      if (s > 0 && overrides && (p_is_ev || ev_source)) {
-        row.clear();
-        for (std::size_t j = 0; j < acc.size(); ++j)
-          if (acc[j] != 0) row.push_back({src[j], acc[j]});
-        EvRowContext ctx;
-        ctx.degree = d;
-        ctx.stage = s;
-        ctx.target = p;
-        ctx.target_valence = refined_valence(p);
-        ctx.edge_neighbours = en;
-        ctx.diagonal_neighbours = dn;
-        rule.override_row(ctx, row);
-        self = 0;
-        for (auto& tw : row)
-          if (tw.first == p) self += tw.second;
-        append(st, row);
-      } else {
-        for (std::size_t j = 0; j < acc.size(); ++j)
-          if (acc[j] != 0) {
-            st.source.push_back(src[j]);
-            st.weight.push_back(acc[j]);
-          }
         st.row_start.push_back(Index(st.source.size()));
       }
-      // In the refine stage only old vertices keep themselves (V is a copy of the old vertex).
-      theta *= s == 0 ? (p < nV ? 1.0 : 0.0) : self;
+      continue;
     }
-    if (has_final) {
-      row.assign(1, {p, 1.0});
-      if (p_is_ev && p < nV) {
-        // The old faces' corners opposite p (two steps along each face from p).
-        prior.clear();
-        const Index c0 = t.vertex_halfedge[p];
-        Index c = c0;
-        do {
-          prior.push_back(t.from[t.next(t.next(c))]);
-          c = t.rotate(c);
-        } while (c != c0);
-        EvRowContext ctx;
-        ctx.degree = d;
-        ctx.stage = m + 1;
-        ctx.target = p;
-        ctx.target_valence = refined_valence(p);
-        ctx.edge_neighbours = en;
-        ctx.diagonal_neighbours = dn;
-        ctx.prior_diagonal_neighbours = prior;
-        ctx.theta = theta;
-        rule.final_row(ctx, row);
+    per_face::point_rows<double>(t, ri, rule, p, nb, scratch, point);
+    for (std::size_t s = 0; s < point.size(); ++s) append(stage_of(s), point[s]);
+    if (regular) {
+      // The same rows by slot, for the next regular points of this type.
+      for (const Row& row : point) {
+        RegularRow rr;
+        for (const auto& [src, w] : row) {
+          int j = 0;
+          while (scratch.src[std::size_t(j)] != src) ++j;
+          rr.slot[std::size_t(rr.terms)] = j;
+          rr.weight[std::size_t(rr.terms++)] = w;
+        }
+        pattern.push_back(rr);
       }
-      append(final_stage, row);
+      if (planned.compact) planned.regular[std::size_t(tp)] = pattern;
     }
   }
   if (has_final) L.stages.push_back(std::move(final_stage));
-  return L;
+  return planned;
+}
+
+// The sources of a regular refined point p in slot order (see RegularRow), by formula from the
+// input topology, as the planner's ring walk lists them.
+inline void regular_sources(const PolyTopology& t, Index p, int type, Index* src) {
+  const Index nV = t.vertex_count, E0 = nV, F0 = nV + t.edge_count;
+  src[0] = p;
+  if (type == 0) {
+    Index h = t.vertex_halfedge[p];
+    for (int k = 0; k < 4; ++k) {
+      src[1 + k] = E0 + t.edge[h];
+      src[5 + k] = F0 + t.face(h);
+      h = t.twin[t.prev(h)];
+    }
+  } else if (type == 1) {
+    const Index c = t.edge_halfedge[p - E0], tw = t.twin[c];
+    const Index nc = t.next(c), nt = t.next(tw);
+    src[1] = F0 + t.face(c);
+    src[2] = t.from[c];
+    src[3] = F0 + t.face(tw);
+    src[4] = t.from[nc];
+    src[5] = E0 + t.edge[t.prev(c)];
+    src[6] = E0 + t.edge[nt];
+    src[7] = E0 + t.edge[t.prev(tw)];
+    src[8] = E0 + t.edge[nc];
+  } else {
+    const Index h0 = t.first_halfedge(p - F0);
+    for (Index k = 0; k < 4; ++k) {
+      src[1 + k] = E0 + t.edge[t.prev(h0 + k)];
+      src[5 + k] = t.from[h0 + k];
+    }
+  }
+}
+
+// Rows [begin, end) of stage s, each handed to sink(row, value). A compact level (PlannedLevel)
+// takes listed points from the table rows and the others from their type's regular row; the
+// sums run in the order the table rows would list them, so the result is the one the full
+// tables give.
+template <class P, class Ops, class Sink>
+void run_stage(const PolyTopology& t, const PlannedLevel& pl, std::size_t s, const P* in,
+               Index begin, Index end, Sink& sink) {
+  const Stage& st = pl.level.stages[s];
+  const std::span<const P> input(in, std::size_t(st.input_size));
+  if (!pl.compact) {
+    for (Index r = begin; r < end; ++r) sink(r, combine_row<P, Ops>(st, r, input));
+    return;
+  }
+  const Index nV = t.vertex_count, nE = t.edge_count;
+  const Index type_end[3] = {nV, nV + nE, nV + nE + t.face_count()};
+  std::size_t i = std::size_t(std::lower_bound(pl.listed.begin(), pl.listed.end(), begin) -
+                              pl.listed.begin());
+  Index p = begin;
+  for (int type = 0; type < 3; ++type) {
+    const RegularRow rr = pl.regular[std::size_t(type)].empty()
+                              ? RegularRow{}
+                              : pl.regular[std::size_t(type)][s];
+    const bool copy = rr.terms == 1 && rr.slot[0] == 0 && rr.weight[0] == 1.0;
+    for (const Index type_stop = std::min(end, type_end[type]); p < type_stop; ++p) {
+      if (i < pl.listed.size() && pl.listed[i] == p) {
+        sink(p, combine_row<P, Ops>(st, Index(i), input));
+        ++i;
+        continue;
+      }
+      if (copy) {
+        sink(p, in[p]);
+        continue;
+      }
+      Index src[9];
+      regular_sources(t, p, type, src);
+      P acc = Ops::scaled(rr.weight[0], in[src[rr.slot[0]]]);
+      for (int k = 1; k < rr.terms; ++k)
+        Ops::add_scaled(acc, rr.weight[std::size_t(k)], in[src[rr.slot[std::size_t(k)]]]);
+      sink(p, acc);
+    }
+  }
+}
+
+// Applies a planned level to `input` (one point per vertex of t) stage by stage; the last
+// stage's rows go to last(row, value), the others to scratch buffers. Rows are split among
+// `threads` threads (each row is written once, so the result does not depend on their number).
+template <class P, class Ops = PointOps<P>, class Sink>
+void apply_level(const PolyTopology& t, const PlannedLevel& pl, std::span<const P> input,
+                 int threads, Sink&& last) {
+  const auto& stages = pl.level.stages;
+  // A compact level's tables are short: each of its stages has a row per refined point.
+  const Index refined = t.vertex_count + t.edge_count + t.face_count();
+  auto rows_of = [&](const Stage& st) { return pl.compact ? refined : st.output_size(); };
+  Index largest = 0;
+  for (const Stage& st : stages) largest = std::max(largest, rows_of(st));
+  std::unique_ptr<P[]> buffer[2];
+  const P* in = input.data();
+  for (std::size_t s = 0; s < stages.size(); ++s) {
+    const Index rows = rows_of(stages[s]);
+    P* out = nullptr;
+    if (s + 1 < stages.size()) {
+      auto& b = buffer[s % 2];
+      if (!b) b = std::make_unique_for_overwrite<P[]>(std::size_t(largest));
+      out = b.get();
+    }
+    auto to_buffer = [out](Index r, const P& v) { out[r] = v; };
+    auto part = [&](Index begin, Index end) {
+      if (out)
+        run_stage<P, Ops>(t, pl, s, in, begin, end, to_buffer);
+      else
+        run_stage<P, Ops>(t, pl, s, in, begin, end, last);
+    };
+    parallel_for(threads, rows, part);
+    in = out;
+  }
 }
 
 }  // namespace
 
 QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
                           const EvRule& rule) {
-  return plan_level_impl(t, knots, d, rule, true);
+  return plan_level_impl(t, knots, d, rule, true).level;
 }
 
 namespace {
@@ -444,8 +433,7 @@ Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
   p.degree = opt.degree != 0 ? opt.degree : stored_degree(mesh).value_or(3);
   p.rule = opt.ev_rule ? opt.ev_rule : default_ev_rule(p.degree);
   p.topology = topology_from_mesh(mesh);
-  const Strips s = find_strips(p.topology);
-  p.knots = read_edge_knots(mesh, p.topology, s, opt.ratio);
+  p.knots = read_edge_knots(mesh, p.topology, opt.ratio);
   return p;
 }
 
@@ -463,30 +451,18 @@ EdgeKnots next_knots(const PolyTopology& t, std::vector<double> intervals, doubl
   return split_intervals(t, find_strips(t), std::move(intervals), ratio);
 }
 
-// After run_levels, pr.topology is the last level's output, or (refined == false) the input
-// of the last level, whose refinement mesh_from_refinement writes without building it.
+// `levels` levels, each giving a new topology (pr.topology) and knots (pr.knots).
 template <class P>
-std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels,
-                          std::vector<double>& intervals, double ratio, bool& refined) {
-  refined = true;
+std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels, double ratio,
+                          int threads) {
   for (int l = 0; l < levels; ++l) {
-    const bool last_odd = l + 1 == levels && pr.degree % 2 == 1;
-    QuadLevel L = plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !last_odd);
-    // Stage by stage between two buffers (apply_stages would copy the input first).
-    std::vector<P> next;
-    for (const Stage& st : L.stages) {
-      next.resize(std::size_t(st.output_size()));
-      const std::span<const P> in(pts);
-      for (Index row = 0; row < st.output_size(); ++row) next[std::size_t(row)] = combine_row<P>(st, row, in);
-      pts.swap(next);
-    }
-    if (last_odd)
-      refined = false;
-    else
-      pr.topology = std::move(L.output);
-    if (l + 1 < levels)
-      pr.knots = next_knots(pr.topology, L.output_intervals, ratio);
-    intervals = std::move(L.output_intervals);
+    PlannedLevel planned = plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, true, true);
+    std::vector<P> next(std::size_t(planned.level.output.vertex_count));
+    apply_level<P>(pr.topology, planned, std::span<const P>(pts), threads,
+                   [&next](Index r, const P& v) { next[std::size_t(r)] = v; });
+    pts = std::move(next);
+    pr.topology = std::move(planned.level.output);
+    pr.knots = next_knots(pr.topology, std::move(planned.level.output_intervals), ratio);
   }
   return pts;
 }
@@ -522,9 +498,10 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> quad_level_matrix(const QuadLevel& 
   return acc;
 }
 
-Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
-  if (Index(points.size()) != t.vertex_count)
-    throw std::logic_error("mesh_from_topology: one point per vertex is needed");
+namespace {
+
+// The connectivity of mesh_from_topology and mesh_from_refinement, with points to be written.
+Mesh topology_connectivity(const PolyTopology& t) {
   if (2 * t.edge_count + t.vertex_count + t.face_count() > Index(std::numeric_limits<int>::max()))
     throw InputError("the refined mesh (" + std::to_string(t.face_count()) +
                      " faces) is too large for OpenMesh's 32-bit handles");
@@ -535,10 +512,6 @@ Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<doub
   Mesh m;
   size_fresh_mesh(m, std::size_t(t.vertex_count), std::size_t(t.edge_count),
                   std::size_t(t.face_count()));
-  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
-  double* xyz = m.property(m.points_pph()).data_vector().data()->data();
-  for (std::size_t v = 0; v < points.size(); ++v)
-    for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = points[v][k];
   auto om = [&](Index h) {
     return Mesh::HalfedgeHandle(int(2 * t.edge[h] + (t.edge_halfedge[t.edge[h]] == h ? 0 : 1)));
   };
@@ -563,10 +536,8 @@ Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<doub
   return m;
 }
 
-Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
+Mesh refinement_connectivity(const PolyTopology& t, int threads) {
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
-  if (Index(points.size()) != nV + nE + nF)
-    throw std::logic_error("mesh_from_refinement: one point per refined vertex is needed");
   if (4 * nE + 2 * nH + nV + nE + nF + nH > Index(std::numeric_limits<int>::max()))
     throw InputError("the refined mesh (" + std::to_string(nH) +
                      " faces) is too large for OpenMesh's 32-bit handles");
@@ -576,10 +547,6 @@ Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<do
   using VH = Mesh::VertexHandle;
   Mesh m;
   size_fresh_mesh(m, std::size_t(nV + nE + nF), std::size_t(2 * nE + nH), std::size_t(nH));
-  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
-  double* xyz = m.property(m.points_pph()).data_vector().data()->data();
-  for (std::size_t v = 0; v < points.size(); ++v)
-    for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = points[v][k];
   // OpenMesh halfedge of refined halfedge 4 h + j: edge as refine_topology numbers it, side 0
   // for the edge's canonical halfedge (as mesh_from_topology writes it).
   auto om = [&](Index h, Index j) {
@@ -593,37 +560,120 @@ Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<do
       }
     }
   };
-  for (Index e = 0; e < nE; ++e) {
-    const Index c = t.edge_halfedge[e];
-    const VH ev(int(nV + e));
-    m.set_vertex_handle(HH(int(4 * e)), ev);
-    m.set_vertex_handle(HH(int(4 * e + 1)), VH(int(t.from[c])));
-    m.set_vertex_handle(HH(int(4 * e + 2)), VH(int(t.to(c))));
-    m.set_vertex_handle(HH(int(4 * e + 3)), ev);
-  }
-  for (Index h = 0; h < nH; ++h) {
-    m.set_vertex_handle(HH(int(2 * (2 * nE + h))), VH(int(nV + nE + t.face(h))));
-    m.set_vertex_handle(HH(int(2 * (2 * nE + h) + 1)), VH(int(nV + t.edge[h])));
-  }
-  for (Index h = 0; h < nH; ++h) {
-    const auto fh = Mesh::FaceHandle(int(h));
-    const HH hs[4] = {om(h, 0), om(h, 1), om(h, 2), om(h, 3)};
-    for (int j = 0; j < 4; ++j) {
-      m.set_face_handle(hs[j], fh);
-      m.set_next_halfedge_handle(hs[j], hs[(j + 1) & 3]);  // sets the prev link too
+  // Every write below belongs to one edge, halfedge, face or vertex of the loop, so the loops
+  // split among threads.
+  parallel_for(threads, nE, [&](Index begin, Index end) {
+    for (Index e = begin; e < end; ++e) {
+      const Index c = t.edge_halfedge[e];
+      const VH ev(int(nV + e));
+      m.set_vertex_handle(HH(int(4 * e)), ev);
+      m.set_vertex_handle(HH(int(4 * e + 1)), VH(int(t.from[c])));
+      m.set_vertex_handle(HH(int(4 * e + 2)), VH(int(t.to(c))));
+      m.set_vertex_handle(HH(int(4 * e + 3)), ev);
+      // The edge point's outgoing halfedge of lowest refined index, as refine_topology picks it.
+      const Index tw = t.twin[c];
+      const Index lo = std::min({4 * c + 1, 4 * t.next(c) + 3, 4 * tw + 1, 4 * t.next(tw) + 3});
+      m.set_halfedge_handle(VH(int(nV + e)), om(lo >> 2, lo & 3));
     }
-    m.set_halfedge_handle(fh, hs[3]);  // ends at the face's first corner, as add_face does
-  }
-  // Each vertex's outgoing halfedge of lowest refined index, as refine_topology picks it.
-  for (Index v = 0; v < nV; ++v) m.set_halfedge_handle(VH(int(v)), om(t.vertex_halfedge[v], 0));
-  for (Index e = 0; e < nE; ++e) {
-    const Index c = t.edge_halfedge[e], tw = t.twin[c];
-    Index lo = std::min({4 * c + 1, 4 * t.next(c) + 3, 4 * tw + 1, 4 * t.next(tw) + 3});
-    m.set_halfedge_handle(VH(int(nV + e)), om(lo >> 2, lo & 3));
-  }
-  for (Index f = 0; f < nF; ++f) m.set_halfedge_handle(VH(int(nV + nE + f)), om(t.first_halfedge(f), 2));
+  });
+  parallel_for(threads, nH, [&](Index begin, Index end) {
+    for (Index h = begin; h < end; ++h) {
+      m.set_vertex_handle(HH(int(2 * (2 * nE + h))), VH(int(nV + nE + t.face(h))));
+      m.set_vertex_handle(HH(int(2 * (2 * nE + h) + 1)), VH(int(nV + t.edge[h])));
+      const auto fh = Mesh::FaceHandle(int(h));
+      const HH hs[4] = {om(h, 0), om(h, 1), om(h, 2), om(h, 3)};
+      for (int j = 0; j < 4; ++j) {
+        m.set_face_handle(hs[j], fh);
+        m.set_next_halfedge_handle(hs[j], hs[(j + 1) & 3]);  // sets the prev link too
+      }
+      m.set_halfedge_handle(fh, hs[3]);  // ends at the face's first corner, as add_face does
+    }
+  });
+  // Each input vertex's outgoing halfedge of lowest refined index; each face point's.
+  parallel_for(threads, nV, [&](Index begin, Index end) {
+    for (Index v = begin; v < end; ++v) m.set_halfedge_handle(VH(int(v)), om(t.vertex_halfedge[v], 0));
+  });
+  parallel_for(threads, nF, [&](Index begin, Index end) {
+    for (Index f = begin; f < end; ++f)
+      m.set_halfedge_handle(VH(int(nV + nE + f)), om(t.first_halfedge(f), 2));
+  });
   return m;
 }
+
+// Writes one point per vertex into a mesh made by the builders above.
+void write_points(Mesh& m, const std::vector<std::array<double, 3>>& points) {
+  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+  double* xyz = m.property(m.points_pph()).data_vector().data()->data();
+  for (std::size_t v = 0; v < points.size(); ++v)
+    for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = points[v][k];
+}
+
+}  // namespace
+
+Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
+  if (Index(points.size()) != t.vertex_count)
+    throw std::logic_error("mesh_from_topology: one point per vertex is needed");
+  Mesh m = topology_connectivity(t);
+  write_points(m, points);
+  return m;
+}
+
+Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
+  if (Index(points.size()) != t.vertex_count + t.edge_count + t.face_count())
+    throw std::logic_error("mesh_from_refinement: one point per refined vertex is needed");
+  Mesh m = refinement_connectivity(t, 1);
+  write_points(m, points);
+  return m;
+}
+
+namespace {
+
+// The last level, written straight into the output mesh: odd degree on the refinement of the
+// level's input (built by formula), even degree on the level's output topology; with its knot
+// data: intervals only where they say something (a mesh without them means uniform knots),
+// its degree and weights.
+template <class P>
+Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
+                bool input_had_intervals) {
+  const bool odd = pr.degree % 2 == 1;
+  const PlannedLevel planned =
+      plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !odd, true);
+  Mesh res = odd ? refinement_connectivity(pr.topology, opt.threads)
+                 : topology_connectivity(planned.level.output);
+  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+  double* xyz = res.property(res.points_pph()).data_vector().data()->data();
+  std::vector<double> weights;
+  if constexpr (std::tuple_size_v<P> == 3) {
+    apply_level<P>(pr.topology, planned, std::span<const P>(pts), opt.threads,
+                   [xyz](Index r, const P& v) {
+                     for (std::size_t k = 0; k < 3; ++k) xyz[3 * r + Index(k)] = v[k];
+                   });
+  } else {
+    weights.resize(res.n_vertices());
+    apply_level<P>(pr.topology, planned, std::span<const P>(pts), opt.threads,
+                   [xyz, w = weights.data()](Index r, const P& v) {
+                     for (std::size_t k = 0; k < 3; ++k) xyz[3 * r + Index(k)] = v[k] / v[3];
+                     w[r] = v[3];
+                   });
+  }
+  const std::vector<double>& intervals = planned.level.output_intervals;
+  bool equal = true;
+  for (double h : intervals) equal = equal && h == intervals[0];
+  if (!equal || input_had_intervals)
+    set_edge_intervals(res, intervals);  // both builders keep the level's edge numbering
+  set_degree(res, pr.degree);
+  if (!weights.empty()) set_weights(res, weights);
+  return res;
+}
+
+template <class P>
+Mesh subdivide_points(Prepared& pr, std::vector<P> pts, const QuadOptions& opt,
+                      bool input_had_intervals) {
+  pts = run_levels(pr, std::move(pts), opt.levels - 1, opt.ratio, opt.threads);
+  return last_level(pr, pts, opt, input_had_intervals);
+}
+
+}  // namespace
 
 Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
   if (opt.levels < 0) throw InputError("levels must not be negative");
@@ -633,42 +683,26 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
     if (!(weights[i] > 0) || !std::isfinite(weights[i]))
       throw InputError("vertex " + std::to_string(i) + ": weight " + std::to_string(weights[i]) +
                        " is not a positive finite number");
-  std::vector<double> intervals = edge_intervals(mesh);
-  std::vector<std::array<double, 3>> out;
-  std::vector<double> out_w;
-  bool refined = true;
-  if (weights.empty()) {
-    std::vector<std::array<double, 3>> pts;
-    pts.reserve(mesh.n_vertices());
-    for (auto v : mesh.vertices()) {
-      const auto& q = mesh.point(v);
-      pts.push_back({q[0], q[1], q[2]});
-    }
-    out = run_levels(pr, std::move(pts), opt.levels, intervals, opt.ratio, refined);
-  } else {
-    std::vector<std::array<double, 4>> pts;
-    for (auto v : mesh.vertices()) {
-      const auto& q = mesh.point(v);
-      const double w = weights[std::size_t(v.idx())];
-      pts.push_back({w * q[0], w * q[1], w * q[2], w});
-    }
-    auto h = run_levels(pr, std::move(pts), opt.levels, intervals, opt.ratio, refined);
-    for (const auto& q : h) {
-      out.push_back({q[0] / q[3], q[1] / q[3], q[2] / q[3]});
-      out_w.push_back(q[3]);
-    }
-  }
   if (opt.levels == 0) return mesh;
-  Mesh res = refined ? mesh_from_topology(pr.topology, out) : mesh_from_refinement(pr.topology, out);
-  // Intervals only where they say something: a mesh without them means uniform knots.
-  bool equal = true;
-  for (double h : intervals) equal = equal && h == intervals[0];
-  if (!equal || OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(const_cast<Mesh&>(mesh),
-                                                                    kQuadIntervalProperty))
-    set_edge_intervals(res, intervals);  // mesh_from_topology keeps the edge numbering
-  set_degree(res, pr.degree);
-  if (!out_w.empty()) set_weights(res, out_w);
-  return res;
+  const bool had_intervals = OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(
+      const_cast<Mesh&>(mesh), kQuadIntervalProperty);
+  // Prvalues, so that the result is built in place: OpenMesh's kernels have no move
+  // constructor, and a named mesh returned beside another return statement is copied.
+  if (weights.empty()) {
+    std::vector<std::array<double, 3>> pts(mesh.n_vertices());
+    for (auto v : mesh.vertices()) {
+      const auto& q = mesh.point(v);
+      pts[std::size_t(v.idx())] = {q[0], q[1], q[2]};
+    }
+    return subdivide_points(pr, std::move(pts), opt, had_intervals);
+  }
+  std::vector<std::array<double, 4>> pts(mesh.n_vertices());
+  for (auto v : mesh.vertices()) {
+    const auto& q = mesh.point(v);
+    const double w = weights[std::size_t(v.idx())];
+    pts[std::size_t(v.idx())] = {w * q[0], w * q[1], w * q[2], w};
+  }
+  return subdivide_points(pr, std::move(pts), opt, had_intervals);
 }
 
 }  // namespace nurbsub

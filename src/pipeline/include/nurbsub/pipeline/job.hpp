@@ -19,7 +19,7 @@ namespace nurbsub {
 struct JobOptions {
   int levels = 1;
   LevelOptions level;
-  int threads = 1;        // surfaces and grid meshes: the result is the same for any number
+  int threads = 1;        // surfaces, grid meshes, the quad-mesh path: the result is the same for any number
   MeshDefaults defaults;  // meshes without knot data: these degrees, uniform intervals
   // The quad-mesh path: the rule at extraordinary vertices (null: default_ev_rule(degree),
   // catmull-clark at degree 3, unmodified otherwise).
