@@ -397,3 +397,10 @@ def test_grid_only_outputs_refused_before_any_work(run, tmp_path, cmd):
     p = run(*args)
     assert p.returncode == USAGE and "not a grid" in p.stderr, p.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_threads_give_the_same_file(run, tmp_path):
+    a, b = tmp_path / "a.om", tmp_path / "b.om"
+    run("subdivide", DATA / "top-6.obj", "-o", a, "--levels", "3", "-j", "1", check=0)
+    run("subdivide", DATA / "top-6.obj", "-o", b, "--levels", "3", "-j", "2", check=0)
+    assert a.read_bytes() == b.read_bytes()
