@@ -151,7 +151,9 @@ JobResult mesh_job(Document in, const JobOptions& opt, MeshPath path) {
   return r;
 }
 
-ResourceEstimate estimate(const Document& input, int levels, std::optional<MeshPath> path) {
+// `degree`: of the quad-mesh path (odd: F + chi points, even: the dual's F); 0 when unknown
+// (then the larger).
+ResourceEstimate estimate(const Document& input, int levels, std::optional<MeshPath> path, int degree) {
   ResourceEstimate e;
   const double growth = std::ldexp(1.0, levels);
   if (input.is_curve()) {
@@ -165,13 +167,17 @@ ResourceEstimate estimate(const Document& input, int levels, std::optional<MeshP
   } else if ((path ? *path : mesh_path(input.mesh())) == MeshPath::quad) {
     // The first level makes a quad of every corner of every face (as many as the halfedges
     // with a face), each later one four of every quad; a closed quad mesh has F + chi vertices
-    // (V - E + F = chi and E = 2 F); the even-degree dual mesh has one per quad.
+    // (V - E + F = chi and E = 2 F); the even-degree dual mesh has one per quad of the last
+    // refinement, as many as the odd degree's faces.
     const Mesh& m = input.mesh();
     double corners = 0;
     for (auto f : m.faces()) corners += double(m.valence(f));
     const double chi = double(euler_characteristic(m));
     const double faces = levels == 0 ? double(m.n_faces()) : corners * std::ldexp(1.0, 2 * (levels - 1));
-    e.points = levels == 0 ? double(m.n_vertices()) : std::max(faces + chi, faces);
+    const double odd = faces + chi, even = faces;
+    e.points = levels == 0 ? double(m.n_vertices())
+               : degree == 0 ? std::max(odd, even)
+                             : degree % 2 == 1 ? odd : even;
     e.bytes = e.points * (8 * 3 + kMeshBytesPerVertex + kQuadBytesPerPoint) +
               double(m.n_vertices()) * kMeshBytesPerVertex;
   } else {
@@ -186,7 +192,9 @@ ResourceEstimate estimate(const Document& input, int levels, std::optional<MeshP
 
 void check(const Document& input, const JobOptions& opt, std::optional<MeshPath> path) {
   if (opt.levels < 0) throw UsageError("the number of levels must be 0 or more");
-  const ResourceEstimate e = estimate(input, opt.levels, path);
+  const int degree =
+      path == MeshPath::quad ? quad_degree(input.mesh(), opt.defaults) : 0;
+  const ResourceEstimate e = estimate(input, opt.levels, path, degree);
   const double memory = available_memory_bytes();
   const double bytes_per_point = e.points > 0 ? e.bytes / e.points : 1;
   const double limit = opt.max_points ? *opt.max_points : memory / bytes_per_point;
@@ -308,7 +316,9 @@ int quad_degree(const Mesh& mesh, const MeshDefaults& defaults) {
 }
 
 ResourceEstimate estimate_resources(const Document& input, int levels) {
-  return estimate(input, levels, std::nullopt);
+  // A mesh for the quad-mesh path: its own degree, else the default 3.
+  const bool quad = input.is_mesh() && mesh_path(input.mesh()) == MeshPath::quad;
+  return estimate(input, levels, std::nullopt, quad ? quad_degree(input.mesh(), MeshDefaults{}) : 0);
 }
 
 void check_resources(const Document& input, const JobOptions& opt) { check(input, opt, std::nullopt); }

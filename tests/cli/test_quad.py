@@ -334,6 +334,10 @@ def test_resource_estimate_counts_the_quads(run, tmp_path):
     p = run("subdivide", DATA / "cube.obj", "-o", tmp_path / "c.ply", "--levels", "3", "--max-points", "385")
     assert p.returncode == RESOURCE and "386 control points" in p.stderr
     run("subdivide", DATA / "cube.obj", "-o", tmp_path / "c.ply", "--levels", "3", "--max-points", "386", check=0)
+    # Degree 4: the dual of the refined mesh, one point per quad: 384.
+    p = run("subdivide", DATA / "cube.obj", "-o", tmp_path / "c.ply", "--levels", "3", "--degree", "4",
+            "--max-points", "383")
+    assert p.returncode == RESOURCE and "384 control points" in p.stderr
     # The icosahedron: 60 quads after one level (3 per triangle), 62 vertices.
     p = run("subdivide", DATA / "icosahedron.obj", "-o", tmp_path / "i.ply", "--max-points", "61")
     assert p.returncode == RESOURCE and "62 control points" in p.stderr

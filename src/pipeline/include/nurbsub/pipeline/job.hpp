@@ -51,7 +51,8 @@ struct ResourceEstimate {
   double bytes = 0;   // memory of the job at its peak, about
 };
 
-// What the job will need, from the input's size alone.
+// What the job will need, from the input's size alone (a mesh for the quad-mesh path at its own
+// degree, else 3).
 ResourceEstimate estimate_resources(const Document& input, int levels);
 
 // Throws ResourceError, before anything is allocated, when the output would exceed
