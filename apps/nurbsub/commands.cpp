@@ -256,6 +256,19 @@ void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
   }
 }
 
+// The halfedge from vertex I to vertex J named by --set-interval I J H, and its name for
+// messages ("edge I-J"); UsageError for indices out of range or vertices that share no edge.
+Mesh::HalfedgeHandle named_edge(const Mesh& mesh, double fi, double fj, std::string& edge) {
+  const long vi = std::lround(fi), vj = std::lround(fj);
+  const auto n = long(mesh.n_vertices());
+  edge = "edge " + std::to_string(vi) + "-" + std::to_string(vj);
+  if (vi < 0 || vj < 0 || vi >= n || vj >= n || double(vi) != fi || double(vj) != fj)
+    throw UsageError("--set-interval: " + edge + ": vertices are numbered 0 to " + std::to_string(n - 1));
+  const auto he = mesh.find_halfedge(Mesh::VertexHandle(int(vi)), Mesh::VertexHandle(int(vj)));
+  if (!he.is_valid()) throw UsageError("--set-interval: " + edge + " is not an edge of the mesh");
+  return he;
+}
+
 // Refuses, as a usage error, a format or command that needs a grid surface for a mesh that takes
 // the quad-mesh path (extraordinary vertices, faces that are not quads, quad knot data).
 void refuse_non_grid(const Document& doc, const std::string& what) {
@@ -546,16 +559,11 @@ int run_knots(const KnotsArgs& a) {
     const MeshDefaults defaults = mesh_defaults(doc, a.degree, true, MeshPath::quad);
     if (!stored_degree(target)) set_degree(target, quad_degree(target, defaults));
     for (const auto& [fi, fj, h] : a.set_intervals) {
-      const long vi = std::lround(fi), vj = std::lround(fj);
-      const auto n = long(target.n_vertices());
-      const std::string edge = "edge " + std::to_string(vi) + "-" + std::to_string(vj);
-      if (vi < 0 || vj < 0 || vi >= n || vj >= n || double(vi) != fi || double(vj) != fj)
-        throw UsageError("--set-interval: " + edge + ": vertices are numbered 0 to " + std::to_string(n - 1));
+      std::string edge;
+      const auto he = named_edge(target, fi, fj, edge);
       if (!std::isfinite(h) || h <= 0)
         throw UsageError("--set-interval: " + edge + ": the interval of a strip of a mesh that is not a grid must "
                          "be positive (zero intervals, multiple knots, are not supported there yet)");
-      const auto he = target.find_halfedge(Mesh::VertexHandle(int(vi)), Mesh::VertexHandle(int(vj)));
-      if (!he.is_valid()) throw UsageError("--set-interval: " + edge + " is not an edge of the mesh");
       set_strip_interval(target, target.edge_handle(he), h);
     }
   } else if (!a.set_intervals.empty()) {
@@ -566,14 +574,10 @@ int run_knots(const KnotsArgs& a) {
     for (Index i = 0; i < g.nu; ++i)
       for (Index j = 0; j < g.nv; ++j) node_of[std::size_t(g.node(i, j).idx())] = {i, j};
     for (const auto& [fi, fj, h] : a.set_intervals) {
-      const long vi = std::lround(fi), vj = std::lround(fj);
-      const auto n = long(target.n_vertices());
-      const std::string edge = "edge " + std::to_string(vi) + "-" + std::to_string(vj);
-      if (vi < 0 || vj < 0 || vi >= n || vj >= n || double(vi) != fi || double(vj) != fj)
-        throw UsageError("--set-interval: " + edge + ": vertices are numbered 0 to " + std::to_string(n - 1));
+      std::string edge;
+      (void)named_edge(target, fi, fj, edge);
       if (!std::isfinite(h) || h < 0) throw UsageError("--set-interval: " + edge + ": the interval must be 0 or more");
-      const auto he = target.find_halfedge(Mesh::VertexHandle(int(vi)), Mesh::VertexHandle(int(vj)));
-      if (!he.is_valid()) throw UsageError("--set-interval: " + edge + " is not an edge of the mesh");
+      const long vi = std::lround(fi), vj = std::lround(fj);
       const auto [ai, aj] = node_of[std::size_t(vi)];
       const auto [bi, bj] = node_of[std::size_t(vj)];
       const bool along_u = aj == bj;

@@ -546,23 +546,24 @@ class Writer {
 
 }  // namespace
 
-Model read_json_model(const std::string& text, const std::string& source_name) {
-  json doc;
+namespace {
+
+json parse_located(const std::string& text, const std::string& source_name) {
   try {
-    doc = json::parse(text);
+    return json::parse(text);
   } catch (const json::exception& e) {
     throw located_parse_error(text, source_name, e);
   }
-  return Reader(source_name).model(doc);
+}
+
+}  // namespace
+
+Model read_json_model(const std::string& text, const std::string& source_name) {
+  return Reader(source_name).model(parse_located(text, source_name));
 }
 
 JsonDocument read_json_document(const std::string& text, const std::string& source_name) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::exception& e) {
-    throw located_parse_error(text, source_name, e);
-  }
+  const json doc = parse_located(text, source_name);
   const Reader r(source_name);
   JsonDocument d;
   if (doc.is_object()) {
