@@ -321,7 +321,9 @@ ResourceEstimate estimate_resources(const Document& input, int levels) {
   return estimate(input, levels, std::nullopt, quad ? quad_degree(input.mesh(), MeshDefaults{}) : 0);
 }
 
-void check_resources(const Document& input, const JobOptions& opt) { check(input, opt, std::nullopt); }
+void check_resources(const Document& input, const JobOptions& opt) {
+  check(input, opt, input.is_mesh() ? std::optional<MeshPath>(mesh_path(input.mesh())) : std::nullopt);
+}
 
 JobResult run_job(Document input, const JobOptions& opt) {
   const std::optional<MeshPath> path =
