@@ -283,7 +283,7 @@ void check_quad_input(const Document& input) {
       std::ostringstream msg;
       msg << input.source << ": vertex " << v.idx() << " is extraordinary (" << m.valence(v)
           << " edges) and on the boundary: extraordinary vertices on or near a boundary are not "
-             "covered by the published rules (EXTRAORDINARY.md Section 5), and the quad-mesh path "
+             "covered by the published rules (see docs/quad-meshes.md), and the quad-mesh path "
              "does not handle meshes with boundary yet";
       throw InputError(msg.str());
     }
