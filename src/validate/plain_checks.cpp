@@ -224,6 +224,128 @@ ZeroAreaResult zero_area_faces(const Mesh& m, double rel_tol) {
   return r;
 }
 
+PolygonMeshScan scan_polygon_mesh(const Mesh& m, double rel_tol) {
+  PolygonMeshScan r;
+  const int nv = int(m.n_vertices()), nf = int(m.n_faces()), nh = int(m.n_halfedges());
+  if (count_deleted(m) > 0) return r;
+  // Points: finite coordinates and the bounding box of the finite ones.
+  const Mesh::Point* pts = m.points();
+  OpenMesh::Vec3d lo(std::numeric_limits<double>::infinity());
+  OpenMesh::Vec3d hi(-std::numeric_limits<double>::infinity());
+  bool any = false;
+  for (int v = 0; v < nv; ++v) {
+    const Mesh::Point& p = pts[v];
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+      r.non_finite.push_back(v);
+      continue;
+    }
+    lo.minimize(p);
+    hi.maximize(p);
+    any = true;
+  }
+  r.zero_area.tolerance = rel_tol * (any ? (hi - lo).sqrnorm() : 0.0);
+
+  // Halfedges: every link in range, and the local conditions of is_valid_polygon_mesh.
+  auto hin = [nh](HH h) { return h.idx() >= 0 && h.idx() < nh; };
+  for (int k = 0; k < nh; ++k) {
+    const HH h(k);
+    const HH n = m.next_halfedge_handle(h), p = m.prev_halfedge_handle(h);
+    const VH t = m.to_vertex_handle(h);
+    const FH f = m.face_handle(h);
+    if (!hin(n) || !hin(p) || t.idx() < 0 || t.idx() >= nv || f.idx() >= nf ||
+        (f.idx() < 0 && f.is_valid()))
+      return r;
+    const HH nn = m.next_halfedge_handle(n);
+    if (!hin(nn)) return r;
+    const HH o = m.opposite_halfedge_handle(h);
+    if (m.prev_halfedge_handle(n) != h ||                         // next and prev inverse
+        m.to_vertex_handle(m.opposite_halfedge_handle(n)) != t ||  // target(h) == source(next h)
+        m.face_handle(n) != f || m.face_handle(o) == f ||           // one face per cycle, two sides
+        m.to_vertex_handle(o) == t || n == h || nn == h ||          // no loop, at least a triangle
+        m.to_vertex_handle(n) == t || m.to_vertex_handle(nn) == t)
+      return r;
+    if (!f.is_valid()) r.border_halfedges.push_back(k);
+  }
+  // Vertices: a halfedge leaving each, and its cycle (h -> opposite(next(h)) over the incoming
+  // halfedges) holding every halfedge that ends there, which CGAL checks by the cycles' total;
+  // an umbrella meeting the border more than once is a pinched (non-manifold) vertex.
+  long long around = 0;
+  for (int v = 0; v < nv; ++v) {
+    const HH out = m.halfedge_handle(VH(v));
+    if (!hin(out) || m.from_vertex_handle(out) != VH(v)) return r;  // isolated or broken
+    const HH in = m.opposite_halfedge_handle(out);
+    HH h = in;
+    int border = 0;
+    do {
+      if (!m.face_handle(h).is_valid()) ++border;
+      h = m.opposite_halfedge_handle(m.next_halfedge_handle(h));
+      if (++around > nh) return r;
+    } while (h != in);
+    if (border > 1) r.non_manifold.push_back(v);
+  }
+  if (around != nh) return r;
+  // Faces: each cycle once, its size, and its vector area as face_vector_area computes it
+  // (corners from target(halfedge(f)) on, as fv_range visits them).
+  long long inside = 0;
+  for (int fi = 0; fi < nf; ++fi) {
+    const FH f(fi);
+    const HH h0 = m.halfedge_handle(f);
+    if (!hin(h0) || m.face_handle(h0) != f) return r;
+    HH h = h0;
+    int sides = 0;
+    OpenMesh::Vec3d sum(0, 0, 0), p0 = pts[m.to_vertex_handle(h0).idx()], prev = p0;
+    do {
+      h = m.next_halfedge_handle(h);
+      if (++inside > nh) return r;
+      ++sides;
+      if (h != h0) {
+        const OpenMesh::Vec3d q = pts[m.to_vertex_handle(h).idx()];
+        sum += OpenMesh::cross(prev - p0, q - p0);
+        prev = q;
+      }
+    } while (h != h0);
+    if (sides != 4) r.non_quads.push_back(fi);
+    const double a = 0.5 * sum.norm();
+    if (!std::isnan(a) && (a == 0.0 || a < r.zero_area.tolerance)) r.zero_area.faces.push_back(fi);
+  }
+  if (inside + static_cast<long long>(r.border_halfedges.size()) != nh) return r;
+  r.valid = true;
+  return r;
+}
+
+std::vector<int> boundary_edges_of(const std::vector<int>& border) {
+  std::vector<int> out;
+  out.reserve(border.size());
+  for (int h : border) out.push_back(h >> 1);  // OpenMesh: edge e holds halfedges 2e and 2e+1
+  sort_unique(out);
+  return out;
+}
+
+std::vector<int> boundary_loop_representatives_of(const Mesh& m, const std::vector<int>& border) {
+  std::vector<char> visited(border.size(), 0);
+  std::vector<int> reps;
+  auto slot = [&](HH h) {
+    auto it = std::lower_bound(border.begin(), border.end(), h.idx());
+    return it != border.end() && *it == h.idx() ? std::size_t(it - border.begin()) : border.size();
+  };
+  for (std::size_t k = 0; k < border.size(); ++k) {
+    if (visited[k]) continue;
+    int rep = std::numeric_limits<int>::max();
+    std::size_t s = k;
+    // In a valid mesh next() of a border halfedge is a border halfedge, so the walk stays in
+    // the list and closes; the bound is for safety.
+    for (std::size_t steps = 0; s < border.size() && !visited[s] && steps <= border.size(); ++steps) {
+      visited[s] = 1;
+      const HH h(border[s]);
+      rep = std::min(rep, edge_id(m, h));
+      s = slot(m.next_halfedge_handle(h));
+    }
+    reps.push_back(rep);
+  }
+  std::sort(reps.begin(), reps.end());
+  return reps;
+}
+
 int count_vertices(const Mesh& m) {
   int n = 0;
   for ([[maybe_unused]] VH v : m.vertices()) ++n;

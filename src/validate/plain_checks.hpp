@@ -1,9 +1,10 @@
 #pragma once
 // Internal: the checks that need no CGAL (plain OpenMesh loops). Used by validate_mesh.cpp and
-// by the tests (to compare the plain manifold check against CGAL PMP's). Not a public API.
+// by the tests (to compare the plain checks against CGAL's and PMP's). Not a public API.
 #include <vector>
 
 #include "nurbsub/mesh/mesh_types.hpp"
+#include "nurbsub/validate/validate_mesh.hpp"
 
 namespace nurbsub::validate_detail {
 
@@ -53,5 +54,37 @@ ZeroAreaResult zero_area_faces(const Mesh& mesh, double rel_tol);
 int count_vertices(const Mesh& mesh);  // skipping deleted elements
 int count_edges(const Mesh& mesh);
 int count_faces(const Mesh& mesh);
+
+// Everything validate_mesh() reports, from four linear passes (points, halfedges, vertices,
+// faces) without CGAL and without copying the mesh. `valid` is CGAL::is_valid_polygon_mesh's
+// verdict computed from its own conditions (next/prev inverse, target(h) == source(next(h)),
+// face(h) == face(next(h)), every vertex's halfedge cycle and every face's cycle together
+// covering each halfedge once, distinct faces on the two sides of an edge, faces of at least
+// three distinct corners, no loop edge), and additionally no isolated vertex and no deleted
+// element. When `valid` is false the other members are unset: the caller then names the
+// defects with the element-by-element functions above (and CGAL's own reason). When it is
+// true, each member equals what the function of the same check gives (tests: validate_tests,
+// against CGAL and PMP).
+struct PolygonMeshScan {
+  bool valid = false;
+  std::vector<int> non_finite;         // as non_finite_vertices()
+  std::vector<int> non_quads;          // faces with other than 4 sides, sorted
+  std::vector<int> non_manifold;       // as non_manifold_vertices_plain() / PMP
+  std::vector<int> border_halfedges;   // halfedges with no face, sorted
+  ZeroAreaResult zero_area;            // as zero_area_faces(mesh, rel_tol)
+};
+PolygonMeshScan scan_polygon_mesh(const Mesh& mesh, double zero_area_rel_tol);
+
+// boundary_edges() and boundary_loop_representatives() from the border halfedges of a scan of
+// a valid mesh, without another pass over the whole mesh.
+std::vector<int> boundary_edges_of(const std::vector<int>& border_halfedges);
+std::vector<int> boundary_loop_representatives_of(const Mesh& mesh,
+                                                  const std::vector<int>& border_halfedges);
+
+// The element-by-element path (CGAL's validity check, is_quad_mesh, is_closed and, with
+// NURBSUB_WITH_PMP, PMP's non-manifold vertices; the plain functions above for the rest).
+// validate_mesh() uses it for meshes the scan does not find valid; the tests use it as the
+// oracle of the scan. Defined in validate_mesh.cpp.
+ValidationReport validate_mesh_reference(const Mesh& mesh, const ValidationOptions& opt);
 
 }  // namespace nurbsub::validate_detail

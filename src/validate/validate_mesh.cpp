@@ -165,20 +165,25 @@ bool check_valid_polygon_mesh(const Mesh& mesh, ReportBuilder& rb) {
 }
 
 // ---- all quads ----------------------------------------------------------------------------
-void check_all_quads(const Mesh& mesh, ReportBuilder& rb) {
-  if (CGAL::is_quad_mesh(mesh)) {
+std::vector<int> cgal_non_quads(const Mesh& mesh) {
+  std::vector<int> ids;
+  if (CGAL::is_quad_mesh(mesh)) return ids;
+  for (FH f : mesh.faces())
+    if (!CGAL::is_quad(halfedge(f, mesh), mesh)) ids.push_back(f.idx());
+  return ids;
+}
+
+void check_all_quads(std::vector<int> ids, ReportBuilder& rb) {
+  if (ids.empty()) {
     rb.pass(kCheckAllQuads);
     return;
   }
-  std::vector<int> ids;
-  for (FH f : mesh.faces())
-    if (!CGAL::is_quad(halfedge(f, mesh), mesh)) ids.push_back(f.idx());
   std::string msg = count_of(ids.size(), "face is", "faces are") + " not a quad";
   rb.fail(kCheckAllQuads, std::move(msg), std::move(ids), "face");
 }
 
 // ---- manifold -----------------------------------------------------------------------------
-void check_manifold(const Mesh& mesh, ReportBuilder& rb) {
+std::vector<int> cgal_non_manifold_vertices(const Mesh& mesh) {
   std::vector<int> ids;
 #if NURBSUB_WITH_PMP
   using halfedge_descriptor = boost::graph_traits<Mesh>::halfedge_descriptor;
@@ -190,6 +195,10 @@ void check_manifold(const Mesh& mesh, ReportBuilder& rb) {
 #else
   ids = vd::non_manifold_vertices_plain(mesh);
 #endif
+  return ids;
+}
+
+void check_manifold(std::vector<int> ids, ReportBuilder& rb) {
   if (ids.empty()) {
     rb.pass(kCheckManifold);
     return;
@@ -200,9 +209,9 @@ void check_manifold(const Mesh& mesh, ReportBuilder& rb) {
 }
 
 // ---- closed / euler / boundary loops ------------------------------------------------------
-void check_closed(const Mesh& mesh, const ValidationOptions& opt, ReportBuilder& rb) {
-  const bool closed = CGAL::is_closed(mesh);
-  std::vector<int> border = closed ? std::vector<int>{} : vd::boundary_edges(mesh);
+// border: the boundary edges, sorted (none: closed).
+void check_closed(std::vector<int> border, const ValidationOptions& opt, ReportBuilder& rb) {
+  const bool closed = border.empty();
   const std::string state =
       closed ? std::string("mesh is closed")
              : "mesh has a boundary (" + count_of(border.size(), "boundary edge", "boundary edges") + ")";
@@ -217,8 +226,8 @@ void check_closed(const Mesh& mesh, const ValidationOptions& opt, ReportBuilder&
   }
 }
 
-void check_euler(const Mesh& mesh, const ValidationOptions& opt, ReportBuilder& rb) {
-  const int v = vd::count_vertices(mesh), e = vd::count_edges(mesh), f = vd::count_faces(mesh);
+// v, e, f: the counts of vertices, edges and faces (deleted ones left out).
+void check_euler(int v, int e, int f, const ValidationOptions& opt, ReportBuilder& rb) {
   const int chi = v - e + f;
   const std::string state = "V - E + F = " + std::to_string(v) + " - " + std::to_string(e) + " + " +
                             std::to_string(f) + " = " + std::to_string(chi);
@@ -230,8 +239,7 @@ void check_euler(const Mesh& mesh, const ValidationOptions& opt, ReportBuilder& 
     rb.fail(kCheckEuler, "expected " + std::to_string(*opt.expect_euler) + ", got " + state);
 }
 
-void check_boundary_loops(const Mesh& mesh, const ValidationOptions& opt, ReportBuilder& rb) {
-  std::vector<int> reps = vd::boundary_loop_representatives(mesh);
+void check_boundary_loops(std::vector<int> reps, const ValidationOptions& opt, ReportBuilder& rb) {
   const int n = static_cast<int>(reps.size());
   const std::string state = count_of(reps.size(), "boundary loop", "boundary loops") +
                             (reps.empty() ? "" : " (one edge per loop listed)");
@@ -245,8 +253,7 @@ void check_boundary_loops(const Mesh& mesh, const ValidationOptions& opt, Report
 }
 
 // ---- zero-area faces / finite coordinates -------------------------------------------------
-void check_zero_area(const Mesh& mesh, const ValidationOptions& opt, ReportBuilder& rb) {
-  vd::ZeroAreaResult z = vd::zero_area_faces(mesh, kZeroAreaRelTol);
+void check_zero_area(vd::ZeroAreaResult z, const ValidationOptions& opt, ReportBuilder& rb) {
   if (z.faces.empty()) {
     rb.pass(kCheckZeroArea);
     return;
@@ -262,8 +269,7 @@ void check_zero_area(const Mesh& mesh, const ValidationOptions& opt, ReportBuild
   }
 }
 
-bool check_finite(const Mesh& mesh, ReportBuilder& rb) {
-  std::vector<int> ids = vd::non_finite_vertices(mesh);
+bool check_finite(std::vector<int> ids, ReportBuilder& rb) {
   if (ids.empty()) {
     rb.pass(kCheckFiniteCoordinates);
     return true;
@@ -421,15 +427,45 @@ void check_self_intersections(const Mesh& mesh, const ValidationOptions& opt, Re
 
 bool self_intersection_check_available() { return NURBSUB_WITH_PMP != 0; }
 
-ValidationReport validate_mesh(const Mesh& mesh, const ValidationOptions& opt) {
+namespace {
+
+void check_self_intersections_if_asked(const Mesh& mesh, const ValidationOptions& opt, bool valid,
+                                       bool finite, ReportBuilder& rb) {
+  if (!opt.check_self_intersections) return;
+#if NURBSUB_WITH_PMP
+  if (!valid) {
+    rb.note(kCheckSelfIntersections, "not run: the mesh is not a valid polygon mesh");
+  } else if (!finite) {
+    rb.note(kCheckSelfIntersections, "not run: the mesh has non-finite coordinates");
+  } else {
+    try {
+      check_self_intersections(mesh, opt, rb);
+    } catch (const std::exception& e) {
+      rb.fail(kCheckSelfIntersections, std::string("CGAL raised: ") + e.what());
+    }
+  }
+#else
+  (void)mesh;
+  (void)valid;
+  (void)finite;
+  rb.note(kCheckSelfIntersections,
+          "not available: nurbsub was built without NURBSUB_WITH_PMP (CGAL Polygon_mesh_processing)");
+#endif
+}
+
+}  // namespace
+
+namespace validate_detail {
+
+ValidationReport validate_mesh_reference(const Mesh& mesh, const ValidationOptions& opt) {
   ReportBuilder rb;
   const bool valid = check_valid_polygon_mesh(mesh, rb);
-  [[maybe_unused]] const bool finite = check_finite(mesh, rb);
+  const bool finite = check_finite(vd::non_finite_vertices(mesh), rb);
   const std::string not_run = "not run: the mesh is not a valid polygon mesh";
   if (valid) {
-    check_all_quads(mesh, rb);
+    check_all_quads(cgal_non_quads(mesh), rb);
     try {
-      check_manifold(mesh, rb);
+      check_manifold(cgal_non_manifold_vertices(mesh), rb);
     } catch (const std::exception& e) {
       rb.fail(kCheckManifold, std::string("CGAL raised: ") + e.what());
     }
@@ -437,34 +473,39 @@ ValidationReport validate_mesh(const Mesh& mesh, const ValidationOptions& opt) {
     rb.note(kCheckAllQuads, not_run);
     rb.note(kCheckManifold, not_run);
   }
-  check_closed(mesh, opt, rb);  // border flags and counts only: meaningful on any structure
-  check_euler(mesh, opt, rb);
+  // Border flags and counts only: meaningful on any structure.
+  check_closed(CGAL::is_closed(mesh) ? std::vector<int>{} : vd::boundary_edges(mesh), opt, rb);
+  check_euler(vd::count_vertices(mesh), vd::count_edges(mesh), vd::count_faces(mesh), opt, rb);
   if (valid) {
-    check_boundary_loops(mesh, opt, rb);
-    check_zero_area(mesh, opt, rb);
+    check_boundary_loops(vd::boundary_loop_representatives(mesh), opt, rb);
+    check_zero_area(vd::zero_area_faces(mesh, kZeroAreaRelTol), opt, rb);
   } else {
     rb.note(kCheckBoundaryLoops, not_run);
     rb.note(kCheckZeroArea, not_run);
   }
+  check_self_intersections_if_asked(mesh, opt, valid, finite, rb);
+  return rb.take();
+}
 
-  if (opt.check_self_intersections) {
-#if NURBSUB_WITH_PMP
-    if (!valid) {
-      rb.note(kCheckSelfIntersections, not_run);
-    } else if (!finite) {
-      rb.note(kCheckSelfIntersections, "not run: the mesh has non-finite coordinates");
-    } else {
-      try {
-        check_self_intersections(mesh, opt, rb);
-      } catch (const std::exception& e) {
-        rb.fail(kCheckSelfIntersections, std::string("CGAL raised: ") + e.what());
-      }
-    }
-#else
-    rb.note(kCheckSelfIntersections,
-            "not available: nurbsub was built without NURBSUB_WITH_PMP (CGAL Polygon_mesh_processing)");
-#endif
-  }
+}  // namespace validate_detail
+
+// The plain scan decides and measures everything in four linear passes; a mesh it does not find
+// valid goes through the element-by-element path, which names the defects (with CGAL's reason).
+// Both give the same report (validate_tests compares them, and the scan's parts with CGAL's).
+ValidationReport validate_mesh(const Mesh& mesh, const ValidationOptions& opt) {
+  vd::PolygonMeshScan scan = vd::scan_polygon_mesh(mesh, kZeroAreaRelTol);
+  if (!scan.valid) return vd::validate_mesh_reference(mesh, opt);
+  ReportBuilder rb;
+  rb.pass(kCheckValidPolygonMesh);
+  const bool finite = check_finite(std::move(scan.non_finite), rb);
+  check_all_quads(std::move(scan.non_quads), rb);
+  check_manifold(std::move(scan.non_manifold), rb);
+  check_closed(vd::boundary_edges_of(scan.border_halfedges), opt, rb);
+  // The scan found no deleted element: the counts are the arrays' sizes.
+  check_euler(int(mesh.n_vertices()), int(mesh.n_edges()), int(mesh.n_faces()), opt, rb);
+  check_boundary_loops(vd::boundary_loop_representatives_of(mesh, scan.border_halfedges), opt, rb);
+  check_zero_area(std::move(scan.zero_area), opt, rb);
+  check_self_intersections_if_asked(mesh, opt, true, finite, rb);
   return rb.take();
 }
 
