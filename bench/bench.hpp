@@ -138,6 +138,7 @@ void job_cgal(Runner& r, Index n);
 void job_mesh_ours(Runner& r, Index n);
 void job_cli(Runner& r, Index n);
 void job_io(Runner& r, Index n);
+void job_meshlab(Runner& r, Index n);  // MeshLab's Catmull-Clark (pymeshlab), file to file
 
 // Exhaustive comparison of the fast tensor path against the two-pass reference on small
 // random grids (every degree 1..8, open/periodic, dims 1..5, threads 1..3). Returns failures.

@@ -5,12 +5,10 @@
 
 namespace bench {
 
-std::string match_cc(Index n, const nurbsub::Grid& ours, const CcMesh& m, bool& ok) {
-  ok = false;
+std::string place_cc(Index n, const CcMesh& m, std::vector<double>& theirs) {
   const Index N = n * n, V = Index(m.pos.size());
-  if (V != ours.nu * ours.nv || ours.nu != 2 * n || ours.nv != 2 * n)
-    return "vertex count " + std::to_string(V) + ", ours " + std::to_string(ours.nu * ours.nv);
-  std::vector<double> theirs(ours.coords.size(), NAN);
+  if (V != 4 * N) return "vertex count " + std::to_string(V) + ", expected " + std::to_string(4 * N);
+  theirs.assign(std::size_t(3 * V), NAN);
   std::vector<int> hits(std::size_t(V), 0);
   auto put = [&](Index i, Index j, Index v) {
     i = (i + 2 * n) % (2 * n);
@@ -64,6 +62,14 @@ std::string match_cc(Index n, const nurbsub::Grid& ours, const CcMesh& m, bool& 
   }
   for (int h : hits)
     if (h != 1) return "vertices not matched one to one";
+  return "";
+}
+
+std::string match_cc(Index n, const nurbsub::Grid& ours, const CcMesh& m, bool& ok) {
+  ok = false;
+  if (ours.nu != 2 * n || ours.nv != 2 * n) return "our grid is not 2n x 2n";
+  std::vector<double> theirs;
+  if (std::string why = place_cc(n, m, theirs); !why.empty()) return why;
   const double d = relative_difference(ours.coords, theirs);
   ok = d <= 1e-12;
   return "matched by topology, " + format_difference(d) + " (limit 1e-12)";

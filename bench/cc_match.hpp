@@ -17,6 +17,9 @@ struct CcMesh {
   std::vector<int> nbr;
 };
 
+// Their positions in our 2n x 2n grid order (3 doubles per point); "" or why not.
+std::string place_cc(Index n, const CcMesh& m, std::vector<double>& theirs);
+
 // Compares; returns the check text and sets `ok`.
 std::string match_cc(Index n, const nurbsub::Grid& ours, const CcMesh& m, bool& ok);
 

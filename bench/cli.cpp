@@ -13,7 +13,9 @@
 #include <sstream>
 
 #include "bench.hpp"
+#include "cc_match.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
+#include "nurbsub/mesh/knot_properties.hpp"
 
 extern char** environ;
 
@@ -31,6 +33,8 @@ struct CliRun {
   std::string err;
 };
 
+// Runs args[0] (looked up on PATH when it has no slash) with stdout to /dev/null and stderr
+// captured; wall time from spawn to exit, and the child's ru_maxrss from wait4.
 CliRun run_cli(const std::vector<std::string>& args) {
   CliRun out;
   int fd[2];
@@ -47,7 +51,7 @@ CliRun run_cli(const std::vector<std::string>& args) {
   argv.push_back(nullptr);
   pid_t pid = 0;
   const double t0 = now_s();
-  const int rc = posix_spawn(&pid, a[0].c_str(), &fa, nullptr, argv.data(), environ);
+  const int rc = posix_spawnp(&pid, a[0].c_str(), &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   close(fd[1]);
   char buf[4096];
@@ -64,8 +68,12 @@ CliRun run_cli(const std::vector<std::string>& args) {
   std::istringstream in(out.err);
   std::string name, unit;
   double t;
-  while (in >> name >> t >> unit)
+  while (in >> name >> t >> unit) {
     if (unit == "s") out.phases[name] = t;
+    // The program's own VmHWM: ru_maxrss of a posix_spawn'ed child also counts the parent's
+    // high-water mark (the child shares the parent's memory until it execs).
+    if (unit == "MB" && name == "peak") out.maxrss = std::int64_t(t * 1e6);
+  }
   return out;
 }
 
@@ -73,6 +81,31 @@ std::int64_t file_bytes(const std::string& p) {
   std::error_code ec;
   auto s = std::filesystem::file_size(p, ec);
   return ec ? 0 : std::int64_t(s);
+}
+
+
+Record cli_record(Index n, const std::string& impl, const std::string& variant) {
+  Record rec;
+  rec.case_name = "cli";
+  rec.impl = impl;
+  rec.degree = 3;
+  rec.grid = n;
+  rec.variant = variant;
+  const Index no = 2 * n - 3;
+  rec.out_points = no * no;
+  rec.in_bytes = n * n * 24;
+  rec.out_bytes = no * no * 24;
+  rec.no_peak = true;
+  return rec;
+}
+
+Record& push_times(Runner& r, Record rec, const std::vector<double>& v) {
+  rec.trials = int(v.size());
+  rec.median_s = median(v);
+  rec.min_s = *std::min_element(v.begin(), v.end());
+  r.records().push_back(rec);
+  std::fprintf(stderr, "  cli     %-32s median %.4g s\n", rec.variant.c_str(), rec.median_s);
+  return r.records().back();
 }
 
 }  // namespace
@@ -84,15 +117,20 @@ void job_cli(Runner& r, Index n) {
     return;
   }
   const std::string dir = r.settings().scratch;
+  const int trials = r.settings().trials > 0 ? r.settings().trials : r.settings().quick ? 1 : 3;
   for (const char* ext : {"obj", "om"}) {
-    const std::string in = dir + "/cli-in." + ext, out = dir + "/cli-out." + ext;
+    const std::string in = dir + "/cli-in." + ext, out = dir + "/cli-out." + ext,
+                      lib_out = dir + "/lib-out." + ext;
     save_mesh_surface(in, clamped_nonuniform(3, n, 77));
-    const int trials = r.settings().quick ? 1 : 3;
     std::map<std::string, std::vector<double>> ph;
-    std::vector<double> wall;
+    std::vector<double> wall, lib_read, lib_write;
     std::int64_t rss = 0;
     bool ok = true;
-    for (int k = 0; k < trials; ++k) {
+    // The library's own reading of the input and writing of the output (write_mesh to a path:
+    // the same atomic, fsync'd writer as the CLI's), in this process, alternating with the CLI
+    // runs so that both see the same machine.
+    std::unique_ptr<Mesh> held;
+    for (int k = 0; k < trials && ok; ++k) {
       CliRun c = run_cli({r.settings().cli, "subdivide", in, "-o", out, "--timings", "--force"});
       if (c.status != 0) {
         r.fail(std::string("CLI subdivide .") + ext + " failed (exit " + std::to_string(c.status) + "): " + c.err);
@@ -102,35 +140,174 @@ void job_cli(Runner& r, Index n) {
       for (auto& [name, t] : c.phases) ph[name].push_back(t);
       wall.push_back(c.wall);
       rss = std::max(rss, c.maxrss);
+      double t0 = now_s();
+      held.reset(new Mesh(read_mesh(in)));
+      lib_read.push_back(now_s() - t0);
+      {
+        // Untimed: the output mesh the CLI writes.
+        std::unique_ptr<Mesh> result(new Mesh(subdivide_mesh(*held, {}, {})));
+        held.reset();
+        t0 = now_s();
+        write_mesh(lib_out, *result);
+        lib_write.push_back(now_s() - t0);
+      }
     }
     if (!ok) continue;
-    const Index no = 2 * n - 3;
-    for (const char* phase : {"read", "subdivide", "validate", "write", "total", "process"}) {
-      Record rec;
-      rec.case_name = "cli";
-      rec.impl = "nurbsub";
-      rec.degree = 3;
-      rec.grid = n;
-      rec.variant = std::string(phase) + " (." + ext + ")";
-      rec.out_points = no * no;
-      rec.in_bytes = n * n * 24;
-      rec.out_bytes = no * no * 24;
-      std::vector<double> v = std::string(phase) == "process" ? wall : ph[phase];
-      if (v.empty()) continue;
-      rec.trials = int(v.size());
-      rec.median_s = median(v);
-      rec.min_s = *std::min_element(v.begin(), v.end());
+    const std::string x = std::string(" (.") + ext + ")";
+    for (const char* phase : {"read", "subdivide", "validate", "write", "total"}) {
+      if (ph[phase].empty()) continue;
+      Record rec = cli_record(n, "nurbsub", phase + x);
       if (std::string(phase) == "read") rec.io_bytes = file_bytes(in);
       if (std::string(phase) == "write") rec.io_bytes = file_bytes(out);
-      rec.no_peak = true;  // phases of one process: its peak is on the "process" record
-      if (std::string(phase) == "process") {
-        rec.peak_bytes = rss;
-        rec.note = "wall time of the process; peak = its ru_maxrss";
-      }
       if (std::string(phase) == "total") rec.note = "nurbsub subdivide IN -o OUT --timings";
-      r.records().push_back(rec);
-      std::fprintf(stderr, "  cli     %-24s median %.4g s\n", rec.variant.c_str(), rec.median_s);
+      push_times(r, rec, ph[phase]);
     }
+    Record proc = cli_record(n, "nurbsub", "process" + x);
+    proc.peak_bytes = rss;
+    proc.note = "wall time of the process; peak = its VmHWM";
+    const double process = push_times(r, proc, wall).median_s;
+    Record lr = cli_record(n, "nurbsub", "library read" + x);
+    lr.io_bytes = file_bytes(in);
+    lr.note = "read_mesh(IN) in this process";
+    const double read = push_times(r, lr, lib_read).median_s;
+    Record lw = cli_record(n, "nurbsub", "library write" + x);
+    lw.io_bytes = file_bytes(lib_out);
+    lw.note = "write_mesh(OUT, mesh) in this process (atomic, fsync)";
+    const double write = push_times(r, lw, lib_write).median_s;
+    Record fl = cli_record(n, "nurbsub", "process / (library read + write)" + x);
+    fl.trials = trials;
+    fl.median_s = read + write;
+    fl.note = "floor " + std::to_string(read + write).substr(0, 5) + " s; CLI process / floor = " +
+              std::to_string(process / (read + write)).substr(0, 4);
+    r.records().push_back(fl);
+    std::fprintf(stderr, "  cli     %s: %s\n", fl.variant.c_str(), fl.note.c_str());
+    std::error_code ec;
+    for (const std::string& f : {in, out, lib_out}) std::filesystem::remove(f, ec);
+  }
+}
+
+namespace {
+
+// Where MeshLab's result lies against ours: positions matched by topology (cc_match), the
+// largest distance over the bounding-box diagonal of ours.
+std::string meshlab_deviation(Index n, const std::string& theirs_path, double& dev) {
+  dev = -1;
+  const Mesh m = read_mesh(theirs_path);
+  CcMesh c;
+  c.pos.reserve(m.n_vertices());
+  for (auto v : m.vertices()) {
+    const auto& p = m.point(v);
+    c.pos.push_back({p[0], p[1], p[2]});
+    for (auto w : m.vv_range(v)) c.nbr.push_back(w.idx());
+    c.nbr_start.push_back(int(c.nbr.size()));
+  }
+  const Surface s = uniform_torus(n);
+  const Grid ours = subdivide(s).points;
+  std::vector<double> placed;
+  const std::string why = place_cc(n, c, placed);
+  if (!why.empty()) return why;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, worst = 0;
+  for (std::size_t p = 0; p < ours.coords.size() / 3; ++p) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double a = ours.coords[3 * p + std::size_t(k)], b = placed[3 * p + std::size_t(k)];
+      lo[k] = std::min(lo[k], a);
+      hi[k] = std::max(hi[k], a);
+      d2 += (a - b) * (a - b);
+    }
+    worst = std::max(worst, d2);
+  }
+  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  dev = std::sqrt(worst) / diag;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "matched by topology, max distance / bbox diagonal %.2g", dev);
+  return buf;
+}
+
+}  // namespace
+
+// MeshLab's Catmull-Clark filter through pymeshlab, file to file, one iteration, against ours
+// (the CLI, degree 3 periodic, same file), on the uniform torus.
+void job_meshlab(Runner& r, Index n) {
+  if (r.child()) return;  // both are processes: their peaks come from wait4
+  if (r.settings().cli.empty()) return;
+  const std::string dir = r.settings().scratch;
+  const std::string script = dir + "/meshlab_cc.py";
+  std::FILE* f = std::fopen(script.c_str(), "w");
+  if (!f) return;
+  std::fputs(
+      "import sys\n"
+      "try:\n"
+      "    import pymeshlab\n"
+      "except ImportError:\n"
+      "    sys.exit(3)\n"
+      "if len(sys.argv) < 3:\n"
+      "    sys.exit(0)\n"
+      "ms = pymeshlab.MeshSet()\n"
+      "ms.load_new_mesh(sys.argv[1])\n"
+      "ms.meshing_surface_subdivision_catmull_clark(iterations=1)\n"
+      "ms.save_current_mesh(sys.argv[2])\n"
+      "for line in open('/proc/self/status'):\n"
+      "    if line.startswith('VmHWM:'):\n"
+      "        sys.stderr.write('peak %.1f MB\\n' % (int(line.split()[1]) * 1024 / 1e6))\n",
+      f);
+  std::fclose(f);
+  if (run_cli({"python3", script}).status != 0) {
+    std::fprintf(stderr, "  cli: pymeshlab not available (python3 -c 'import pymeshlab'), meshlab-cc skipped\n");
+    return;
+  }
+  // The deviation on a small torus (faces far from planar) and on this one.
+  std::vector<std::pair<Index, double>> devs;
+  std::string check;
+  for (Index m : {Index(16), n}) {
+    const std::string in = dir + "/ml-in.obj", theirs = dir + "/ml-out.obj", ours = dir + "/ours-out.obj";
+    save_mesh_surface(in, uniform_torus(m));
+    const int trials = m == n ? (r.settings().trials > 0 ? r.settings().trials : r.settings().quick ? 1 : 3) : 1;
+    std::vector<double> t_ml, t_ours;
+    std::int64_t rss_ml = 0, rss_ours = 0;
+    for (int k = 0; k < trials; ++k) {
+      CliRun a = run_cli({"python3", script, in, theirs});
+      CliRun b = run_cli({r.settings().cli, "subdivide", in, "-o", ours, "--force", "--timings"});
+      if (a.status != 0 || b.status != 0) {
+        r.fail("meshlab-cc run failed (exit " + std::to_string(a.status) + "): " + a.err + b.err);
+        return;
+      }
+      t_ml.push_back(a.wall);
+      t_ours.push_back(b.wall);
+      rss_ml = std::max(rss_ml, a.maxrss);
+      rss_ours = std::max(rss_ours, b.maxrss);
+    }
+    double dev = -1;
+    const std::string c = meshlab_deviation(m, theirs, dev);
+    check += (check.empty() ? "" : "; ") + std::to_string(m) + "^2: " + c;
+    devs.push_back({m, dev});
+    if (m == n) {
+      Record ml;
+      ml.case_name = "cli";
+      ml.impl = "meshlab-cc";
+      ml.degree = 3;
+      ml.grid = n;
+      ml.variant = "torus .obj -> .obj";
+      ml.out_points = 4 * n * n;
+      ml.no_peak = true;
+      ml.io_bytes = file_bytes(theirs);
+      ml.note = "python3: pymeshlab load, meshing_surface_subdivision_catmull_clark(iterations=1), save";
+      Record& a = push_times(r, ml, t_ml);
+      a.peak_bytes = rss_ml;
+      a.check = check;
+      Record us = ml;
+      us.impl = "nurbsub";
+      us.variant = "torus .obj -> .obj (beside meshlab-cc)";
+      us.io_bytes = file_bytes(ours);
+      us.note = "nurbsub subdivide IN -o OUT (degree 3, periodic)";
+      us.check.clear();
+      Record& b = push_times(r, us, t_ours);
+      b.peak_bytes = rss_ours;
+      std::fprintf(stderr, "  cli     meshlab-cc / ours: %.3g; %s\n", a.median_s / b.median_s, check.c_str());
+    }
+    std::error_code ec;
+    for (const std::string& p : {in, theirs, ours}) std::filesystem::remove(p, ec);
   }
 }
 

@@ -453,8 +453,8 @@ void report(std::ostream& o, const std::vector<Record>& rs, const Plan& p, const
   o << "\n";
   o << "\n";
   if (worst_mesh < 1e18)
-    targets.push_back({"mesh to mesh at least 2x faster than CGAL's and OpenMesh's Catmull-Clark",
-                       "worst " + fmt(worst_mesh) + "x (" + worst_mesh_at + ")", worst_mesh >= 2 ? 1 : 0});
+    targets.push_back({"mesh to mesh at least 4x faster than CGAL's and OpenMesh's Catmull-Clark",
+                       "worst " + fmt(worst_mesh) + "x (" + worst_mesh_at + ")", worst_mesh >= 4 ? 1 : 0});
 
   // 5/6. CLI and I/O.
   o << "### 6. End to end through the CLI, and mesh file I/O\n\n";
@@ -483,6 +483,46 @@ void report(std::ostream& o, const std::vector<Record>& rs, const Plan& p, const
   if (cl.rows.empty()) o << "(not measured: " << (s.cli.empty() ? "the CLI was not built" : "skipped") << ")\n";
   else cl.print(o);
   o << "\n";
+  for (const char* ext : {"obj", "om"}) {
+    const std::string x = std::string(" (.") + ext + ")";
+    const Index n = p.cli_grid;
+    const Record* proc = find(rs, "cli", "nurbsub", "process" + x, 3, n);
+    const Record* rd = find(rs, "cli", "nurbsub", "library read" + x, 3, n);
+    const Record* wr = find(rs, "cli", "nurbsub", "library write" + x, 3, n);
+    const Record* val = find(rs, "cli", "nurbsub", "validate" + x, 3, n);
+    const Record* tot = find(rs, "cli", "nurbsub", "total" + x, 3, n);
+    if (proc && rd && wr) {
+      const double ratio = proc->median_s / (rd->median_s + wr->median_s);
+      targets.push_back({std::string("CLI .") + ext + " -> ." + ext +
+                             " at most 1.3x the library's read of the input + write of the output",
+                         fmt(ratio) + "x (" + fmt_time(proc) + " vs " + fmt_time(rd) + " + " + fmt_time(wr) + ")",
+                         ratio <= 1.3 ? 1 : 0});
+    }
+    if (val && tot && tot->median_s > 0) {
+      const double share = val->median_s / tot->median_s;
+      targets.push_back({std::string("validation at most 10% of the CLI's total (.") + ext + ")",
+                         fmt(100 * share, "%.1f") + "% (" + fmt_time(val) + " of " + fmt_time(tot) + ")",
+                         share <= 0.10 ? 1 : 0});
+    }
+    if (proc && proc->peak_bytes > 0 && std::string(ext) == "obj")
+      targets.push_back({"peak resident memory of the CLI (.obj) at most 1.5 GB",
+                         fmt_mb(proc->peak_bytes) + " MB", proc->peak_bytes <= 1500000000 ? 1 : 0});
+  }
+  {
+    const Record* ml = nullptr;
+    const Record* us = nullptr;
+    for (auto& r : rs) {
+      if (r.case_name == "cli" && r.impl == "meshlab-cc") ml = &r;
+      if (r.case_name == "cli" && r.variant == "torus .obj -> .obj (beside meshlab-cc)") us = &r;
+    }
+    if (ml && us) {
+      o << "MeshLab (pymeshlab " << "Catmull-Clark, one iteration, file to file) on the uniform torus "
+        << ml->grid << "^2: " << fmt_time(ml) << ", ours " << fmt_time(us) << " (" << fmt(ml->median_s / us->median_s)
+        << "x); its result against ours: " << ml->check << ".\n\n";
+      targets.push_back({"ours at least 5x faster than MeshLab's Catmull-Clark, file to file",
+                         fmt(ml->median_s / us->median_s) + "x", ml->median_s >= 5 * us->median_s ? 1 : 0});
+    }
+  }
   if (worst_text < 1e18) {
     targets.push_back({"OBJ and OFF writing and reading at least 150 MB/s of text",
                        "worst " + fmt(worst_text, "%.0f") + " MB/s (" + worst_text_at + ")",
@@ -635,6 +675,7 @@ int main(int argc, char** argv) {
   if (wanted(s, "quadmesh"))
     run(r, [&](Runner& x) { job_quadmesh(x, s.quick ? 2 : 9, s.quick ? 16 : 1254); });
   if (wanted(s, "cli")) run(r, [&](Runner& x) { job_cli(x, p.cli_grid); });
+  if (wanted(s, "cli")) run(r, [&](Runner& x) { job_meshlab(x, p.cli_grid); });
   if (wanted(s, "io")) run(r, [&](Runner& x) { job_io(x, p.io_grid); });
   const double wall = now_s() - t0;
 

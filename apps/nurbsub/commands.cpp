@@ -58,6 +58,16 @@ class Phases {
       total += times_[n];
     }
     std::fprintf(stderr, "%-10s %9.3f s\n", "total", total);
+    // The resident-set high-water mark of this process image (VmHWM: unlike ru_maxrss, it does
+    // not include the memory of the parent that started the program).
+    if (std::FILE* f = std::fopen("/proc/self/status", "r")) {
+      char line[256];
+      long kb = -1;
+      while (std::fgets(line, sizeof line, f))
+        if (std::sscanf(line, "VmHWM: %ld kB", &kb) == 1) break;
+      std::fclose(f);
+      if (kb >= 0) std::fprintf(stderr, "%-10s %9.1f MB\n", "peak", double(kb) * 1024 / 1e6);
+    }
   }
 
  private:
