@@ -451,6 +451,14 @@ void report(std::ostream& o, const std::vector<Record>& rs, const Plan& p, const
         << ", surface_to_mesh " << fmt_time(c) << ";";
   }
   o << "\n";
+  for (Index n : p.mesh_grids) {
+    const Record* a = find(rs, "mesh", "nurbsub", "validate: validate_mesh", 3, n);
+    const Record* b = find(rs, "mesh", "nurbsub", "validate: CGAL path", 3, n);
+    if (a && b)
+      o << "\nValidating the output mesh (" << n << "^2): validate_mesh " << fmt_time(a)
+        << ", the element-by-element path with CGAL's checks " << fmt_time(b) << " ("
+        << fmt(b->median_s / a->median_s) << "x); " << a->check << ".\n";
+  }
   o << "\n";
   if (worst_mesh < 1e18)
     targets.push_back({"mesh to mesh at least 4x faster than CGAL's and OpenMesh's Catmull-Clark",

@@ -11,6 +11,8 @@
 #include <memory>
 
 #include "bench.hpp"
+#include "nurbsub/validate/validate_mesh.hpp"
+#include "validate/plain_checks.hpp"
 #include "cc_match.hpp"
 
 namespace bench {
@@ -130,7 +132,27 @@ void job_mesh_ours(Runner& r, Index n) {
   c.variant = "phase: surface_to_mesh";
   c.note = "";
   r.time(c, mesh_trials(n), [&] { out.reset(new Mesh(surface_to_mesh(t))); },
-         [&] { out.reset(); });
+         [&] { out.reset(); }, 0, true);
+  // Validating the output mesh: validate_mesh (the plain scan) and the element-by-element path
+  // with CGAL's checks that it replaces for valid meshes; both must give the same report.
+  ValidationOptions expect;
+  expect.expect_closed = true;
+  expect.expect_euler = 0;
+  expect.expect_boundary_loops = 0;
+  ValidationReport plain, cgal;
+  Record va = rec;
+  va.variant = "validate: validate_mesh";
+  va.note = "";
+  r.time(va, mesh_trials(n), [&] { plain = validate_mesh(*out, expect); }, {}, 1, true);
+  Record vb = rec;
+  vb.variant = "validate: CGAL path";
+  vb.note = "";
+  r.time(vb, mesh_trials(n), [&] { cgal = validate_detail::validate_mesh_reference(*out, expect); }, {}, 1, true);
+  if (r.checking()) {
+    const bool same = plain.summary() == cgal.summary() && plain.ok();
+    r.check("nurbsub", "validate: validate_mesh", same ? "same report as the CGAL path, all checks pass" : "REPORTS DIFFER");
+    if (!same) r.fail("validate_mesh and the CGAL path disagree on our output mesh");
+  }
 }
 
 }  // namespace bench

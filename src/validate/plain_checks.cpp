@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
+#include <thread>
 
 namespace nurbsub::validate_detail {
 namespace {
@@ -224,91 +226,173 @@ ZeroAreaResult zero_area_faces(const Mesh& m, double rel_tol) {
   return r;
 }
 
-PolygonMeshScan scan_polygon_mesh(const Mesh& m, double rel_tol) {
-  PolygonMeshScan r;
-  const int nv = int(m.n_vertices()), nf = int(m.n_faces()), nh = int(m.n_halfedges());
-  if (count_deleted(m) > 0) return r;
-  // Points: finite coordinates and the bounding box of the finite ones.
-  const Mesh::Point* pts = m.points();
-  OpenMesh::Vec3d lo(std::numeric_limits<double>::infinity());
-  OpenMesh::Vec3d hi(-std::numeric_limits<double>::infinity());
+namespace {
+
+// What one thread finds over a range of vertices and then a range of faces; the ranges are
+// contiguous and in order, so the lists join sorted.
+struct ScanPart {
+  bool ok = true;
+  std::vector<int> non_finite, non_manifold, non_quads, zero_area, border;
+  OpenMesh::Vec3d lo{std::numeric_limits<double>::infinity()};
+  OpenMesh::Vec3d hi{-std::numeric_limits<double>::infinity()};
   bool any = false;
-  for (int v = 0; v < nv; ++v) {
+  long long around = 0, visited = 0;
+};
+
+// Pass 1, vertices [v0, v1): finite coordinates and the bounding box of the finite ones; a
+// halfedge leaving each vertex, and the cycle h -> opposite(next(h)) through the incoming one.
+// Pass 2 shows that this map keeps the target and is one to one, so the cycles of different
+// vertices are disjoint, and they hold every halfedge exactly when their lengths add up to the
+// number of halfedges (CGAL's vertex-cycle test). An umbrella meeting the border more than
+// once is a pinched (non-manifold) vertex.
+void scan_vertices(const Mesh& m, int v0, int v1, ScanPart& r) {
+  const int nh = int(m.n_halfedges());
+  auto hin = [nh](HH h) { return h.idx() >= 0 && h.idx() < nh; };
+  const Mesh::Point* pts = m.points();
+  for (int v = v0; v < v1; ++v) {
     const Mesh::Point& p = pts[v];
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
       r.non_finite.push_back(v);
-      continue;
+    } else {
+      r.lo.minimize(p);
+      r.hi.maximize(p);
+      r.any = true;
     }
-    lo.minimize(p);
-    hi.maximize(p);
-    any = true;
-  }
-  r.zero_area.tolerance = rel_tol * (any ? (hi - lo).sqrnorm() : 0.0);
-
-  // Halfedges: every link in range, and the local conditions of is_valid_polygon_mesh.
-  auto hin = [nh](HH h) { return h.idx() >= 0 && h.idx() < nh; };
-  for (int k = 0; k < nh; ++k) {
-    const HH h(k);
-    const HH n = m.next_halfedge_handle(h), p = m.prev_halfedge_handle(h);
-    const VH t = m.to_vertex_handle(h);
-    const FH f = m.face_handle(h);
-    if (!hin(n) || !hin(p) || t.idx() < 0 || t.idx() >= nv || f.idx() >= nf ||
-        (f.idx() < 0 && f.is_valid()))
-      return r;
-    const HH nn = m.next_halfedge_handle(n);
-    if (!hin(nn)) return r;
-    const HH o = m.opposite_halfedge_handle(h);
-    if (m.prev_halfedge_handle(n) != h ||                         // next and prev inverse
-        m.to_vertex_handle(m.opposite_halfedge_handle(n)) != t ||  // target(h) == source(next h)
-        m.face_handle(n) != f || m.face_handle(o) == f ||           // one face per cycle, two sides
-        m.to_vertex_handle(o) == t || n == h || nn == h ||          // no loop, at least a triangle
-        m.to_vertex_handle(n) == t || m.to_vertex_handle(nn) == t)
-      return r;
-    if (!f.is_valid()) r.border_halfedges.push_back(k);
-  }
-  // Vertices: a halfedge leaving each, and its cycle (h -> opposite(next(h)) over the incoming
-  // halfedges) holding every halfedge that ends there, which CGAL checks by the cycles' total;
-  // an umbrella meeting the border more than once is a pinched (non-manifold) vertex.
-  long long around = 0;
-  for (int v = 0; v < nv; ++v) {
     const HH out = m.halfedge_handle(VH(v));
-    if (!hin(out) || m.from_vertex_handle(out) != VH(v)) return r;  // isolated or broken
     const HH in = m.opposite_halfedge_handle(out);
+    if (!hin(out) || m.to_vertex_handle(in) != VH(v)) {  // isolated, or a link out of range
+      r.ok = false;
+      return;
+    }
     HH h = in;
     int border = 0;
     do {
       if (!m.face_handle(h).is_valid()) ++border;
-      h = m.opposite_halfedge_handle(m.next_halfedge_handle(h));
-      if (++around > nh) return r;
+      const HH n = m.next_halfedge_handle(h);
+      if (!hin(n) || ++r.around > nh) {
+        r.ok = false;
+        return;
+      }
+      h = m.opposite_halfedge_handle(n);
     } while (h != in);
     if (border > 1) r.non_manifold.push_back(v);
   }
-  if (around != nh) return r;
-  // Faces: each cycle once, its size, and its vector area as face_vector_area computes it
-  // (corners from target(halfedge(f)) on, as fv_range visits them).
-  long long inside = 0;
-  for (int fi = 0; fi < nf; ++fi) {
+}
+
+// Pass 2, faces [f0, f1): each face's cycle, with the local conditions of is_valid_polygon_mesh
+// on its halfedges and on the border halfedges opposite them. Every halfedge is then visited
+// once at most (a halfedge of a cycle has that cycle's face; a border halfedge has one
+// opposite), and all of them exactly when the count reaches the number of halfedges (CGAL's
+// face-cycle test). Also the sides of each face and its vector area as face_vector_area
+// computes it (corners from target(halfedge(f)) on, as fv_range visits them).
+void scan_faces(const Mesh& m, int f0, int f1, double tolerance, ScanPart& r) {
+  const int nv = int(m.n_vertices()), nh = int(m.n_halfedges());
+  auto hin = [nh](HH h) { return h.idx() >= 0 && h.idx() < nh; };
+  const Mesh::Point* pts = m.points();
+  auto local_ok = [&](HH h, FH f) {
+    const HH n = m.next_halfedge_handle(h);
+    const VH t = m.to_vertex_handle(h);
+    if (!hin(n) || t.idx() < 0 || t.idx() >= nv) return false;
+    const HH nn = m.next_halfedge_handle(n), o = m.opposite_halfedge_handle(h);
+    return hin(nn) && m.prev_halfedge_handle(n) == h &&            // next and prev inverse
+           m.to_vertex_handle(m.opposite_halfedge_handle(n)) == t &&  // target(h) == source(next h)
+           m.face_handle(n) == f && m.face_handle(o) != f &&          // one face per cycle, two sides
+           m.to_vertex_handle(o) != t && n != h && nn != h &&         // no loop, at least a triangle
+           m.to_vertex_handle(n) != t && m.to_vertex_handle(nn) != t;
+  };
+  for (int fi = f0; fi < f1; ++fi) {
     const FH f(fi);
     const HH h0 = m.halfedge_handle(f);
-    if (!hin(h0) || m.face_handle(h0) != f) return r;
+    if (!hin(h0) || m.face_handle(h0) != f) {
+      r.ok = false;
+      return;
+    }
     HH h = h0;
     int sides = 0;
-    OpenMesh::Vec3d sum(0, 0, 0), p0 = pts[m.to_vertex_handle(h0).idx()], prev = p0;
+    OpenMesh::Vec3d sum(0, 0, 0), p0(0, 0, 0), prev(0, 0, 0);
     do {
-      h = m.next_halfedge_handle(h);
-      if (++inside > nh) return r;
-      ++sides;
-      if (h != h0) {
-        const OpenMesh::Vec3d q = pts[m.to_vertex_handle(h).idx()];
-        sum += OpenMesh::cross(prev - p0, q - p0);
-        prev = q;
+      if (!local_ok(h, f) || ++r.visited > nh) {
+        r.ok = false;
+        return;
       }
+      const HH o = m.opposite_halfedge_handle(h);
+      if (!m.face_handle(o).is_valid()) {
+        if (!local_ok(o, FH()) || ++r.visited > nh) {
+          r.ok = false;
+          return;
+        }
+        r.border.push_back(o.idx());
+      }
+      const OpenMesh::Vec3d q = pts[m.to_vertex_handle(h).idx()];
+      if (sides == 0) p0 = q;
+      else sum += OpenMesh::cross(prev - p0, q - p0);
+      prev = q;
+      ++sides;
+      h = m.next_halfedge_handle(h);
     } while (h != h0);
     if (sides != 4) r.non_quads.push_back(fi);
     const double a = 0.5 * sum.norm();
-    if (!std::isnan(a) && (a == 0.0 || a < r.zero_area.tolerance)) r.zero_area.faces.push_back(fi);
+    if (!std::isnan(a) && (a == 0.0 || a < tolerance)) r.zero_area.push_back(fi);
   }
-  if (inside + static_cast<long long>(r.border_halfedges.size()) != nh) return r;
+}
+
+// Runs part(k, parts[k]) for k = 0 .. parts.size() - 1, the last on this thread.
+template <class F>
+void run_parts(std::vector<ScanPart>& parts, F part) {
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) threads.emplace_back([&, k] { part(k, parts[k]); });
+  part(parts.size() - 1, parts.back());
+  for (std::thread& t : threads) t.join();
+}
+
+void append(std::vector<int>& to, const std::vector<int>& from) { to.insert(to.end(), from.begin(), from.end()); }
+
+}  // namespace
+
+PolygonMeshScan scan_polygon_mesh(const Mesh& m, double rel_tol) {
+  PolygonMeshScan r;
+  const int nv = int(m.n_vertices()), nf = int(m.n_faces()), nh = int(m.n_halfedges());
+  if (count_deleted(m) > 0) return r;
+  // Large meshes are scanned by two threads (each pass reads the whole halfedge array; the
+  // passes only read the mesh).
+  const unsigned hw = std::thread::hardware_concurrency();
+  const std::size_t n_parts = nh >= (1 << 20) && hw >= 2 ? 2 : 1;
+  auto bound = [&](int n, std::size_t k) { return int(std::int64_t(n) * std::int64_t(k) / std::int64_t(n_parts)); };
+
+  std::vector<ScanPart> parts(n_parts);
+  run_parts(parts, [&](std::size_t k, ScanPart& p) { scan_vertices(m, bound(nv, k), bound(nv, k + 1), p); });
+  long long around = 0;
+  OpenMesh::Vec3d lo(std::numeric_limits<double>::infinity());
+  OpenMesh::Vec3d hi(-std::numeric_limits<double>::infinity());
+  bool any = false;
+  for (const ScanPart& p : parts) {
+    if (!p.ok) return r;
+    around += p.around;
+    append(r.non_finite, p.non_finite);
+    append(r.non_manifold, p.non_manifold);
+    if (p.any) {
+      lo.minimize(p.lo);
+      hi.maximize(p.hi);
+      any = true;
+    }
+  }
+  if (around != nh) return r;
+  r.zero_area.tolerance = rel_tol * (any ? (hi - lo).sqrnorm() : 0.0);
+
+  for (ScanPart& p : parts) p.visited = 0;
+  run_parts(parts, [&](std::size_t k, ScanPart& p) {
+    scan_faces(m, bound(nf, k), bound(nf, k + 1), r.zero_area.tolerance, p);
+  });
+  long long visited = 0;
+  for (const ScanPart& p : parts) {
+    if (!p.ok) return r;
+    visited += p.visited;
+    append(r.non_quads, p.non_quads);
+    append(r.zero_area.faces, p.zero_area);
+    append(r.border_halfedges, p.border);
+  }
+  if (visited != nh) return r;
+  std::sort(r.border_halfedges.begin(), r.border_halfedges.end());
   r.valid = true;
   return r;
 }

@@ -248,6 +248,31 @@ TEST(PlainScan_AgreesWithCgal, TwoUmbrellasAtOneVertexOnlyCountsSee) {
   EXPECT_FALSE(r.ok());
 }
 
+// Above 2^20 halfedges the scan runs in two parts (two threads where there are two cores): the
+// parts' findings must join as the whole mesh's, in order.
+TEST(PlainScan_AgreesWithCgal, LargeMeshScannedInParts) {
+  Mesh m = grid(512, 512, 1e-3);
+  ASSERT_GE(m.n_halfedges(), std::size_t(1) << 20);
+  for (int v : {10, 130000, 200000}) m.set_point(VH(v), Mesh::Point(std::numeric_limits<double>::quiet_NaN(), 0, 0));
+  for (int col : {3, 400}) {  // a zero-width column of faces in each half (rows 0 and 500)
+    for (int row : {0, 500}) {
+      const int a = row * 513 + col, b = a + 1;
+      m.set_point(VH(b), m.point(VH(a)));
+      m.set_point(VH(b + 513), m.point(VH(a + 513)));
+    }
+  }
+  const vd::PolygonMeshScan s = vd::scan_polygon_mesh(m, kZeroAreaRelTol);
+  ASSERT_TRUE(s.valid);
+  EXPECT_EQ(s.non_finite, (Ids{10, 130000, 200000}));
+  EXPECT_EQ(s.non_finite, vd::non_finite_vertices(m));
+  EXPECT_EQ(s.zero_area.faces, vd::zero_area_faces(m, kZeroAreaRelTol).faces);
+  EXPECT_GE(s.zero_area.faces.size(), 4u);
+  EXPECT_EQ(vd::boundary_edges_of(s.border_halfedges), vd::boundary_edges(m));
+  EXPECT_EQ(s.non_manifold, pmp_non_manifold(m));
+  for (const ValidationOptions& o : option_sets())
+    expect_same_report(validate_mesh(m, o), vd::validate_mesh_reference(m, o), "512^2");
+}
+
 // Corrupts one or two links of a valid mesh at random (next, vertex or face of a halfedge,
 // the halfedge of a vertex or a face), always to in-range values or to none.
 TEST(PlainScan_AgreesWithCgal, RandomlyCorruptedLinks) {
