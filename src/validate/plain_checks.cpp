@@ -300,6 +300,13 @@ void scan_faces(const Mesh& m, int f0, int f1, double tolerance, ScanPart& r) {
            m.to_vertex_handle(o) != t && n != h && nn != h &&         // no loop, at least a triangle
            m.to_vertex_handle(n) != t && m.to_vertex_handle(nn) != t;
   };
+  // 4 tolerance^2 with a margin far above the roundings of the square root, when it is a
+  // normal number (else the shortcut is off).
+  const double t2 = 4 * tolerance * tolerance * (1 + 1e-9);
+  const double quick_above = tolerance == 0 ? 0.0
+                             : t2 >= 1e3 * std::numeric_limits<double>::min() && std::isfinite(t2)
+                                 ? t2
+                                 : std::numeric_limits<double>::infinity();
   for (int fi = f0; fi < f1; ++fi) {
     const FH f(fi);
     const HH h0 = m.halfedge_handle(f);
@@ -331,7 +338,11 @@ void scan_faces(const Mesh& m, int f0, int f1, double tolerance, ScanPart& r) {
       h = m.next_halfedge_handle(h);
     } while (h != h0);
     if (sides != 4) r.non_quads.push_back(fi);
-    const double a = 0.5 * sum.norm();
+    // The norm (a square root) only where the squared norm does not settle it: above
+    // quick_above, 0.5 * |sum| >= tolerance whatever the rounding.
+    const double sq = sum.sqrnorm();
+    if (sq > quick_above) continue;
+    const double a = 0.5 * std::sqrt(sq);
     if (!std::isnan(a) && (a == 0.0 || a < tolerance)) r.zero_area.push_back(fi);
   }
 }
