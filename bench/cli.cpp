@@ -266,16 +266,22 @@ void job_meshlab(Runner& r, Index n) {
     const int trials = m == n ? (r.settings().trials > 0 ? r.settings().trials : r.settings().quick ? 1 : 3) : 1;
     std::vector<double> t_ml, t_ours;
     std::int64_t rss_ml = 0, rss_ours = 0;
+    // MeshLab once per size (about 40 s at 1024^2, 7 times ours or more: one run settles a 5x
+    // target and keeps the full benchmark under 10 minutes); ours after it, `trials` times.
+    CliRun ml_run = run_cli({"python3", script, in, theirs});
+    if (ml_run.status != 0) {
+      r.fail("meshlab-cc run failed (exit " + std::to_string(ml_run.status) + "): " + ml_run.err);
+      return;
+    }
+    t_ml.push_back(ml_run.wall);
+    rss_ml = ml_run.maxrss;
     for (int k = 0; k < trials; ++k) {
-      CliRun a = run_cli({"python3", script, in, theirs});
       CliRun b = run_cli({r.settings().cli, "subdivide", in, "-o", ours, "--force", "--timings"});
-      if (a.status != 0 || b.status != 0) {
-        r.fail("meshlab-cc run failed (exit " + std::to_string(a.status) + "): " + a.err + b.err);
+      if (b.status != 0) {
+        r.fail("nurbsub beside meshlab-cc failed (exit " + std::to_string(b.status) + "): " + b.err);
         return;
       }
-      t_ml.push_back(a.wall);
       t_ours.push_back(b.wall);
-      rss_ml = std::max(rss_ml, a.maxrss);
       rss_ours = std::max(rss_ours, b.maxrss);
     }
     double dev = -1;
