@@ -130,7 +130,10 @@ void job_cli(Runner& r, Index n) {
     // the same atomic, fsync'd writer as the CLI's), in this process, alternating with the CLI
     // runs so that both see the same machine.
     std::unique_ptr<Mesh> held;
+    // Each timed run starts with the disk idle (sync, untimed): otherwise the writeback of the
+    // run before (400 MB) competes with this run's own fsync.
     for (int k = 0; k < trials && ok; ++k) {
+      ::sync();
       CliRun c = run_cli({r.settings().cli, "subdivide", in, "-o", out, "--timings", "--force"});
       if (c.status != 0) {
         r.fail(std::string("CLI subdivide .") + ext + " failed (exit " + std::to_string(c.status) + "): " + c.err);
@@ -140,6 +143,7 @@ void job_cli(Runner& r, Index n) {
       for (auto& [name, t] : c.phases) ph[name].push_back(t);
       wall.push_back(c.wall);
       rss = std::max(rss, c.maxrss);
+      ::sync();
       double t0 = now_s();
       held.reset(new Mesh(read_mesh(in)));
       lib_read.push_back(now_s() - t0);
@@ -147,6 +151,7 @@ void job_cli(Runner& r, Index n) {
         // Untimed: the output mesh the CLI writes.
         std::unique_ptr<Mesh> result(new Mesh(subdivide_mesh(*held, {}, {})));
         held.reset();
+        ::sync();
         t0 = now_s();
         write_mesh(lib_out, *result);
         lib_write.push_back(now_s() - t0);
@@ -268,6 +273,7 @@ void job_meshlab(Runner& r, Index n) {
     std::int64_t rss_ml = 0, rss_ours = 0;
     // MeshLab once per size (about 40 s at 1024^2, 7 times ours or more: one run settles a 5x
     // target and keeps the full benchmark under 10 minutes); ours after it, `trials` times.
+    ::sync();
     CliRun ml_run = run_cli({"python3", script, in, theirs});
     if (ml_run.status != 0) {
       r.fail("meshlab-cc run failed (exit " + std::to_string(ml_run.status) + "): " + ml_run.err);
@@ -276,6 +282,7 @@ void job_meshlab(Runner& r, Index n) {
     t_ml.push_back(ml_run.wall);
     rss_ml = ml_run.maxrss;
     for (int k = 0; k < trials; ++k) {
+      ::sync();
       CliRun b = run_cli({r.settings().cli, "subdivide", in, "-o", ours, "--force", "--timings"});
       if (b.status != 0) {
         r.fail("nurbsub beside meshlab-cc failed (exit " + std::to_string(b.status) + "): " + b.err);
