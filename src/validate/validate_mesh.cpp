@@ -1,6 +1,8 @@
-// validate_mesh(): the one translation unit that includes CGAL. The BGL adaptors for OpenMesh let
-// CGAL's helpers (is_valid_polygon_mesh, is_quad_mesh, is_closed) and PMP run on nurbsub::Mesh
-// directly; the self-intersection test runs on a triangulated Surface_mesh copy.
+// validate_mesh(): the one translation unit that includes CGAL. Valid meshes are decided and
+// measured by the plain scan (plain_checks.cpp); the others go through the element-by-element
+// path, where the BGL adaptors for OpenMesh let CGAL's helpers (is_valid_polygon_mesh,
+// is_quad_mesh, is_closed) and PMP run on nurbsub::Mesh directly. The self-intersection test runs
+// on a triangulated Surface_mesh copy.
 //
 // Licences (CGAL 5.5 SPDX headers): the BGL adaptors and helpers, Euler operations and the kernel
 // are LGPL-3.0-or-later; Polygon_mesh_processing, Surface_mesh and Box_intersection_d are

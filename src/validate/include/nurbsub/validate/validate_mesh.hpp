@@ -1,13 +1,17 @@
 #pragma once
-// Validity checks for output meshes. The checks run on the OpenMesh mesh through CGAL's BGL
-// adaptors; no CGAL header is visible here (all of CGAL lives in validate_mesh.cpp).
+// Validity checks for output meshes. A plain linear scan of the OpenMesh mesh decides and
+// measures every check (CGAL's polygon-mesh validity conditions included) without copying it; a
+// mesh it does not find valid goes through CGAL's checks (BGL adaptors on the mesh itself), which
+// name the defects. CGAL also runs the self-intersection test. No CGAL header is visible here
+// (all of CGAL lives in validate_mesh.cpp).
 //
 // Element ids in reports are OpenMesh indices (FaceHandle/VertexHandle/EdgeHandle::idx()).
 // The mesh should have no deleted-but-not-collected elements (call garbage_collection() first);
 // deleted elements are skipped, but the ids are those of the uncollected arrays.
 //
-// validate_mesh() reads the mesh only, but the manifold check (CGAL PMP) attaches a temporary
-// property to it while it runs: do not validate the same Mesh object from two threads at once.
+// validate_mesh() reads the mesh only, but on a mesh with isolated vertices the manifold check
+// (CGAL PMP) attaches a temporary property to it while it runs: do not validate the same Mesh
+// object from two threads at once. On large meshes the scan itself uses two threads.
 #include <map>
 #include <optional>
 #include <string>
