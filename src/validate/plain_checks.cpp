@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <system_error>
 #include <thread>
 
 namespace nurbsub::validate_detail {
@@ -347,11 +348,20 @@ void scan_faces(const Mesh& m, int f0, int f1, double tolerance, ScanPart& r) {
   }
 }
 
-// Runs part(k, parts[k]) for k = 0 .. parts.size() - 1, the last on this thread.
+// Runs part(k, parts[k]) for k = 0 .. parts.size() - 1, the last on this thread, and any part
+// whose thread cannot be started (a process at its thread limit) on this thread too.
 template <class F>
 void run_parts(std::vector<ScanPart>& parts, F part) {
   std::vector<std::thread> threads;
-  for (std::size_t k = 0; k + 1 < parts.size(); ++k) threads.emplace_back([&, k] { part(k, parts[k]); });
+  std::vector<std::size_t> here;
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    try {
+      threads.emplace_back([&, k] { part(k, parts[k]); });
+    } catch (const std::system_error&) {
+      here.push_back(k);
+    }
+  }
+  for (std::size_t k : here) part(k, parts[k]);
   part(parts.size() - 1, parts.back());
   for (std::thread& t : threads) t.join();
 }
