@@ -250,7 +250,21 @@ void scan_vertices(const Mesh& m, int v0, int v1, ScanPart& r) {
   const int nh = int(m.n_halfedges());
   auto hin = [nh](HH h) { return h.idx() >= 0 && h.idx() < nh; };
   const Mesh::Point* pts = m.points();
+  // The walk is a chain of dependent loads: its first record is prefetched 16 vertices ahead,
+  // and the second 8 ahead (read from the first, in cache by then).
+  constexpr int kAhead = 16;
   for (int v = v0; v < v1; ++v) {
+    if (v + kAhead < v1) {
+      const HH ahead = m.halfedge_handle(VH(v + kAhead));
+      if (hin(ahead)) __builtin_prefetch(&m.halfedge(ahead));
+    }
+    if (v + kAhead / 2 < v1) {
+      const HH ahead = m.halfedge_handle(VH(v + kAhead / 2));
+      if (hin(ahead)) {
+        const HH n = m.next_halfedge_handle(m.opposite_halfedge_handle(ahead));
+        if (hin(n)) __builtin_prefetch(&m.halfedge(n));
+      }
+    }
     const Mesh::Point& p = pts[v];
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
       r.non_finite.push_back(v);
@@ -308,7 +322,12 @@ void scan_faces(const Mesh& m, int f0, int f1, double tolerance, ScanPart& r) {
                              : t2 >= 1e3 * std::numeric_limits<double>::min() && std::isfinite(t2)
                                  ? t2
                                  : std::numeric_limits<double>::infinity();
+  constexpr int kAhead = 16;  // faces: the cycle's first record is prefetched this far ahead
   for (int fi = f0; fi < f1; ++fi) {
+    if (fi + kAhead < f1) {
+      const HH ahead = m.halfedge_handle(FH(fi + kAhead));
+      if (hin(ahead)) __builtin_prefetch(&m.halfedge(ahead));
+    }
     const FH f(fi);
     const HH h0 = m.halfedge_handle(f);
     if (!hin(h0) || m.face_handle(h0) != f) {
