@@ -98,7 +98,22 @@ Counts check_connectivity(const Mesh& m, LinkCheck links) {
     }
   }
   if (!check) return c;
+  // The cycle below is a chain of dependent loads: its first record is prefetched 16 vertices
+  // ahead and its second 8 ahead (read from the first, in cache by then).
+  auto hin = [&](HH h) { return in(h.idx(), nh); };
+  constexpr int kAhead = 16;
   for (int k = 0; k < nv; ++k) {
+    if (k + kAhead < nv) {
+      const HH ahead = m.halfedge_handle(VH(k + kAhead));
+      if (hin(ahead)) __builtin_prefetch(&m.halfedge(ahead));
+    }
+    if (k + kAhead / 2 < nv) {
+      const HH ahead = m.halfedge_handle(VH(k + kAhead / 2));
+      if (hin(ahead)) {
+        const HH n = m.next_halfedge_handle(m.opposite_halfedge_handle(ahead));
+        if (hin(n)) __builtin_prefetch(&m.halfedge(n));
+      }
+    }
     const HH first = m.halfedge_handle(VH(k));
     if (!first.is_valid()) {
       if (c.valence[std::size_t(k)] > 0)
