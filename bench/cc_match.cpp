@@ -5,6 +5,18 @@
 
 namespace bench {
 
+CcMesh cc_mesh_of(const nurbsub::Mesh& m) {
+  CcMesh c;
+  c.pos.reserve(m.n_vertices());
+  for (auto v : m.vertices()) {
+    const auto& p = m.point(v);
+    c.pos.push_back({p[0], p[1], p[2]});
+    for (auto w : m.vv_range(v)) c.nbr.push_back(w.idx());
+    c.nbr_start.push_back(int(c.nbr.size()));
+  }
+  return c;
+}
+
 std::string place_cc(Index n, const CcMesh& m, std::vector<double>& theirs) {
   const Index N = n * n, V = Index(m.pos.size());
   if (V != 4 * N) return "vertex count " + std::to_string(V) + ", expected " + std::to_string(4 * N);

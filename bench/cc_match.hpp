@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench.hpp"
+#include "nurbsub/mesh/mesh_types.hpp"
 
 namespace bench {
 
@@ -16,6 +17,9 @@ struct CcMesh {
   std::vector<int> nbr_start{0};  // CSR neighbours
   std::vector<int> nbr;
 };
+
+// An OpenMesh mesh's positions and neighbours (vertex order kept).
+CcMesh cc_mesh_of(const nurbsub::Mesh& m);
 
 // Their positions in our 2n x 2n grid order (3 doubles per point); "" or why not.
 std::string place_cc(Index n, const CcMesh& m, std::vector<double>& theirs);

@@ -197,15 +197,7 @@ namespace {
 // largest distance over the bounding-box diagonal of ours.
 std::string meshlab_deviation(Index n, const std::string& theirs_path, double& dev) {
   dev = -1;
-  const Mesh m = read_mesh(theirs_path);
-  CcMesh c;
-  c.pos.reserve(m.n_vertices());
-  for (auto v : m.vertices()) {
-    const auto& p = m.point(v);
-    c.pos.push_back({p[0], p[1], p[2]});
-    for (auto w : m.vv_range(v)) c.nbr.push_back(w.idx());
-    c.nbr_start.push_back(int(c.nbr.size()));
-  }
+  const CcMesh c = cc_mesh_of(read_mesh(theirs_path));
   const Surface s = uniform_torus(n);
   const Grid ours = subdivide(s).points;
   std::vector<double> placed;

@@ -29,18 +29,6 @@ Mesh torus_mesh(Index n) { return surface_to_mesh(uniform_torus(n)); }
 
 namespace {
 
-CcMesh from_openmesh(const Mesh& m) {
-  CcMesh c;
-  c.pos.reserve(m.n_vertices());
-  for (auto v : m.vertices()) {
-    const auto& p = m.point(v);
-    c.pos.push_back({p[0], p[1], p[2]});
-    for (auto w : m.vv_range(v)) c.nbr.push_back(w.idx());
-    c.nbr_start.push_back(int(c.nbr.size()));
-  }
-  return c;
-}
-
 Record mesh_record(const char* impl, Index n) {
   Record r;
   r.case_name = "mesh";
@@ -79,7 +67,7 @@ void job_openmesh(Runner& r, Index n) {
   const Surface s = uniform_torus(n);
   Grid ours = apply_tensor(compile_stencil(plan_level(s.u)), compile_stencil(plan_level(s.v)), s.points);
   bool ok = false;
-  r.check("openmesh-cc", "", match_cc(n, ours, from_openmesh(work), ok));
+  r.check("openmesh-cc", "", match_cc(n, ours, cc_mesh_of(work), ok));
   if (!ok) r.fail("OpenMesh CatmullClarkT and nurbsub differ on the torus");
 }
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "nurbsub/validate/validate_mesh.hpp"
+#include "test_meshes.hpp"
 #include "validate/plain_checks.hpp"
 
 #pragma GCC diagnostic push
@@ -37,46 +38,19 @@ using HH = Mesh::HalfedgeHandle;
 using FH = Mesh::FaceHandle;
 using Ids = std::vector<int>;
 
-// nx by ny quads (vertex (i,j) id j*(nx+1)+i), optionally bent so that faces are not planar.
+// nx by ny quads (vertex (i,j) id j*(nx+1)+i), bent out of the plane so that faces are not
+// planar.
 Mesh grid(int nx, int ny, double bend = 0) {
-  Mesh m;
-  std::vector<VH> v;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) v.push_back(m.add_vertex(Mesh::Point(i, j, bend * i * j)));
-  auto at = [&](int i, int j) { return v[std::size_t(j * (nx + 1) + i)]; };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) m.add_face({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+  Mesh m = test_meshes::make_grid(nx, ny);
+  for (VH v : m.vertices()) {
+    Mesh::Point p = m.point(v);
+    p[2] = bend * p[0] * p[1];
+    m.set_point(v, p);
+  }
   return m;
 }
-
-Mesh torus(int nu, int nv) {
-  Mesh m;
-  std::vector<VH> v;
-  for (int j = 0; j < nv; ++j)
-    for (int i = 0; i < nu; ++i) {
-      const double a = 2 * std::numbers::pi * i / nu, b = 2 * std::numbers::pi * j / nv;
-      const double r = 2 + 0.5 * std::cos(b);
-      v.push_back(m.add_vertex(Mesh::Point(r * std::cos(a), r * std::sin(a), 0.5 * std::sin(b))));
-    }
-  auto at = [&](int i, int j) { return v[std::size_t((j % nv) * nu + (i % nu))]; };
-  for (int j = 0; j < nv; ++j)
-    for (int i = 0; i < nu; ++i) m.add_face({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
-  return m;
-}
-
-Mesh tube(int nu, int nv) {
-  Mesh m;
-  std::vector<VH> v;
-  for (int j = 0; j <= nv; ++j)
-    for (int i = 0; i < nu; ++i) {
-      const double a = 2 * std::numbers::pi * i / nu;
-      v.push_back(m.add_vertex(Mesh::Point(std::cos(a), std::sin(a), j)));
-    }
-  auto at = [&](int i, int j) { return v[std::size_t(j * nu + (i % nu))]; };
-  for (int j = 0; j < nv; ++j)
-    for (int i = 0; i < nu; ++i) m.add_face({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
-  return m;
-}
+Mesh torus(int nu, int nv) { return test_meshes::make_periodic(nu, nv, true); }
+Mesh tube(int nu, int nv) { return test_meshes::make_periodic(nu, nv, false); }
 
 // Meshes with defects the scan must measure (not refuse): triangles, pinched vertices,
 // zero-area faces, non-finite points, several boundary loops.
@@ -99,16 +73,7 @@ std::vector<Mesh> measured_meshes() {
     m.add_face({VH(4), a, b, d});
     out.push_back(m);
   }
-  {
-    Mesh m;  // two quads sharing only a vertex
-    VH a = m.add_vertex(Mesh::Point(0, 0, 0)), b = m.add_vertex(Mesh::Point(1, 0, 0));
-    VH c = m.add_vertex(Mesh::Point(1, 1, 0)), d = m.add_vertex(Mesh::Point(0, 1, 0));
-    VH e = m.add_vertex(Mesh::Point(2, 1, 0)), f = m.add_vertex(Mesh::Point(2, 2, 0));
-    VH g = m.add_vertex(Mesh::Point(1, 2, 0));
-    m.add_face({a, b, c, d});
-    m.add_face({c, e, f, g});
-    out.push_back(m);
-  }
+  out.push_back(test_meshes::make_bowtie_quads());  // two quads sharing only a vertex
   {
     Mesh m = grid(3, 1);  // a collapsed column and a very thin one
     for (int id : {1, 5}) m.set_point(VH(id), Mesh::Point(0, id == 1 ? 0 : 1, 0));
