@@ -138,7 +138,10 @@ void job_cgal(Runner& r, Index n);
 void job_mesh_ours(Runner& r, Index n);
 void job_cli(Runner& r, Index n);
 void job_io(Runner& r, Index n);
-void job_meshlab(Runner& r, Index n);  // MeshLab's Catmull-Clark (pymeshlab), file to file
+void job_meshlab(Runner& r, Index n);
+// The library's floor of the CLI in a fresh process (nurbsub-bench --io-floor IN OUT): times
+// read_mesh(IN) and write_mesh(OUT, mesh) of the subdivided mesh, prints them as --timings does.
+int io_floor(const std::string& in, const std::string& out);  // MeshLab's Catmull-Clark (pymeshlab), file to file
 
 // Exhaustive comparison of the fast tensor path against the two-pass reference on small
 // random grids (every degree 1..8, open/periodic, dims 1..5, threads 1..3). Returns failures.

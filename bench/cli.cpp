@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "bench.hpp"
 #include "cc_match.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
+#include "nurbsub/kernel/memory.hpp"
 #include "nurbsub/mesh/knot_properties.hpp"
 
 extern char** environ;
@@ -127,11 +129,10 @@ void job_cli(Runner& r, Index n) {
     std::int64_t rss = 0;
     bool ok = true;
     // The library's own reading of the input and writing of the output (write_mesh to a path:
-    // the same atomic, fsync'd writer as the CLI's), in this process, alternating with the CLI
-    // runs so that both see the same machine.
-    std::unique_ptr<Mesh> held;
-    // Each timed run starts with the disk idle (sync, untimed): otherwise the writeback of the
-    // run before (400 MB) competes with this run's own fsync.
+    // the same atomic, fsync'd writer as the CLI's), in a fresh process as the CLI runs in,
+    // alternating with the CLI runs so that both see the same machine. Each timed run starts
+    // with the disk idle (sync, untimed): otherwise the writeback of the run before (400 MB)
+    // competes with this run's own fsync.
     for (int k = 0; k < trials && ok; ++k) {
       ::sync();
       CliRun c = run_cli({r.settings().cli, "subdivide", in, "-o", out, "--timings", "--force"});
@@ -144,18 +145,14 @@ void job_cli(Runner& r, Index n) {
       wall.push_back(c.wall);
       rss = std::max(rss, c.maxrss);
       ::sync();
-      double t0 = now_s();
-      held.reset(new Mesh(read_mesh(in)));
-      lib_read.push_back(now_s() - t0);
-      {
-        // Untimed: the output mesh the CLI writes.
-        std::unique_ptr<Mesh> result(new Mesh(subdivide_mesh(*held, {}, {})));
-        held.reset();
-        ::sync();
-        t0 = now_s();
-        write_mesh(lib_out, *result);
-        lib_write.push_back(now_s() - t0);
+      CliRun f = run_cli({r.settings().self, "--io-floor", in, lib_out});
+      if (f.status != 0 || !f.phases.count("libread") || !f.phases.count("libwrite")) {
+        r.fail(std::string("library read and write of .") + ext + " failed: " + f.err);
+        ok = false;
+        break;
       }
+      lib_read.push_back(f.phases["libread"]);
+      lib_write.push_back(f.phases["libwrite"]);
     }
     if (!ok) continue;
     const std::string x = std::string(" (.") + ext + ")";
@@ -173,11 +170,11 @@ void job_cli(Runner& r, Index n) {
     const double process = push_times(r, proc, wall).median_s;
     Record lr = cli_record(n, "nurbsub", "library read" + x);
     lr.io_bytes = file_bytes(in);
-    lr.note = "read_mesh(IN) in this process";
+    lr.note = "read_mesh(IN), in a process of its own";
     const double read = push_times(r, lr, lib_read).median_s;
     Record lw = cli_record(n, "nurbsub", "library write" + x);
     lw.io_bytes = file_bytes(lib_out);
-    lw.note = "write_mesh(OUT, mesh) in this process (atomic, fsync)";
+    lw.note = "write_mesh(OUT, mesh), same process (atomic, fsync)";
     const double write = push_times(r, lw, lib_write).median_s;
     Record fl = cli_record(n, "nurbsub", "process / (library read + write)" + x);
     fl.trials = trials;
@@ -188,6 +185,27 @@ void job_cli(Runner& r, Index n) {
     std::fprintf(stderr, "  cli     %s: %s\n", fl.variant.c_str(), fl.note.c_str());
     std::error_code ec;
     for (const std::string& f : {in, out, lib_out}) std::filesystem::remove(f, ec);
+  }
+}
+
+int io_floor(const std::string& in, const std::string& out) {
+  try {
+    // As in the CLI: no huge-page advice unless asked for (see docs/performance.md).
+    if (!std::getenv("NURBSUB_HUGE_PAGES")) set_huge_pages(false);
+    double t0 = now_s();
+    std::unique_ptr<Mesh> input(new Mesh(read_mesh(in)));
+    const double read = now_s() - t0;
+    std::unique_ptr<Mesh> result(new Mesh(subdivide_mesh(*input, {}, {})));  // untimed
+    input.reset();
+    ::sync();
+    t0 = now_s();
+    write_mesh(out, *result);
+    const double write = now_s() - t0;
+    std::fprintf(stderr, "libread %.6f s\nlibwrite %.6f s\n", read, write);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "io-floor: %s\n", e.what());
+    return 1;
   }
 }
 

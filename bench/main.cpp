@@ -625,6 +625,11 @@ int main(int argc, char** argv) {
     else if (a == "--cli") s.cli = next();
     else if (a == "--scratch") s.scratch = next();
     else if (a == "--child") child = next();
+    else if (a == "--io-floor") {
+      // Internal (job_cli): the library's read and write in a process of their own.
+      const std::string in = next(), out = next();
+      return io_floor(in, out);
+    }
     else if (a == "--help" || a == "-h") {
       std::printf(
           "usage: nurbsub-bench [--quick] [--json FILE] [--only kernel,occt,torus,mesh,quadmesh,cli,io]\n"
