@@ -174,7 +174,7 @@ void job_cli(Runner& r, Index n) {
     const double read = push_times(r, lr, lib_read).median_s;
     Record lw = cli_record(n, "nurbsub", "library write" + x);
     lw.io_bytes = file_bytes(lib_out);
-    lw.note = "write_mesh(OUT, mesh), same process (atomic, fsync)";
+    lw.note = "write_mesh(OUT, mesh), in that process (atomic, fsync)";
     const double write = push_times(r, lw, lib_write).median_s;
     Record fl = cli_record(n, "nurbsub", "process / (library read + write)" + x);
     fl.trials = trials;
