@@ -18,7 +18,7 @@ using nurbsub::Index;
 struct Record {
   std::string case_name;  // kernel, torus, mesh, cli
   std::string impl;       // nurbsub, occt, opensubdiv-refine, opensubdiv-interpolate,
-                          // openmesh-cc, cgal-cc, memcpy
+                          // openmesh-cc, cgal-cc, meshlab-cc, memcpy
   std::string variant;    // which form of the stage ("" for the main one)
   int degree = 0;
   Index grid = 0;  // control points (or vertices) per side of the input

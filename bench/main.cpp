@@ -6,6 +6,7 @@
 //   nurbsub-bench --json FILE     also write the records as JSON
 //   nurbsub-bench --only kernel,torus,...   some cases only (kernel, occt, torus, mesh, quadmesh, cli, io)
 //   nurbsub-bench --trials N --threads T --no-peak
+//   (internal: --child KEY for a stage's peak memory, --io-floor IN OUT for the cli case)
 #include <sys/utsname.h>
 #include <unistd.h>
 
