@@ -221,7 +221,10 @@ std::string meshlab_deviation(Index n, const std::string& theirs_path, double& d
   std::vector<double> placed;
   const std::string why = place_cc(n, c, placed);
   if (!why.empty()) return why;
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, worst = 0;
+  // By kind of point: grid node (2i, 2j) is a vertex point, (2i+1, 2j+1) a face point, the
+  // others edge points.
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, worst[3] = {0, 0, 0};
+  const std::size_t side = std::size_t(2 * n);
   for (std::size_t p = 0; p < ours.coords.size() / 3; ++p) {
     double d2 = 0;
     for (int k = 0; k < 3; ++k) {
@@ -230,13 +233,17 @@ std::string meshlab_deviation(Index n, const std::string& theirs_path, double& d
       hi[k] = std::max(hi[k], a);
       d2 += (a - b) * (a - b);
     }
-    worst = std::max(worst, d2);
+    const int kind = int((p / side) % 2 + (p % side) % 2);  // 0 vertex, 1 edge, 2 face point
+    worst[kind] = std::max(worst[kind], d2);
   }
   const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                                 (hi[2] - lo[2]) * (hi[2] - lo[2]));
-  dev = std::sqrt(worst) / diag;
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "matched by topology, max distance / bbox diagonal %.2g", dev);
+  dev = std::sqrt(std::max({worst[0], worst[1], worst[2]})) / diag;
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "matched by topology, max distance / bbox diagonal %.2g (vertex points %.2g, edge "
+                "points %.2g, face points %.2g)",
+                dev, std::sqrt(worst[0]) / diag, std::sqrt(worst[1]) / diag, std::sqrt(worst[2]) / diag);
   return buf;
 }
 
