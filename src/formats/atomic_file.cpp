@@ -1,6 +1,7 @@
 #include "nurbsub/formats/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -71,9 +72,17 @@ class TempFile {
  public:
   explicit TempFile(const std::string& target)
       : target_(target), name_(target + ".nurbsub-tmp-" + std::string(6, 'X')) {
+    // The signals whose handler removes temporaries wait while the file is created and
+    // registered: one arriving in between would leave the new file behind.
+    sigset_t block, old;
+    sigemptyset(&block);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&block, sig);
+    pthread_sigmask(SIG_BLOCK, &block, &old);
     fd_ = ::mkstemp(name_.data());
-    if (fd_ < 0) fail("write", target_, errno);
-    slot_ = register_temporary(name_.c_str());
+    const int created = errno;
+    if (fd_ >= 0) slot_ = register_temporary(name_.c_str());
+    pthread_sigmask(SIG_SETMASK, &old, nullptr);
+    if (fd_ < 0) fail("write", target_, created);
     if (::fchmod(fd_, mode_for(target_)) != 0) {
       int err = errno;  // the destructor does not run for a throwing constructor
       ::close(fd_);
