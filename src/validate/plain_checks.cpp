@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
+#include <system_error>
+#include <thread>
 
 namespace nurbsub::validate_detail {
 namespace {
@@ -222,6 +225,249 @@ ZeroAreaResult zero_area_faces(const Mesh& m, double rel_tol) {
     if (a == 0.0 || a < r.tolerance) r.faces.push_back(f.idx());
   }
   return r;
+}
+
+namespace {
+
+// What one thread finds over a range of vertices and then a range of faces; the ranges are
+// contiguous and in order, so the lists join sorted.
+struct ScanPart {
+  bool ok = true;
+  std::vector<int> non_finite, non_manifold, non_quads, zero_area, border;
+  OpenMesh::Vec3d lo{std::numeric_limits<double>::infinity()};
+  OpenMesh::Vec3d hi{-std::numeric_limits<double>::infinity()};
+  bool any = false;
+  long long around = 0, visited = 0;
+};
+
+// Pass 1, vertices [v0, v1): finite coordinates and the bounding box of the finite ones; a
+// halfedge leaving each vertex, and the cycle h -> opposite(next(h)) through the incoming one.
+// Pass 2 shows that this map keeps the target and is one to one, so the cycles of different
+// vertices are disjoint, and they hold every halfedge exactly when their lengths add up to the
+// number of halfedges (CGAL's vertex-cycle test). An umbrella meeting the border more than
+// once is a pinched (non-manifold) vertex.
+void scan_vertices(const Mesh& m, int v0, int v1, ScanPart& r) {
+  const int nh = int(m.n_halfedges());
+  auto hin = [nh](HH h) { return h.idx() >= 0 && h.idx() < nh; };
+  const Mesh::Point* pts = m.points();
+  // The walk is a chain of dependent loads: its first record is prefetched 16 vertices ahead,
+  // and the second 8 ahead (read from the first, in cache by then).
+  constexpr int kAhead = 16;
+  for (int v = v0; v < v1; ++v) {
+    if (v + kAhead < v1) {
+      const HH ahead = m.halfedge_handle(VH(v + kAhead));
+      if (hin(ahead)) __builtin_prefetch(&m.halfedge(ahead));
+    }
+    if (v + kAhead / 2 < v1) {
+      const HH ahead = m.halfedge_handle(VH(v + kAhead / 2));
+      if (hin(ahead)) {
+        const HH n = m.next_halfedge_handle(m.opposite_halfedge_handle(ahead));
+        if (hin(n)) __builtin_prefetch(&m.halfedge(n));
+      }
+    }
+    const Mesh::Point& p = pts[v];
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+      r.non_finite.push_back(v);
+    } else {
+      r.lo.minimize(p);
+      r.hi.maximize(p);
+      r.any = true;
+    }
+    const HH out = m.halfedge_handle(VH(v));
+    const HH in = m.opposite_halfedge_handle(out);
+    if (!hin(out) || m.to_vertex_handle(in) != VH(v)) {  // isolated, or a link out of range
+      r.ok = false;
+      return;
+    }
+    HH h = in;
+    int border = 0;
+    do {
+      if (!m.face_handle(h).is_valid()) ++border;
+      const HH n = m.next_halfedge_handle(h);
+      if (!hin(n) || ++r.around > nh) {
+        r.ok = false;
+        return;
+      }
+      h = m.opposite_halfedge_handle(n);
+    } while (h != in);
+    if (border > 1) r.non_manifold.push_back(v);
+  }
+}
+
+// Pass 2, faces [f0, f1): each face's cycle, with the local conditions of is_valid_polygon_mesh
+// on its halfedges and on the border halfedges opposite them. Every halfedge is then visited
+// once at most (a halfedge of a cycle has that cycle's face; a border halfedge has one
+// opposite), and all of them exactly when the count reaches the number of halfedges (CGAL's
+// face-cycle test). Also the sides of each face and its vector area as face_vector_area
+// computes it (corners from target(halfedge(f)) on, as fv_range visits them).
+void scan_faces(const Mesh& m, int f0, int f1, double tolerance, ScanPart& r) {
+  const int nv = int(m.n_vertices()), nh = int(m.n_halfedges());
+  auto hin = [nh](HH h) { return h.idx() >= 0 && h.idx() < nh; };
+  const Mesh::Point* pts = m.points();
+  auto local_ok = [&](HH h, FH f) {
+    const HH n = m.next_halfedge_handle(h);
+    const VH t = m.to_vertex_handle(h);
+    if (!hin(n) || t.idx() < 0 || t.idx() >= nv) return false;
+    const HH nn = m.next_halfedge_handle(n), o = m.opposite_halfedge_handle(h);
+    return hin(nn) && m.prev_halfedge_handle(n) == h &&            // next and prev inverse
+           m.to_vertex_handle(m.opposite_halfedge_handle(n)) == t &&  // target(h) == source(next h)
+           m.face_handle(n) == f && m.face_handle(o) != f &&          // one face per cycle, two sides
+           m.to_vertex_handle(o) != t && n != h && nn != h &&         // no loop, at least a triangle
+           m.to_vertex_handle(n) != t && m.to_vertex_handle(nn) != t;
+  };
+  // 4 tolerance^2 with a margin far above the roundings of the square root, when it is a
+  // normal number (else the shortcut is off).
+  const double t2 = 4 * tolerance * tolerance * (1 + 1e-9);
+  const double quick_above = tolerance == 0 ? 0.0
+                             : t2 >= 1e3 * std::numeric_limits<double>::min() && std::isfinite(t2)
+                                 ? t2
+                                 : std::numeric_limits<double>::infinity();
+  constexpr int kAhead = 16;  // faces: the cycle's first record is prefetched this far ahead
+  for (int fi = f0; fi < f1; ++fi) {
+    if (fi + kAhead < f1) {
+      const HH ahead = m.halfedge_handle(FH(fi + kAhead));
+      if (hin(ahead)) __builtin_prefetch(&m.halfedge(ahead));
+    }
+    const FH f(fi);
+    const HH h0 = m.halfedge_handle(f);
+    if (!hin(h0) || m.face_handle(h0) != f) {
+      r.ok = false;
+      return;
+    }
+    HH h = h0;
+    int sides = 0;
+    OpenMesh::Vec3d sum(0, 0, 0), p0(0, 0, 0), prev(0, 0, 0);
+    do {
+      if (!local_ok(h, f) || ++r.visited > nh) {
+        r.ok = false;
+        return;
+      }
+      const HH o = m.opposite_halfedge_handle(h);
+      if (!m.face_handle(o).is_valid()) {
+        if (!local_ok(o, FH()) || ++r.visited > nh) {
+          r.ok = false;
+          return;
+        }
+        r.border.push_back(o.idx());
+      }
+      const OpenMesh::Vec3d q = pts[m.to_vertex_handle(h).idx()];
+      if (sides == 0) p0 = q;
+      else sum += OpenMesh::cross(prev - p0, q - p0);
+      prev = q;
+      ++sides;
+      h = m.next_halfedge_handle(h);
+    } while (h != h0);
+    if (sides != 4) r.non_quads.push_back(fi);
+    // The norm (a square root) only where the squared norm does not settle it: above
+    // quick_above, 0.5 * |sum| >= tolerance whatever the rounding.
+    const double sq = sum.sqrnorm();
+    if (sq > quick_above) continue;
+    const double a = 0.5 * std::sqrt(sq);
+    if (!std::isnan(a) && (a == 0.0 || a < tolerance)) r.zero_area.push_back(fi);
+  }
+}
+
+// Runs part(k, parts[k]) for k = 0 .. parts.size() - 1, the last on this thread, and any part
+// whose thread cannot be started (a process at its thread limit) on this thread too.
+template <class F>
+void run_parts(std::vector<ScanPart>& parts, F part) {
+  std::vector<std::thread> threads;
+  std::vector<std::size_t> here;
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) {
+    try {
+      threads.emplace_back([&, k] { part(k, parts[k]); });
+    } catch (const std::system_error&) {
+      here.push_back(k);
+    }
+  }
+  for (std::size_t k : here) part(k, parts[k]);
+  part(parts.size() - 1, parts.back());
+  for (std::thread& t : threads) t.join();
+}
+
+void append(std::vector<int>& to, const std::vector<int>& from) { to.insert(to.end(), from.begin(), from.end()); }
+
+}  // namespace
+
+PolygonMeshScan scan_polygon_mesh(const Mesh& m, double rel_tol) {
+  PolygonMeshScan r;
+  const int nv = int(m.n_vertices()), nf = int(m.n_faces()), nh = int(m.n_halfedges());
+  if (count_deleted(m) > 0) return r;
+  // Large meshes are scanned by two threads (each pass reads the whole halfedge array; the
+  // passes only read the mesh).
+  const unsigned hw = std::thread::hardware_concurrency();
+  const std::size_t n_parts = nh >= (1 << 20) && hw >= 2 ? 2 : 1;
+  auto bound = [&](int n, std::size_t k) { return int(std::int64_t(n) * std::int64_t(k) / std::int64_t(n_parts)); };
+
+  std::vector<ScanPart> parts(n_parts);
+  run_parts(parts, [&](std::size_t k, ScanPart& p) { scan_vertices(m, bound(nv, k), bound(nv, k + 1), p); });
+  long long around = 0;
+  OpenMesh::Vec3d lo(std::numeric_limits<double>::infinity());
+  OpenMesh::Vec3d hi(-std::numeric_limits<double>::infinity());
+  bool any = false;
+  for (const ScanPart& p : parts) {
+    if (!p.ok) return r;
+    around += p.around;
+    append(r.non_finite, p.non_finite);
+    append(r.non_manifold, p.non_manifold);
+    if (p.any) {
+      lo.minimize(p.lo);
+      hi.maximize(p.hi);
+      any = true;
+    }
+  }
+  if (around != nh) return r;
+  r.zero_area.tolerance = rel_tol * (any ? (hi - lo).sqrnorm() : 0.0);
+
+  for (ScanPart& p : parts) p.visited = 0;
+  run_parts(parts, [&](std::size_t k, ScanPart& p) {
+    scan_faces(m, bound(nf, k), bound(nf, k + 1), r.zero_area.tolerance, p);
+  });
+  long long visited = 0;
+  for (const ScanPart& p : parts) {
+    if (!p.ok) return r;
+    visited += p.visited;
+    append(r.non_quads, p.non_quads);
+    append(r.zero_area.faces, p.zero_area);
+    append(r.border_halfedges, p.border);
+  }
+  if (visited != nh) return r;
+  std::sort(r.border_halfedges.begin(), r.border_halfedges.end());
+  r.valid = true;
+  return r;
+}
+
+std::vector<int> boundary_edges_of(const std::vector<int>& border) {
+  std::vector<int> out;
+  out.reserve(border.size());
+  for (int h : border) out.push_back(h >> 1);  // OpenMesh: edge e holds halfedges 2e and 2e+1
+  sort_unique(out);
+  return out;
+}
+
+std::vector<int> boundary_loop_representatives_of(const Mesh& m, const std::vector<int>& border) {
+  std::vector<char> visited(border.size(), 0);
+  std::vector<int> reps;
+  auto slot = [&](HH h) {
+    auto it = std::lower_bound(border.begin(), border.end(), h.idx());
+    return it != border.end() && *it == h.idx() ? std::size_t(it - border.begin()) : border.size();
+  };
+  for (std::size_t k = 0; k < border.size(); ++k) {
+    if (visited[k]) continue;
+    int rep = std::numeric_limits<int>::max();
+    std::size_t s = k;
+    // In a valid mesh next() of a border halfedge is a border halfedge, so the walk stays in
+    // the list and closes; the bound is for safety.
+    for (std::size_t steps = 0; s < border.size() && !visited[s] && steps <= border.size(); ++steps) {
+      visited[s] = 1;
+      const HH h(border[s]);
+      rep = std::min(rep, edge_id(m, h));
+      s = slot(m.next_halfedge_handle(h));
+    }
+    reps.push_back(rep);
+  }
+  std::sort(reps.begin(), reps.end());
+  return reps;
 }
 
 int count_vertices(const Mesh& m) {
