@@ -1,5 +1,6 @@
 // The shipped rules at extraordinary vertices.
 #include <array>
+#include <cmath>
 #include <sstream>
 
 #include "nurbsub/kernel/errors.hpp"
@@ -96,7 +97,57 @@ class BoundedCurvature final : public EvRule {
   }
 };
 
+class Multipliers final : public EvRule {
+ public:
+  Multipliers(std::vector<ValenceMultipliers> e, std::string name)
+      : entries_(std::move(e)), name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  void check(int degree, int /*valence*/) const override {
+    if (degree % 2 == 0)
+      throw InputError("the " + name_ + " rule is for odd degrees (got degree " +
+                       std::to_string(degree) + ")");
+  }
+  double multiplier(const EvTerm& t) const override {
+    const ValenceMultipliers* r = find(t.source_valence);
+    if (!r) return 1.0;
+    switch (t.relation) {
+      case EvRelation::self: return r->alpha;
+      case EvRelation::edge: return r->beta;
+      case EvRelation::diagonal: return r->gamma;
+    }
+    return 1.0;
+  }
+  bool has_final_stage(int /*degree*/) const override {
+    const ValenceMultipliers* r = find(3);
+    return r && !std::isnan(r->zeta);
+  }
+  void final_row(const EvRowContext& ctx, Row& row) const override {
+    if (ctx.target_valence != 3) return;
+    const ValenceMultipliers* r = find(3);
+    if (!r || std::isnan(r->zeta)) return;
+    const double zeta = r->zeta, th = ctx.theta;
+    row.clear();
+    row.push_back({ctx.target, th});
+    for (Index e : ctx.edge_neighbours) row.push_back({e, (1 - th) * (1 - zeta) / 3});
+    for (Index f : ctx.prior_diagonal_neighbours) row.push_back({f, (1 - th) * zeta / 3});
+  }
+
+ private:
+  const ValenceMultipliers* find(int valence) const {
+    for (const auto& r : entries_)
+      if (r.valence == valence) return &r;
+    return nullptr;
+  }
+  std::vector<ValenceMultipliers> entries_;
+  std::string name_;
+};
+
 }  // namespace
+
+std::shared_ptr<const EvRule> multiplier_rule(std::vector<ValenceMultipliers> entries,
+                                              std::string name) {
+  return std::make_shared<Multipliers>(std::move(entries), std::move(name));
+}
 
 std::shared_ptr<const EvRule> unmodified_rule() { return std::make_shared<Unmodified>(); }
 std::shared_ptr<const EvRule> catmull_clark_rule() { return std::make_shared<CatmullClark>(); }

@@ -4,6 +4,7 @@
 // multipliers while it builds each stage's weight table, lets it rewrite the rows it wants, and
 // asks it for an optional final stage. docs/quad-meshes.md explains the hooks, and
 // tests/quad/custom_rule_test.cpp is a worked example of a rule written outside the library.
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -73,6 +74,20 @@ std::shared_ptr<const EvRule> catmull_clark_rule();
 // and Table 2 (zeta for the valence-3 final stage, d = 3 .. 13); other valences and degrees
 // are refused (their numbers are in the paper's auxiliary material, not available here).
 std::shared_ptr<const EvRule> bounded_curvature_rule();
+
+// Caller-given bounded-curvature multipliers (EXTRAORDINARY.md Section 2.7-2.8) for one
+// valence: alpha (target the EV itself), beta (edge neighbour), gamma (diagonal), in every stage
+// of the level; zeta (valence 3 only) turns on the final stage v' = theta v + (1 - theta)(1 -
+// zeta)/3 sum e_i + (1 - theta) zeta/3 sum f_i. NaN zeta: no final stage.
+struct ValenceMultipliers {
+  int valence = 4;
+  double alpha = 1, beta = 1, gamma = 1;
+  double zeta = std::numeric_limits<double>::quiet_NaN();
+};
+// A rule with these multipliers for the listed valences and 1 (the unmodified rule) for every
+// other valence; odd degrees only (check() refuses even ones). The analysis layer's tuner uses it.
+std::shared_ptr<const EvRule> multiplier_rule(std::vector<ValenceMultipliers> entries,
+                                              std::string name = "multipliers");
 
 // "unmodified", "catmull-clark", "bounded-curvature"; UsageError naming the choices otherwise.
 std::shared_ptr<const EvRule> ev_rule_from_string(const std::string& name);

@@ -1,0 +1,112 @@
+// The characteristic map's control net and its checks (characteristic_map.hpp).
+#include "nurbsub/analysis/characteristic_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace nurbsub {
+namespace {
+
+using C = std::complex<double>;
+
+double cross(C a, C b) { return a.real() * b.imag() - a.imag() * b.real(); }
+
+// Orientation of segments: whether closed segments ab and cd meet.
+int orient(C a, C b, C c, double tol) {
+  const double v = cross(b - a, c - a);
+  return v > tol ? 1 : v < -tol ? -1 : 0;
+}
+bool on_segment(C a, C b, C p) {
+  return std::min(a.real(), b.real()) <= p.real() && p.real() <= std::max(a.real(), b.real()) &&
+         std::min(a.imag(), b.imag()) <= p.imag() && p.imag() <= std::max(a.imag(), b.imag());
+}
+bool segments_meet(C a, C b, C c, C d, double tol) {
+  const int o1 = orient(a, b, c, tol), o2 = orient(a, b, d, tol), o3 = orient(c, d, a, tol),
+            o4 = orient(c, d, b, tol);
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+  if (o1 == 0 && on_segment(a, b, c)) return true;
+  if (o2 == 0 && on_segment(a, b, d)) return true;
+  if (o3 == 0 && on_segment(c, d, a)) return true;
+  if (o4 == 0 && on_segment(c, d, b)) return true;
+  return false;
+}
+
+}  // namespace
+
+CharacteristicMap characteristic_map(const SubdivisionMatrix& m) {
+  const EvSpectrum sp = ev_spectrum(m);
+  const int n = m.valence, P = m.per_sector, c = m.centre, R = m.rings;
+  Eigen::VectorXcd v = sp.blocks[1].vectors.col(0);
+  CharacteristicMap cm;
+  cm.points.assign(std::size_t(m.size()), C(0, 0));
+  auto at = [&](int k, int i, int j) -> int {
+    k = ((k % n) + n) % n;
+    if (c) {  // positions i = 1..R, j = 0..R; (0, j) is (j, 0) of the next sector
+      if (i == 0 && j == 0) return 0;
+      if (i == 0) return c + ((k + 1) % n) * P + (j - 1) * (R + 1);
+      return c + k * P + (i - 1) * (R + 1) + j;
+    }
+    return k * P + i * (R + 1) + j;
+  };
+  // Phase: sector 0's first ring point on the positive real axis.
+  const C ref = v[at(0, 1, 0) - c];
+  if (std::abs(ref) > 0) v *= std::abs(ref) / ref;
+  for (int k = 0; k < n; ++k) {
+    const C w = std::polar(1.0, 2 * std::numbers::pi * k / n);
+    for (int p = 0; p < P; ++p) cm.points[std::size_t(c + k * P + p)] = w * v[p];
+  }
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < R; ++i)
+      for (int j = 0; j < R; ++j)
+        cm.cells.push_back({at(k, i, j), at(k, i + 1, j), at(k, i + 1, j + 1), at(k, i, j + 1)});
+    if (!c) {
+      // The strip across the face's k-th edge, between sector k's j axis and sector k + 1's i
+      // axis.
+      for (int j = 0; j < R; ++j)
+        cm.cells.push_back({at(k + 1, j, 0), at(k, 0, j), at(k, 0, j + 1), at(k + 1, j + 1, 0)});
+    }
+  }
+  if (!c) {
+    std::vector<int> face;
+    for (int k = 0; k < n; ++k) face.push_back(at(k, 0, 0));
+    cm.cells.push_back(face);
+  }
+  for (int k = 0; k < n; ++k) {
+    for (int j = 0; j <= R; ++j) cm.boundary.push_back(at(k, R, j));
+    for (int i = R - 1; i >= (c ? 1 : 0); --i) cm.boundary.push_back(at(k, i, R));
+  }
+  // Checks, with a tolerance relative to the net's size.
+  double scale = 0;
+  for (C z : cm.points) scale = std::max(scale, std::abs(z));
+  const double tol = 1e-12 * scale * scale;
+  int sign = 0;
+  bool mixed = false;
+  for (const auto& cell : cm.cells) {
+    const std::size_t q = cell.size();
+    for (std::size_t a = 0; a < q; ++a) {
+      const C p = cm.points[std::size_t(cell[a])];
+      const C nx = cm.points[std::size_t(cell[(a + 1) % q])];
+      const C pv = cm.points[std::size_t(cell[(a + q - 1) % q])];
+      const double x = cross(nx - p, pv - p);
+      const int s = x > tol ? 1 : x < -tol ? -1 : 0;
+      if (s == 0 || (sign != 0 && s != sign)) mixed = true;
+      if (sign == 0) sign = s;
+    }
+  }
+  cm.regular = !mixed && sign != 0;
+  cm.orientation = cm.regular ? sign : 0;
+  bool simple = true;
+  const std::size_t B = cm.boundary.size();
+  for (std::size_t a = 0; a < B && simple; ++a)
+    for (std::size_t b = a + 1; b < B && simple; ++b) {
+      if (b == a + 1 || (a == 0 && b + 1 == B)) continue;  // neighbours share a corner
+      const C p0 = cm.points[std::size_t(cm.boundary[a])], p1 = cm.points[std::size_t(cm.boundary[(a + 1) % B])];
+      const C q0 = cm.points[std::size_t(cm.boundary[b])], q1 = cm.points[std::size_t(cm.boundary[(b + 1) % B])];
+      if (segments_meet(p0, p1, q0, q1, tol)) simple = false;
+    }
+  cm.injective = cm.regular && simple && B >= 3;
+  return cm;
+}
+
+}  // namespace nurbsub

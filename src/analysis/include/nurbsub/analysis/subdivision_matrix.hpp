@@ -1,0 +1,121 @@
+#pragma once
+// The subdivision matrix around an isolated extraordinary vertex (odd degree) or extraordinary
+// face (even degree, the uniform dual scheme), read off the quad path (plan_quad_level) by
+// position on a closed sector mesh, with the invariance of the neighbourhood checked; its
+// Fourier blocks, eigen-structure (lambda, mu0, mu2) and limit stencils. EXTRAORDINARY.md
+// Section 3 is the background; docs/analysis.md defines every quantity precisely.
+#include <Eigen/Dense>
+#include <array>
+#include <complex>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nurbsub/quad/ev_rule.hpp"
+#include "nurbsub/quad/quad_mesh.hpp"
+#include "nurbsub/quad/topology.hpp"
+
+namespace nurbsub {
+
+// A closed all-quad mesh (topology and uniform knots, interval 1, midpoints) with an isolated
+// vertex `ev` of valence n: a spinning top (a cylinder of 2n vertices around, capped at each
+// end by a pole of valence n; the cap rings alternate valences 3 and 4) refined linearly
+// `spread_levels` times, so that the other extraordinary vertices are 2^spread_levels edges
+// from `ev`. n >= 3.
+struct SectorMesh {
+  PolyTopology topology;
+  EdgeKnots knots;
+  Index ev = 0;
+  int valence = 0;
+  std::vector<std::array<double, 3>> points;  // a geometric embedding (unit cylinder), for tests
+};
+SectorMesh sector_mesh(int valence, int spread_levels);
+
+struct SchemeOptions {
+  int degree = 3;
+  int valence = 5;
+  std::shared_ptr<const EvRule> rule;  // null: default_ev_rule(degree)
+  // Rings of the neighbourhood; 0: the smallest invariant one, R = (d - 1)/2 for odd d
+  // (2 at valence 3 when the rule has a final stage), d/2 - 1 for even d.
+  int rings = 0;
+};
+
+// The vertices around an EV x by position: x itself, then sector by sector (sector k between
+// the k-th and (k+1)-th edge out of x, starting at `first` and turning as PolyTopology::rotate),
+// positions (i, j) with i = 1..R along the k-th edge, j = 0..R across (position (0, j) of
+// sector k is (j, 0) of sector k + 1). Throws InputError when the R-ring is not regular.
+std::vector<Index> ev_neighbourhood(const PolyTopology& t, Index first_halfedge, int rings);
+// The vertices around an n-gon face by position: sector k is the quadrant at the face's k-th
+// corner c_k (corner of halfedge first + k), positions (i, j), i, j = 0..r, (0, 0) = c_k, i
+// along the corner's first outward edge (whose face is diagonal to the face), j along the
+// second (beside the face's k-th edge).
+std::vector<Index> face_neighbourhood(const PolyTopology& t, Index first_halfedge, int rings);
+
+struct SubdivisionMatrix {
+  int degree = 3, valence = 5, rings = 1;
+  std::string rule;
+  bool face_centred = false;  // even degree: around an extraordinary face, no centre point
+  // Rows and columns: the centre (odd degree only) at 0, then sector k's positions at
+  // centre + k * per_sector + p, position p = (i, j) as `positions` lists them.
+  int centre = 1, per_sector = 0;
+  std::vector<std::array<int, 2>> positions;
+  Eigen::MatrixXd S;
+  // The checks made while reading it: largest |row sum - 1|, and the largest weight a
+  // neighbourhood row puts outside the neighbourhood (0 up to rounding: invariant).
+  double row_sum_error = 0, outside_weight = 0;
+  int spread_levels = 0;  // of the sector mesh it was read from
+  Index size() const { return S.rows(); }
+};
+
+// Reads the matrix off the quad path on sector_mesh(valence, L) with L the smallest spread that
+// keeps the neighbourhood invariant (tried upwards); throws InputError when no spread up to 6
+// does (more rings than the mesh holds) or the rule refuses.
+SubdivisionMatrix subdivision_matrix(const SchemeOptions& opt);
+// The same on a given sector mesh (tests: the mesh the quad path is compared on).
+SubdivisionMatrix subdivision_matrix(const SectorMesh& m, const SchemeOptions& opt);
+
+// The sector rotation as a permutation matrix on the neighbourhood (sector k -> k + 1).
+Eigen::MatrixXd rotation_matrix(const SubdivisionMatrix& m);
+
+// Fourier block of frequency k (0 <= k < n): with C_s(p, q) = S(sector 0 position p, sector s
+// position q), B_k = sum_s C_s omega^(k s), omega = exp(2 pi i / n); block 0 has the centre in
+// front (its row and the column of sums over the sectors). S v = mu v for v = (omega^(k a) u_p)
+// iff B_k u = mu u.
+Eigen::MatrixXcd fourier_block(const SubdivisionMatrix& m, int k);
+
+struct BlockSpectrum {
+  int frequency = 0;
+  Eigen::VectorXcd values;   // by decreasing modulus
+  Eigen::MatrixXcd vectors;  // right eigenvectors of the block, columns in the same order
+};
+
+struct EvSpectrum {
+  std::vector<BlockSpectrum> blocks;  // frequencies 0 .. n/2
+  // All eigenvalues of S with multiplicity (blocks 0 < k < n/2 count twice, as k and n - k
+  // have conjugate blocks), by decreasing modulus.
+  std::vector<std::complex<double>> values;
+  double lambda = 0;  // leading eigenvalue of block 1 (subdominant)
+  // mu0: the largest-modulus eigenvalue of block 0 after the eigenvalue 1 (the constant
+  // eigenvector), NaN when block 0 has no second eigenvalue (d = 2). mu2: the leading
+  // eigenvalue of block 2 for n >= 4; at n = 3 frequency 2 is frequency -1, so mu2 is block 1's
+  // second eigenvalue by modulus.
+  double mu0 = 0, mu2 = 0;
+  double residual0() const { return lambda * lambda - mu0; }
+  double residual2() const { return lambda * lambda - mu2; }
+};
+EvSpectrum ev_spectrum(const SubdivisionMatrix& m);
+
+// The limit stencil at the centre from the left eigenvector of the eigenvalue 1 (weights sum to
+// 1): `centre` (odd degree; 0 for even), `sector[p]` the weight of position p in each sector.
+// Tangent stencils from block 1's left eigenvector of lambda: the limit tangents are
+// sum t1 P and sum t2 P (full-length vectors over the neighbourhood; defined up to scale).
+struct LimitStencil {
+  double centre = 0;
+  std::vector<double> sector;
+  Eigen::VectorXd full;                // over the whole neighbourhood
+  Eigen::VectorXd tangent1, tangent2;  // over the whole neighbourhood
+};
+LimitStencil limit_stencil(const SubdivisionMatrix& m);
+
+}  // namespace nurbsub

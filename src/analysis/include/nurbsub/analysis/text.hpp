@@ -1,0 +1,27 @@
+#pragma once
+// Text producers for the analysis (the caller writes them, e.g. with formats' write_output):
+// MatrixMarket, the `nurbsub analyze --json` and `nurbsub tune --json` objects, and the
+// characteristic map as SVG and OBJ.
+#include <string>
+
+#include "nurbsub/analysis/characteristic_map.hpp"
+#include "nurbsub/analysis/subdivision_matrix.hpp"
+#include "nurbsub/analysis/tune.hpp"
+
+namespace nurbsub {
+
+// "%%MatrixMarket matrix coordinate real general", 1-based, every nonzero, 17 digits.
+std::string matrix_market(const SubdivisionMatrix& m);
+// {"degree","valence","rule","size","eigenvalues","lambda","mu0","mu2",
+//  "characteristic_map":{"regular","injective"},"limit_stencil":{"center","edge","face"}, ...}
+// (docs/analysis.md lists every key).
+std::string analysis_json(const SubdivisionMatrix& m, const EvSpectrum& sp, const LimitStencil& ls,
+                          const CharacteristicMap& cm);
+std::string analysis_text(const SubdivisionMatrix& m, const EvSpectrum& sp, const LimitStencil& ls,
+                          const CharacteristicMap& cm);
+std::string tune_json(const TuneOptions& opt, const TuneResult& r);
+std::string tune_text(const TuneOptions& opt, const TuneResult& r);
+std::string characteristic_map_svg(const CharacteristicMap& cm);
+std::string characteristic_map_obj(const CharacteristicMap& cm);
+
+}  // namespace nurbsub
