@@ -76,6 +76,11 @@ CharacteristicMap characteristic_map(const SubdivisionMatrix& m) {
     for (int j = 0; j <= R; ++j) cm.boundary.push_back(at(k, R, j));
     for (int i = R - 1; i >= (c ? 1 : 0); --i) cm.boundary.push_back(at(k, i, R));
   }
+  check_characteristic_net(cm);
+  return cm;
+}
+
+void check_characteristic_net(CharacteristicMap& cm) {
   // Checks, with a tolerance relative to the net's size.
   double scale = 0;
   for (C z : cm.points) scale = std::max(scale, std::abs(z));
@@ -106,7 +111,6 @@ CharacteristicMap characteristic_map(const SubdivisionMatrix& m) {
       if (segments_meet(p0, p1, q0, q1, tol)) simple = false;
     }
   cm.injective = cm.regular && simple && B >= 3;
-  return cm;
 }
 
 }  // namespace nurbsub

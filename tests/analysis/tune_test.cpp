@@ -5,6 +5,10 @@
 
 #include <array>
 #include <cmath>
+#include <utility>
+#include <vector>
+
+#include "nurbsub/kernel/errors.hpp"
 
 #include "nurbsub/analysis/subdivision_matrix.hpp"
 #include "nurbsub/analysis/tune.hpp"
@@ -26,13 +30,61 @@ const std::array<Published, 5> kTable1{{
 }};
 constexpr std::array<double, 4> kZeta{0.0013, 0.0813, 0.1915, 0.3537};
 
-TEST(AnalysisTune, Explore) {
+// Published digits: a relative tolerance, widened to half a unit in the last printed digit
+// (0.0343 has three significant digits).
+double allowed(double published, double rel, double last_digit) {
+  return std::max(rel * std::abs(published), 0.5 * last_digit + 1e-9);
+}
+
+TEST(AnalysisTune, PublishedGammaGivesPublishedBetaAndAlpha) {
   for (const auto& row : kTable1)
-    for (int c = 0; c < 4; ++c) {
-      const int d = 3 + 2 * c;
-      const TuneResult r = tune_multipliers({.degree = d, .valence = row.n, .gamma = row.gamma[std::size_t(c)]});
-      std::printf("n %d d %d alpha %.6g (%.6g, rel %.2e) beta %.6g (%.6g, rel %.2e) zeta %.5g evals %d\n", row.n, d, r.alpha, row.alpha[c], std::abs(r.alpha / row.alpha[c] - 1), r.beta, row.beta[c], std::abs(r.beta / row.beta[c] - 1), r.zeta ? *r.zeta : -1.0, r.evaluations);
+    for (std::size_t c = 0; c < 4; ++c) {
+      const int d = 3 + 2 * int(c);
+      SCOPED_TRACE("n " + std::to_string(row.n) + ", d " + std::to_string(d));
+      const TuneResult r = tune_multipliers({.degree = d, .valence = row.n, .gamma = row.gamma[c]});
+      EXPECT_EQ(r.gamma, row.gamma[c]);
+      EXPECT_NEAR(r.beta, row.beta[c], allowed(row.beta[c], 3e-4, 1e-4));
+      // Alpha: 5 significant digits in the table.
+      const double alpha_digit = row.alpha[c] >= 100 ? 1e-2 : row.alpha[c] >= 10 ? 1e-3 : 1e-4;
+      EXPECT_NEAR(r.alpha, row.alpha[c], allowed(row.alpha[c], 1e-4, row.n == 3 ? 0 : alpha_digit));
+      if (row.n == 3) {
+        ASSERT_TRUE(r.zeta.has_value());
+        EXPECT_NEAR(*r.zeta, kZeta[c], 1e-4);
+      } else {
+        EXPECT_FALSE(r.zeta.has_value());
+      }
+      const double l2 = r.lambda * r.lambda;
+      EXPECT_NEAR(r.mu0, l2, 1e-10 * l2);
+      EXPECT_NEAR(r.mu2, l2, 1e-10 * l2);
     }
+}
+
+// The default criterion beta = gamma: its multipliers give lambda^2 = mu0 = mu2, checked on a
+// matrix built afresh from the multipliers.
+TEST(AnalysisTune, BetaEqualsGammaSolvesTheConditions) {
+  for (const auto& [d, n] : std::vector<std::pair<int, int>>{{3, 7}, {5, 3}, {7, 12}, {11, 5}, {3, 30}}) {
+    SCOPED_TRACE("d " + std::to_string(d) + ", n " + std::to_string(n));
+    const TuneResult r = tune_multipliers({.degree = d, .valence = n, .gamma = {}});
+    EXPECT_EQ(r.beta, r.gamma);
+    ValenceMultipliers vm{.valence = n, .alpha = r.alpha, .beta = r.beta, .gamma = r.gamma};
+    if (r.zeta) vm.zeta = *r.zeta;
+    const EvSpectrum sp = ev_spectrum(subdivision_matrix({.degree = d, .valence = n, .rule = multiplier_rule({vm})}));
+    const double l2 = sp.lambda * sp.lambda;
+    EXPECT_NEAR(sp.mu0, l2, 1e-9 * l2);
+    EXPECT_NEAR(sp.mu2, l2, 1e-9 * l2);
+    EXPECT_NEAR(sp.lambda, r.lambda, 1e-14);
+  }
+}
+
+TEST(AnalysisTune, Refusals) {
+  EXPECT_THROW(tune_multipliers({.degree = 4, .valence = 5, .gamma = {}}), InputError);
+  EXPECT_THROW(tune_multipliers({.degree = 3, .valence = 2, .gamma = {}}), InputError);
+  EXPECT_THROW(tune_multipliers({.degree = 3, .valence = 5, .gamma = -1.0}), InputError);
+  const TuneResult four = tune_multipliers({.degree = 5, .valence = 4, .gamma = {}});
+  EXPECT_EQ(four.alpha, 1.0);
+  EXPECT_EQ(four.beta, 1.0);
+  EXPECT_NEAR(four.lambda, 0.5, 1e-13);  // the regular scheme: 1, 1/2, 1/4
+  EXPECT_NEAR(four.mu2, 0.25, 1e-13);
 }
 
 }  // namespace

@@ -23,4 +23,8 @@ struct CharacteristicMap {
 };
 CharacteristicMap characteristic_map(const SubdivisionMatrix& m);
 
+// The checks alone, on points, cells and boundary as given (sets regular, injective,
+// orientation): for nets made elsewhere, and for tests.
+void check_characteristic_net(CharacteristicMap& cm);
+
 }  // namespace nurbsub
