@@ -56,6 +56,26 @@ struct KnotsArgs {
   DegreeArgs degree;
 };
 
+// `analyze`: the subdivision matrix around an EV and its eigen-structure (docs/analysis.md).
+struct AnalyzeArgs {
+  int degree = 3, valence = 5, rings = 0;
+  std::optional<std::string> ev_rule;
+  bool json = false;
+  std::optional<std::string> matrix, characteristic_map;  // .mtx; .svg or .obj
+};
+
+// `tune`: bounded-curvature multipliers for one degree and valence, or (--table) the whole
+// table the quad layer's bounded-curvature rule uses, as C++ source.
+struct TuneArgs {
+  int degree = 3, valence = 5;
+  std::optional<double> gamma;
+  bool json = false;
+  bool table = false;
+  int max_degree = 15, max_valence = 30;
+};
+
+int run_analyze(const AnalyzeArgs& a);
+int run_tune(const TuneArgs& a);
 int run_subdivide(const SubdivideArgs& a);
 int run_convert(const Files& f, const DegreeArgs& d);
 int run_info(const Files& f, const DegreeArgs& d);

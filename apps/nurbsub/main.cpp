@@ -169,6 +169,42 @@ int main(int argc, char** argv) {
   add_format_options(k, kn.files, true);
   add_degree_options(k, kn.degree);
 
+  AnalyzeArgs an;
+  auto* an_cmd = app.add_subcommand("analyze", "Subdivision matrix around an extraordinary vertex of valence N: "
+                                               "eigenvalues, lambda, mu0, mu2, limit stencil, characteristic map");
+  an_cmd->add_option("--degree", an.degree, "Degree (odd: the per-face rules; even: the uniform dual scheme)")
+      ->required()
+      ->check(CLI::Range(2, kMaxDegree));
+  an_cmd->add_option("--valence", an.valence, "Valence of the extraordinary vertex (3 .. 64)")
+      ->required()
+      ->check(CLI::Range(3, 64));
+  an_cmd->add_option_function<std::string>("--ev-rule", [&an](const std::string& x) { an.ev_rule = x; },
+                                           "Rule at the EV: unmodified, catmull-clark, bounded-curvature "
+                                           "(default: catmull-clark at degree 3, unmodified otherwise)");
+  an_cmd->add_option("--rings", an.rings, "Rings of the neighbourhood (default: the smallest invariant one)")
+      ->check(CLI::Range(1, 16));
+  an_cmd->add_flag("--json", an.json, "Print one JSON object on standard output");
+  an_cmd->add_option_function<std::string>("--matrix", [&an](const std::string& x) { an.matrix = x; },
+                                           "Write the matrix in MatrixMarket form (.mtx)");
+  an_cmd->add_option_function<std::string>("--characteristic-map",
+                                           [&an](const std::string& x) { an.characteristic_map = x; },
+                                           "Write the characteristic map's control net (.svg picture or .obj mesh)");
+
+  TuneArgs tu;
+  auto* tu_cmd = app.add_subcommand("tune", "Bounded-curvature multipliers alpha, beta, gamma (zeta at valence 3) "
+                                            "giving lambda^2 = mu0 = mu2");
+  tu_cmd->add_option("--degree", tu.degree, "Odd degree")->check(CLI::Range(3, kMaxDegree));
+  tu_cmd->add_option("--valence", tu.valence, "Valence (3 .. 64)")->check(CLI::Range(3, 64));
+  tu_cmd->add_option_function<double>("--gamma", [&tu](double g) { tu.gamma = g; },
+                                      "Fix gamma (default: the criterion beta = gamma)")
+      ->check(CLI::PositiveNumber);
+  tu_cmd->add_flag("--json", tu.json, "Print one JSON object on standard output");
+  tu_cmd->add_flag("--table", tu.table,
+                   "Print the multiplier table for odd degrees 3 .. --max-degree and valences 3 .. "
+                   "--max-valence as C++ source (src/quad/bounded_curvature_table.inc)");
+  tu_cmd->add_option("--max-degree", tu.max_degree, "--table: largest degree (default 15)")->check(CLI::Range(3, 63));
+  tu_cmd->add_option("--max-valence", tu.max_valence, "--table: largest valence (default 30)")->check(CLI::Range(3, 64));
+
   // A mistyped subcommand: say which word was not recognised (CLI11 would call it an
   // unexpected positional argument).
   if (argc > 1 && argv[1][0] != '-') {
@@ -205,6 +241,12 @@ int main(int argc, char** argv) {
       sub.level.multiplicity = multiplicity_from_string(multiplicity);
       sub.level.variant = variant_from_string(variant);
       return run_subdivide(sub);
+    }
+    if (*an_cmd) return run_analyze(an);
+    if (*tu_cmd) {
+      if (!tu.table && (tu_cmd->count("--degree") == 0 || tu_cmd->count("--valence") == 0))
+        throw UsageError("tune: give --degree D and --valence N (or --table)");
+      return run_tune(tu);
     }
     if (*c) return run_convert(conv, conv_degree);
     if (*i) return run_info(info, info_degree);

@@ -144,6 +144,18 @@ class Multipliers final : public EvRule {
 
 }  // namespace
 
+std::optional<ValenceMultipliers> published_multipliers(int degree, int valence) {
+  if (degree < 3 || degree > 9 || degree % 2 == 0) return std::nullopt;
+  const std::size_t c = std::size_t((degree - 3) / 2);
+  for (const auto& r : kTable1)
+    if (r.valence == valence) {
+      ValenceMultipliers m{.valence = valence, .alpha = r.alpha[c], .beta = r.beta[c], .gamma = r.gamma[c]};
+      if (valence == 3) m.zeta = kZeta[c];
+      return m;
+    }
+  return std::nullopt;
+}
+
 std::shared_ptr<const EvRule> multiplier_rule(std::vector<ValenceMultipliers> entries,
                                               std::string name) {
   return std::make_shared<Multipliers>(std::move(entries), std::move(name));

@@ -6,6 +6,7 @@
 // tests/quad/custom_rule_test.cpp is a worked example of a rule written outside the library.
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -88,6 +89,10 @@ struct ValenceMultipliers {
 // other valence; odd degrees only (check() refuses even ones). The analysis layer's tuner uses it.
 std::shared_ptr<const EvRule> multiplier_rule(std::vector<ValenceMultipliers> entries,
                                               std::string name = "multipliers");
+
+// The published multipliers (Cashman et al. 2009 Table 1, with Table 2's zeta at valence 3) as
+// printed, for degrees 3, 5, 7, 9 and valences 3, 5, 6, 8, 20; nothing for other entries.
+std::optional<ValenceMultipliers> published_multipliers(int degree, int valence);
 
 // "unmodified", "catmull-clark", "bounded-curvature"; UsageError naming the choices otherwise.
 std::shared_ptr<const EvRule> ev_rule_from_string(const std::string& name);
