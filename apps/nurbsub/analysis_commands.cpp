@@ -2,6 +2,7 @@
 // written with the atomic writer.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "commands.hpp"
@@ -25,10 +26,14 @@ std::string lower(std::string s) {
   return s;
 }
 
+// The shortest text that reads back as x (published values stay as printed).
 std::string num17(double x) {
   if (std::isnan(x)) return "kNoZeta";
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
+  for (int p = 1; p <= 17; ++p) {
+    std::snprintf(buf, sizeof buf, "%.*g", p, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
   return buf;
 }
 

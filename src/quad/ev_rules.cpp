@@ -1,6 +1,8 @@
 // The shipped rules at extraordinary vertices.
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "nurbsub/kernel/errors.hpp"
@@ -27,7 +29,7 @@ class CatmullClark final : public EvRule {
   }
 };
 
-// Table 1 of Cashman et al. 2009, by valence row and degree column (3, 5, 7, 9).
+// Table 1 of Cashman et al. 2009, by valence row and degree column (3, 5, 7, 9), as printed.
 struct Table1Row {
   int valence;
   std::array<double, 4> alpha, beta, gamma;
@@ -47,37 +49,58 @@ constexpr std::array<Table1Row, 5> kTable1{{
 // Table 2: zeta for degrees 3, 5, ..., 13.
 constexpr std::array<double, 6> kZeta{0.0013, 0.0813, 0.1915, 0.3537, 0.5732, 0.8550};
 
+// The shipped multiplier table: odd degrees 3 .. 15, valences 3 .. 30 (4 excepted), published
+// values where Table 1 has them, the analysis layer's tuner elsewhere. Generated data: see the
+// file's first lines and docs/analysis.md for the command that regenerates it.
+struct TableEntry {
+  int degree, valence;
+  double alpha, beta, gamma, zeta;
+  bool published;
+};
+constexpr double kNoZeta = std::numeric_limits<double>::quiet_NaN();
+constexpr TableEntry kBoundedCurvatureTable[] = {
+#include "bounded_curvature_table.inc"
+};
+
+const TableEntry* table_entry(int degree, int valence) {
+  for (const auto& e : kBoundedCurvatureTable)
+    if (e.degree == degree && e.valence == valence) return &e;
+  return nullptr;
+}
+
 class BoundedCurvature final : public EvRule {
  public:
   std::string name() const override { return "bounded-curvature"; }
   void check(int degree, int valence) const override {
-    if (degree < 3 || degree > 9 || degree % 2 == 0)
-      throw InputError("the bounded-curvature rule has published multipliers for degrees 3, 5, "
-                       "7 and 9 only (got degree " + std::to_string(degree) + ")");
-    if (!row(valence)) {
-      std::ostringstream m;
-      m << "the bounded-curvature rule has published multipliers for valences 3, 5, 6, 8 and "
-           "20 only (Cashman et al. 2009, Table 1): a vertex of valence "
-        << valence << " needs values from the paper's auxiliary material, which are not "
-                      "available here (see docs/quad-meshes.md)";
-      throw InputError(m.str());
+    if (table_entry(degree, valence)) return;
+    int max_d = 0, max_n = 0;
+    for (const auto& e : kBoundedCurvatureTable) {
+      max_d = std::max(max_d, e.degree);
+      max_n = std::max(max_n, e.valence);
     }
+    std::ostringstream m;
+    m << "the bounded-curvature rule has multipliers for odd degrees 3 .. " << max_d << " and valences 3 .. "
+      << max_n << " (Cashman et al. 2009 Table 1 where published, tuned elsewhere; docs/analysis.md): degree "
+      << degree << " at a vertex or face of valence " << valence
+      << " is outside the table (`nurbsub tune` computes multipliers for it)";
+    throw InputError(m.str());
   }
   double multiplier(const EvTerm& t) const override {
-    const Table1Row* r = row(t.source_valence);
+    const TableEntry* r = table_entry(t.degree, t.source_valence);
     if (!r) return 1.0;  // check() refuses these before planning
-    const std::size_t c = std::size_t((t.degree - 3) / 2);
     switch (t.relation) {
-      case EvRelation::self: return r->alpha[c];
-      case EvRelation::edge: return r->beta[c];
-      case EvRelation::diagonal: return r->gamma[c];
+      case EvRelation::self: return r->alpha;
+      case EvRelation::edge: return r->beta;
+      case EvRelation::diagonal: return r->gamma;
     }
     return 1.0;
   }
   bool has_final_stage(int /*degree*/) const override { return true; }
   void final_row(const EvRowContext& ctx, Row& row) const override {
     if (ctx.target_valence != 3) return;
-    const double zeta = kZeta[std::size_t((ctx.degree - 3) / 2)];
+    const TableEntry* r = table_entry(ctx.degree, 3);
+    if (!r || std::isnan(r->zeta)) return;
+    const double zeta = r->zeta;
     const double th = ctx.theta;
     row.clear();
     row.push_back({ctx.target, th});
@@ -85,15 +108,8 @@ class BoundedCurvature final : public EvRule {
     // f_i: the vertices that were diagonal to v before the step (EXTRAORDINARY.md Section 2.8),
     // at their new positions. With the refined mesh's diagonal neighbours (the face points)
     // instead, mu0 stays off lambda^2 (0.1415 against 0.1364 at d = 3); with these it equals
-    // lambda^2 to the tables' precision (tests/quad/ev_analysis_test.cpp).
+    // lambda^2 to the tables' precision (tests/analysis/analysis_test.cpp).
     for (Index f : ctx.prior_diagonal_neighbours) row.push_back({f, (1 - th) * zeta / 3});
-  }
-
- private:
-  static const Table1Row* row(int valence) {
-    for (const auto& r : kTable1)
-      if (r.valence == valence) return &r;
-    return nullptr;
   }
 };
 

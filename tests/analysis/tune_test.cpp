@@ -10,6 +10,7 @@
 
 #include "nurbsub/kernel/errors.hpp"
 
+#include "nurbsub/analysis/characteristic_map.hpp"
 #include "nurbsub/analysis/subdivision_matrix.hpp"
 #include "nurbsub/analysis/tune.hpp"
 
@@ -74,6 +75,31 @@ TEST(AnalysisTune, BetaEqualsGammaSolvesTheConditions) {
     EXPECT_NEAR(sp.mu2, l2, 1e-9 * l2);
     EXPECT_NEAR(sp.lambda, r.lambda, 1e-14);
   }
+}
+
+// The shipped table (bounded_curvature_rule, src/quad/bounded_curvature_table.inc): every odd
+// degree 3 .. 15 and valence 3 .. 30 is accepted, gives lambda^2 = mu0 = mu2 (published
+// entries to the tables' digits, tuned ones to rounding) and a regular, injective
+// characteristic map.
+TEST(AnalysisTable, EveryEntryIsBoundedCurvature) {
+  for (int d = 3; d <= 15; d += 2)
+    for (int n = 3; n <= 30; ++n) {
+      if (n == 4) continue;
+      SCOPED_TRACE("d " + std::to_string(d) + ", n " + std::to_string(n));
+      const SubdivisionMatrix m =
+          subdivision_matrix({.degree = d, .valence = n, .rule = bounded_curvature_rule(), .rings = 0});
+      const EvSpectrum sp = ev_spectrum(m);
+      const double l2 = sp.lambda * sp.lambda;
+      const double tol = published_multipliers(d, n) ? 6e-4 : 1e-9;
+      EXPECT_NEAR(sp.mu0, l2, tol * l2);
+      EXPECT_NEAR(sp.mu2, l2, tol * l2);
+      const CharacteristicMap cm = characteristic_map(m);
+      EXPECT_TRUE(cm.regular && cm.injective);
+    }
+  EXPECT_THROW(subdivision_matrix({.degree = 17, .valence = 5, .rule = bounded_curvature_rule(), .rings = 0}),
+               InputError);
+  EXPECT_THROW(subdivision_matrix({.degree = 5, .valence = 31, .rule = bounded_curvature_rule(), .rings = 0}),
+               InputError);
 }
 
 TEST(AnalysisTune, Refusals) {

@@ -258,9 +258,12 @@ TEST(QuadRefusals, InconsistentRatiosAlongAStrip_AreNamed) {
   EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(m); }), "in the same strip"));
 }
 
-TEST(QuadRefusals, RulesAndDegrees_WithoutPublishedNumbers_AreRefused) {
+TEST(QuadRefusals, RulesAndDegrees_WithoutNumbers_AreRefused) {
+  // The bounded-curvature table covers odd degrees 3 .. 15 and valences 3 .. 30.
   Mesh top7 = to_mesh(spinning_top(7, 2, 1));
-  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(top7, {.levels = 1, .degree = 5, .ev_rule = bounded_curvature_rule()}); }), "valence 7"));
+  EXPECT_NO_THROW(subdivide_quad_mesh(top7, {.levels = 1, .degree = 5, .ev_rule = bounded_curvature_rule()}));
+  Mesh top31 = to_mesh(spinning_top(31, 2, 1));
+  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(top31, {.levels = 1, .degree = 5, .ev_rule = bounded_curvature_rule()}); }), "valence 31"));
   Mesh c = to_mesh(cube(1));
   {
     Mesh nu = to_mesh(cube(1));
@@ -268,7 +271,8 @@ TEST(QuadRefusals, RulesAndDegrees_WithoutPublishedNumbers_AreRefused) {
     EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(nu, {.levels = 1, .degree = 4, .ev_rule = nullptr}); }), "not published"));
   }
   EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(c, {.levels = 1, .degree = 5, .ev_rule = catmull_clark_rule()}); }), "degree 3 only"));
-  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(c, {.levels = 1, .degree = 11, .ev_rule = bounded_curvature_rule()}); }), "degrees 3, 5, 7 and 9"));
+  EXPECT_NO_THROW(subdivide_quad_mesh(c, {.levels = 1, .degree = 11, .ev_rule = bounded_curvature_rule()}));
+  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(c, {.levels = 1, .degree = 17, .ev_rule = bounded_curvature_rule()}); }), "odd degrees 3 .. 15"));
   EXPECT_TRUE(HasSubstr(error_of([] { ev_rule_from_string("loop"); }), "usage: unknown EV rule 'loop'"));
   EXPECT_EQ(ev_rule_from_string("bounded-curvature")->name(), "bounded-curvature");
 }

@@ -71,9 +71,11 @@ class EvRule {
 std::shared_ptr<const EvRule> unmodified_rule();
 // Degree 3 only: alpha = n - 3, beta = gamma = 1, which is exactly Catmull-Clark.
 std::shared_ptr<const EvRule> catmull_clark_rule();
-// Cashman et al. 2009 Table 1 (alpha, beta, gamma for n = 3, 5, 6, 8, 20 and d = 3, 5, 7, 9)
-// and Table 2 (zeta for the valence-3 final stage, d = 3 .. 13); other valences and degrees
-// are refused (their numbers are in the paper's auxiliary material, not available here).
+// Bounded-curvature multipliers (alpha, beta, gamma, and the valence-3 final stage with zeta)
+// from the shipped table: odd degrees 3 .. 15, valences 3 .. 30; Cashman et al. 2009 Tables 1
+// and 2 where published (n = 3, 5, 6, 8, 20; d = 3, 5, 7, 9), the analysis layer's tuner (beta =
+// gamma) elsewhere (src/quad/bounded_curvature_table.inc, docs/analysis.md). Entries outside
+// the table are refused.
 std::shared_ptr<const EvRule> bounded_curvature_rule();
 
 // Caller-given bounded-curvature multipliers (EXTRAORDINARY.md Section 2.7-2.8) for one
