@@ -3,6 +3,7 @@
 #   kernel (Eigen) <- surface <- mesh (OpenMesh) <- formats (nlohmann-json)
 #                                             \  <- validate (CGAL)
 #                                             \  <- quad (any quad mesh, extraordinary vertices)
+#                                                  quad <- analysis (subdivision matrices at EVs)
 #   formats, validate <- pipeline (one subdivision job, document to document)
 #
 # Each layer keeps its public headers in <layer>/include/nurbsub/<layer>/ and exposes only that

@@ -46,7 +46,7 @@ def main():
             axes[1][col].plot(valences, [r["mu2"] for r in rows], ":", color=colours[d], linewidth=2,
                               label=f"mu2, d = {d}")
         axes[0][col].set_title(f"{rule}: lambda")
-        axes[1][col].set_title(f"{rule}: lambda^2 (solid), mu0 (dashed), mu2 (dotted)")
+        axes[1][col].set_title(f"{rule}: lambda^2, mu0 (dashed), mu2 (dotted)", fontsize=10)
         axes[1][col].set_xlabel("valence n")
         for ax in axes[:, col]:
             ax.grid(True, alpha=0.3)
