@@ -394,3 +394,71 @@ LimitStencil limit_stencil(const SubdivisionMatrix& m) {
 }
 
 }  // namespace nurbsub
+
+namespace nurbsub {
+
+std::vector<std::array<double, 3>> limit_positions(const Mesh& input, const LimitPositionsOptions& opt) {
+  const int d = opt.degree;
+  if (d < 1 || d > kMaxDegree || d % 2 == 0)
+    throw InputError("limit positions: odd degrees only (got " + std::to_string(d) +
+                     "): even degrees put the EV at a face of the dual mesh");
+  const auto rule = opt.rule ? opt.rule : default_ev_rule(d);
+  PolyTopology t = topology_from_mesh(input);
+  {
+    const EdgeKnots k = read_edge_knots(input, t, find_strips(t));
+    for (Index e = 0; e < t.edge_count; ++e)
+      if (k.interval[e] != k.interval[0] || k.left[e] != k.right[e])
+        throw InputError("limit positions: uniform knots only (edge " + std::to_string(e) +
+                         " differs from edge 0 or is not split at its midpoint); with non-uniform knots "
+                         "the rules at an EV are not stationary (docs/quad-meshes.md)");
+  }
+  const Index nv = t.vertex_count;
+  std::vector<int> valence(t.valence.begin(), t.valence.end());
+  // One matrix (and stencil) per valence.
+  std::vector<LimitStencil> stencil(std::size_t(*std::max_element(valence.begin(), valence.end()) + 1));
+  std::vector<int> rings(stencil.size(), 0), have(stencil.size(), 0);
+  for (int n : valence)
+    if (!have[std::size_t(n)]) {
+      const SubdivisionMatrix m = subdivision_matrix({.degree = d, .valence = n, .rule = rule, .rings = 0});
+      stencil[std::size_t(n)] = limit_stencil(m);
+      rings[std::size_t(n)] = m.rings;
+      have[std::size_t(n)] = 1;
+    }
+  Mesh mesh = input;
+  for (int level = 0; level <= 8; ++level) {
+    if (level > 0) {
+      mesh = subdivide_quad_mesh(mesh, {.levels = 1, .degree = d, .ev_rule = rule});
+      t = topology_from_mesh(mesh);
+    }
+    // Every input vertex keeps its index; its neighbourhood must be regular out to the support
+    // of the neighbourhood's rows (as on the sector mesh).
+    bool ok = true;
+    for (Index f = 0; f < t.face_count() && ok; ++f) ok = t.face_size(f) == 4;
+    std::vector<std::vector<Index>> nb(static_cast<std::size_t>(nv));
+    for (Index v = 0; v < nv && ok; ++v) {
+      const int n = valence[std::size_t(v)], R = rings[std::size_t(n)];
+      try {
+        ev_neighbourhood(t, t.vertex_halfedge[std::size_t(v)], R + d / 2 + 2);
+        nb[std::size_t(v)] = ev_neighbourhood(t, t.vertex_halfedge[std::size_t(v)], R);
+      } catch (const InputError&) {
+        ok = false;
+      }
+    }
+    if (!ok) continue;
+    std::vector<std::array<double, 3>> out(static_cast<std::size_t>(nv));
+    for (Index v = 0; v < nv; ++v) {
+      const LimitStencil& ls = stencil[std::size_t(valence[std::size_t(v)])];
+      std::array<double, 3> p{0, 0, 0};
+      const auto& idx = nb[std::size_t(v)];
+      for (std::size_t a = 0; a < idx.size(); ++a) {
+        const auto& q = mesh.point(Mesh::VertexHandle(int(idx[a])));
+        for (int c = 0; c < 3; ++c) p[std::size_t(c)] += ls.full[Index(a)] * q[c];
+      }
+      out[std::size_t(v)] = p;
+    }
+    return out;
+  }
+  throw InputError("limit positions: the extraordinary points are too close to separate in 8 levels");
+}
+
+}  // namespace nurbsub

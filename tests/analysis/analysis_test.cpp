@@ -299,6 +299,87 @@ TEST(AnalysisMatrix, CatmullClarkTangentStencil) {
   }
 }
 
+// Limit positions of a whole mesh. Catmull-Clark on a cube: the closed-form stencil (n^2, 4, 1)
+// / (n (n + 5)) at every vertex of the input (valid at level 0: Catmull-Clark's 1-ring maps
+// onto itself whatever the neighbours' valences).
+TEST(AnalysisLimit, CatmullClarkCube) {
+  std::vector<std::array<double, 3>> pts;
+  for (int i = 0; i < 8; ++i) pts.push_back({double(i & 1) + 0.01 * i, double((i >> 1) & 1), double((i >> 2) & 1) - 0.02 * i});
+  const Mesh cube = mesh_from_polygons(pts, {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}});
+  const auto lp = limit_positions(cube, {.degree = 3, .rule = catmull_clark_rule()});
+  auto P = [&](Mesh::VertexHandle h) { return Eigen::Vector3d(pts[std::size_t(h.idx())].data()); };
+  for (auto vh : cube.vertices()) {
+    const int v = vh.idx();
+    // The 1-ring from OpenMesh: edge neighbours, and each face's corner opposite v.
+    Eigen::Vector3d want = 9.0 / 24 * P(vh);
+    for (auto e : cube.vv_range(vh)) want += 4.0 / 24 * P(e);
+    for (auto f : cube.vf_range(vh)) {
+      std::vector<Mesh::VertexHandle> c;
+      for (auto fv : cube.fv_range(f)) c.push_back(fv);
+      const std::size_t at = std::size_t(std::find(c.begin(), c.end(), vh) - c.begin());
+      want += 1.0 / 24 * P(c[(at + 2) % 4]);
+    }
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(lp[std::size_t(v)][std::size_t(c)], want[c], 1e-13) << "vertex " << v;
+    EXPECT_GT((want - P(vh)).norm(), 0.05);  // the limit is not the control point
+  }
+}
+
+// At valence 4 the stencil is the tensor product of the uniform B-spline's values at the knots:
+// cubic (1, 4, 1)/6, quintic (1, 26, 66, 26, 1)/120, septic (1, 120, 1191, 2416, 1191, 120, 1)/5040.
+TEST(AnalysisLimit, RegularStencilIsTheTensorProductOfBSplineValues) {
+  const std::vector<std::vector<double>> w{{1, 4, 1}, {1, 26, 66, 26, 1}, {1, 120, 1191, 2416, 1191, 120, 1}};
+  const std::vector<double> den{6, 120, 5040};
+  for (std::size_t c = 0; c < 3; ++c) {
+    const int d = 3 + 2 * int(c), m = (d - 1) / 2;
+    const SubdivisionMatrix mat = matrix(d, 4, unmodified_rule());
+    const LimitStencil ls = limit_stencil(mat);
+    auto u = [&](int i) { return w[c][std::size_t(i + m)] / den[c]; };
+    EXPECT_NEAR(ls.centre, u(0) * u(0), 1e-13);
+    for (int k = 0; k < 4; ++k)
+      for (std::size_t p = 0; p < mat.positions.size(); ++p) {
+        const auto [i, j] = mat.positions[p];
+        EXPECT_NEAR(ls.full[1 + k * mat.per_sector + Index(p)], u(i) * u(j), 1e-13) << "d " << d;
+      }
+  }
+}
+
+// Bounded curvature, d = 5, on a spinning top (valences 3, 4, 5): the quad path's points of the
+// input vertices approach the computed limit positions level by level.
+TEST(AnalysisLimit, QuadPathConvergesToTheLimitPositions) {
+  std::vector<std::array<double, 3>> pts;
+  std::vector<std::vector<int>> faces;
+  const int n = 5, k = 2 * n;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  for (int r = 0; r < 3; ++r)
+    for (int i = 0; i < k; ++i)
+      pts.push_back({std::cos(2 * kPi * i / k) + u(rng), std::sin(2 * kPi * i / k) + u(rng), r - 1.0 + u(rng)});
+  auto id = [&](int r, int i) { return r * k + (i % k); };
+  for (int r = 0; r < 2; ++r)
+    for (int i = 0; i < k; ++i) faces.push_back({id(r, i), id(r, i + 1), id(r + 1, i + 1), id(r + 1, i)});
+  pts.push_back({0, 0, -1.8});
+  pts.push_back({0, 0, 1.8});
+  for (int i = 0; i < n; ++i) {
+    faces.push_back({3 * k, id(0, 2 * i + 2), id(0, 2 * i + 1), id(0, 2 * i)});
+    faces.push_back({3 * k + 1, id(2, 2 * i), id(2, 2 * i + 1), id(2, 2 * i + 2)});
+  }
+  Mesh mesh = mesh_from_polygons(pts, faces);
+  const auto lp = limit_positions(mesh, {.degree = 5, .rule = bounded_curvature_rule()});
+  std::vector<double> worst;
+  for (int L = 0; L <= 4; ++L) {
+    double far = 0;
+    for (std::size_t v = 0; v < pts.size(); ++v) {
+      const auto& q = mesh.point(Mesh::VertexHandle(int(v)));
+      far = std::max(far, std::hypot(q[0] - lp[v][0], q[1] - lp[v][1], q[2] - lp[v][2]));
+    }
+    worst.push_back(far);
+    if (L < 4) mesh = subdivide_quad_mesh(mesh, {.levels = 1, .degree = 5, .ev_rule = bounded_curvature_rule()});
+  }
+  for (int L = 1; L <= 4; ++L) EXPECT_LT(worst[std::size_t(L)], 0.75 * worst[std::size_t(L - 1)]) << "level " << L;
+  EXPECT_LT(worst[4], 0.05 * worst[0]);
+  EXPECT_THROW(limit_positions(mesh, {.degree = 4, .rule = nullptr}), InputError);
+}
+
 TEST(AnalysisCharacteristicMap, RegularAndInjective) {
   for (int n = 3; n <= 30; ++n) {
     const CharacteristicMap cm = characteristic_map(matrix(3, n, catmull_clark_rule()));

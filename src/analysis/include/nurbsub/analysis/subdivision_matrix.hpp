@@ -119,3 +119,21 @@ struct LimitStencil {
 LimitStencil limit_stencil(const SubdivisionMatrix& m);
 
 }  // namespace nurbsub
+
+namespace nurbsub {
+
+// Limit positions of every vertex of a closed quad (or polygon) mesh with uniform knots (one
+// interval everywhere, midpoints) and odd degree, so that a user can put a control mesh on its
+// limit surface: the mesh is subdivided by the quad path until every input vertex's
+// neighbourhood is regular apart from itself and far enough from other extraordinary points for
+// the stencil of its valence to hold (at most 8 levels), then each input vertex gets the limit
+// stencil of the matrix of its valence (limit_stencil; valence 4: the tensor product of the
+// B-spline's values at the knots). Throws InputError for even degree, non-uniform knots, or
+// extraordinary points too close to separate within 8 levels.
+struct LimitPositionsOptions {
+  int degree = 3;
+  std::shared_ptr<const EvRule> rule;  // null: default_ev_rule(degree)
+};
+std::vector<std::array<double, 3>> limit_positions(const Mesh& mesh, const LimitPositionsOptions& opt);
+
+}  // namespace nurbsub
