@@ -49,6 +49,19 @@ constexpr std::array<Table1Row, 5> kTable1{{
 // Table 2: zeta for degrees 3, 5, ..., 13.
 constexpr std::array<double, 6> kZeta{0.0013, 0.0813, 0.1915, 0.3537, 0.5732, 0.8550};
 
+// The valence-3 final stage (EXTRAORDINARY.md Section 2.8): v' = theta v + (1 - theta)(1 -
+// zeta)/3 sum e_i + (1 - theta) zeta/3 sum f_i. f_i: the vertices that were diagonal to v before
+// the step, at their new positions. With the refined mesh's diagonal neighbours (the face
+// points) instead, mu0 stays off lambda^2 (0.1415 against 0.1364 at d = 3); with these it equals
+// lambda^2 to the tables' precision (tests/analysis/analysis_test.cpp).
+void valence3_final_row(const EvRowContext& ctx, double zeta, Row& row) {
+  const double th = ctx.theta;
+  row.clear();
+  row.push_back({ctx.target, th});
+  for (Index e : ctx.edge_neighbours) row.push_back({e, (1 - th) * (1 - zeta) / 3});
+  for (Index f : ctx.prior_diagonal_neighbours) row.push_back({f, (1 - th) * zeta / 3});
+}
+
 // The shipped multiplier table: odd degrees 3 .. 15, valences 3 .. 30 (4 excepted), published
 // values where Table 1 has them, the analysis layer's tuner elsewhere. Generated data: see the
 // file's first lines and docs/analysis.md for the command that regenerates it.
@@ -100,16 +113,7 @@ class BoundedCurvature final : public EvRule {
     if (ctx.target_valence != 3) return;
     const TableEntry* r = table_entry(ctx.degree, 3);
     if (!r || std::isnan(r->zeta)) return;
-    const double zeta = r->zeta;
-    const double th = ctx.theta;
-    row.clear();
-    row.push_back({ctx.target, th});
-    for (Index e : ctx.edge_neighbours) row.push_back({e, (1 - th) * (1 - zeta) / 3});
-    // f_i: the vertices that were diagonal to v before the step (EXTRAORDINARY.md Section 2.8),
-    // at their new positions. With the refined mesh's diagonal neighbours (the face points)
-    // instead, mu0 stays off lambda^2 (0.1415 against 0.1364 at d = 3); with these it equals
-    // lambda^2 to the tables' precision (tests/analysis/analysis_test.cpp).
-    for (Index f : ctx.prior_diagonal_neighbours) row.push_back({f, (1 - th) * zeta / 3});
+    valence3_final_row(ctx, r->zeta, row);
   }
 };
 
@@ -141,11 +145,7 @@ class Multipliers final : public EvRule {
     if (ctx.target_valence != 3) return;
     const ValenceMultipliers* r = find(3);
     if (!r || std::isnan(r->zeta)) return;
-    const double zeta = r->zeta, th = ctx.theta;
-    row.clear();
-    row.push_back({ctx.target, th});
-    for (Index e : ctx.edge_neighbours) row.push_back({e, (1 - th) * (1 - zeta) / 3});
-    for (Index f : ctx.prior_diagonal_neighbours) row.push_back({f, (1 - th) * zeta / 3});
+    valence3_final_row(ctx, r->zeta, row);
   }
 
  private:

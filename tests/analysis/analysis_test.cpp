@@ -98,8 +98,11 @@ TEST(AnalysisMatrix, BoundedCurvatureTablesGiveLambdaSquared) {
     }
 }
 
+// The unmodified per-face rules at n = 5, d = 5: lambda 0.555160 (EXTRAORDINARY.md Section 4,
+// against 0.560247 for the uniform primal scheme), and no bounded curvature.
 TEST(AnalysisMatrix, UnmodifiedIsNotBoundedCurvature) {
   const EvSpectrum sp = ev_spectrum(matrix(5, 5, unmodified_rule()));
+  EXPECT_NEAR(sp.lambda, 0.555160, 6e-7);
   EXPECT_GT(std::abs(sp.residual0()) + std::abs(sp.residual2()), 1e-2 * sp.lambda * sp.lambda);
 }
 
