@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -41,6 +42,37 @@ TEST(AnalysisMatrix, CatmullClarkLambdaIsTheClosedForm_n3to30) {
     EXPECT_NEAR(sp.lambda, cc_lambda(n), 1e-12);
     EXPECT_NEAR(sp.values[1].real(), cc_lambda(n), 1e-12);
     EXPECT_NEAR(sp.values[2].real(), cc_lambda(n), 1e-12);
+  }
+}
+
+// The whole 1-ring matrix of Catmull-Clark, entry by entry, against its rational closed form
+// (v' = (4n - 7)/(4n) v + 3/(2n^2) sum e + 1/(4n^2) sum f; edge point 3/8 v + 3/8 e_k + (e_k-1 +
+// e_k+1 + f_k-1 + f_k)/16; face point (v + e_k + f_k + e_k+1)/4): the double weights are the
+// exact rationals to rounding.
+TEST(AnalysisMatrix, CatmullClarkMatrixIsTheRationalClosedForm) {
+  for (int n = 3; n <= 30; ++n) {
+    SCOPED_TRACE("n " + std::to_string(n));
+    const SubdivisionMatrix m = matrix(3, n, catmull_clark_rule());
+    Eigen::MatrixXd want = Eigen::MatrixXd::Zero(1 + 2 * n, 1 + 2 * n);
+    auto e = [&](int k) { return 1 + 2 * ((k % n + n) % n); };
+    auto f = [&](int k) { return 2 + 2 * ((k % n + n) % n); };
+    want(0, 0) = (4.0 * n - 7) / (4.0 * n);
+    for (int k = 0; k < n; ++k) {
+      want(0, e(k)) = 3.0 / (2.0 * n * n);
+      want(0, f(k)) = 1.0 / (4.0 * n * n);
+      want(e(k), 0) = 3.0 / 8;
+      want(e(k), e(k)) = 3.0 / 8;
+      want(e(k), e(k - 1)) += 1.0 / 16;
+      want(e(k), e(k + 1)) += 1.0 / 16;
+      want(e(k), f(k - 1)) += 1.0 / 16;
+      want(e(k), f(k)) += 1.0 / 16;
+      want(f(k), 0) = 0.25;
+      want(f(k), e(k)) += 0.25;
+      want(f(k), f(k)) += 0.25;
+      want(f(k), e(k + 1)) += 0.25;
+    }
+    // Rounding: the normalising sums run over 4n contributions.
+    EXPECT_LE((m.S - want).cwiseAbs().maxCoeff(), (4 + n) * std::numeric_limits<double>::epsilon());
   }
 }
 
