@@ -145,26 +145,20 @@ TuneResult tune_multipliers(const TuneOptions& opt) {
   res.gamma = opt.gamma ? *opt.gamma : res.beta;
   vm.beta = res.beta;
   vm.gamma = res.gamma;
+  // mu0 = lambda^2 in zeta (valence 3, alpha = 4/3) or in alpha.
+  auto block0 = [&](double x) {
+    ValenceMultipliers v = vm;
+    (three ? v.zeta : v.alpha) = x;
+    const EvSpectrum sp = spectrum(v);
+    return sp.lambda * sp.lambda - sp.mu0;
+  };
   if (three) {
-    auto block0 = [&](double zeta) {
-      ValenceMultipliers x = vm;
-      x.zeta = zeta;
-      const EvSpectrum sp = spectrum(x);
-      return sp.lambda * sp.lambda - sp.mu0;
-    };
     vm.zeta = find_root(block0, 0.0, true, 0.25, "zeta");
     res.zeta = vm.zeta;
-    res.alpha = vm.alpha;
   } else {
-    auto block0 = [&](double alpha) {
-      ValenceMultipliers x = vm;
-      x.alpha = alpha;
-      const EvSpectrum sp = spectrum(x);
-      return sp.lambda * sp.lambda - sp.mu0;
-    };
     vm.alpha = find_root(block0, 1.0, false, 0, "alpha");
-    res.alpha = vm.alpha;
   }
+  res.alpha = vm.alpha;
   const EvSpectrum sp = spectrum(vm);
   res.lambda = sp.lambda;
   res.mu0 = sp.mu0;

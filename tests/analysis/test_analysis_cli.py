@@ -3,26 +3,14 @@ closed forms and Table 1, the MatrixMarket export read back by scipy (when insta
 plain parser, the characteristic map files, and refusals (exit codes, no stray files)."""
 import json
 import math
-import os
 import pathlib
-import subprocess
+import sys
 
 import pytest
 
-
-@pytest.fixture
-def run():
-    exe = os.environ.get("NURBSUB_EXE")
-    if not exe:
-        pytest.fail("NURBSUB_EXE is not set (ctest sets it)")
-
-    def _run(*args, check=0):
-        p = subprocess.run([exe, *map(str, args)], capture_output=True, text=True, stdin=subprocess.DEVNULL,
-                           timeout=300)
-        if check is not None:
-            assert p.returncode == check, f"exit {p.returncode}, stderr: {p.stderr}"
-        return p
-    return _run
+# The CLI tests' fixtures (`exe` from NURBSUB_EXE, `run`).
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "cli"))
+from conftest import exe, run  # noqa: E402,F401
 
 
 def cc_lambda(n):
@@ -42,7 +30,7 @@ def read_mtx(path):
 
 def test_analyze_json_shape_and_catmull_clark_values(run, tmp_path):
     mtx = tmp_path / "s.mtx"
-    p = run("analyze", "--degree", 3, "--valence", 5, "--ev-rule", "catmull-clark", "--json", "--matrix", mtx)
+    p = run("analyze", "--degree", 3, "--valence", 5, "--ev-rule", "catmull-clark", "--json", "--matrix", mtx, check=0)
     out = json.loads(p.stdout)
     for key in ("degree", "valence", "rule", "size", "eigenvalues", "lambda", "mu0", "mu2",
                 "characteristic_map", "limit_stencil"):
@@ -79,21 +67,21 @@ def test_analyze_json_shape_and_catmull_clark_values(run, tmp_path):
 
 
 def test_analyze_complex_eigenvalues_are_pairs(run):
-    out = json.loads(run("analyze", "--degree", 5, "--valence", 7, "--json").stdout)
+    out = json.loads(run("analyze", "--degree", 5, "--valence", 7, "--json", check=0).stdout)
     assert out["size"] == 1 + 7 * 6
     for z in out["eigenvalues"]:
         assert isinstance(z, (int, float)) or (isinstance(z, list) and len(z) == 2)
 
 
 def test_analyze_even_degree_dual(run):
-    out = json.loads(run("analyze", "--degree", 2, "--valence", 6, "--json").stdout)
+    out = json.loads(run("analyze", "--degree", 2, "--valence", 6, "--json", check=0).stdout)
     assert out["size"] == 6
     assert abs(out["lambda"] - (0.5 + math.cos(2 * math.pi / 6) / 4)) < 1e-13
     assert out["limit_stencil"]["center"] is None
 
 
 def test_analyze_bounded_curvature_table(run):
-    out = json.loads(run("analyze", "--degree", 7, "--valence", 5, "--ev-rule", "bounded-curvature", "--json").stdout)
+    out = json.loads(run("analyze", "--degree", 7, "--valence", 5, "--ev-rule", "bounded-curvature", "--json", check=0).stdout)
     l2 = out["lambda"] ** 2
     assert abs(out["mu0"] - l2) < 6e-4 * l2 and abs(out["mu2"] - l2) < 6e-4 * l2
     assert abs(out["lambda"] - 0.584576) < 1e-6
@@ -101,8 +89,8 @@ def test_analyze_bounded_curvature_table(run):
 
 def test_characteristic_map_files(run, tmp_path):
     svg, obj = tmp_path / "c.svg", tmp_path / "c.obj"
-    run("analyze", "--degree", 5, "--valence", 6, "--characteristic-map", svg)
-    run("analyze", "--degree", 5, "--valence", 6, "--characteristic-map", obj)
+    run("analyze", "--degree", 5, "--valence", 6, "--characteristic-map", svg, check=0)
+    run("analyze", "--degree", 5, "--valence", 6, "--characteristic-map", obj, check=0)
     text = svg.read_text()
     assert text.startswith("<svg") and "<polygon" in text
     lines = obj.read_text().splitlines()
@@ -114,7 +102,7 @@ def test_characteristic_map_files(run, tmp_path):
 
 
 def test_tune_json_with_published_gamma(run):
-    out = json.loads(run("tune", "--degree", 5, "--valence", 6, "--gamma", 0.5638, "--json").stdout)
+    out = json.loads(run("tune", "--degree", 5, "--valence", 6, "--gamma", 0.5638, "--json", check=0).stdout)
     assert set(out) >= {"alpha", "beta", "gamma", "zeta", "lambda", "mu0", "mu2"}
     assert out["zeta"] is None
     assert abs(out["beta"] / 0.6048 - 1) < 3e-4
@@ -125,7 +113,7 @@ def test_tune_json_with_published_gamma(run):
 
 
 def test_tune_valence_three_has_zeta(run):
-    out = json.loads(run("tune", "--degree", 5, "--valence", 3, "--gamma", 1.1003, "--json").stdout)
+    out = json.loads(run("tune", "--degree", 5, "--valence", 3, "--gamma", 1.1003, "--json", check=0).stdout)
     assert out["alpha"] == pytest.approx(4 / 3)
     assert abs(out["zeta"] - 0.0813) < 1e-4
     assert abs(out["beta"] / 1.1370 - 1) < 3e-4
