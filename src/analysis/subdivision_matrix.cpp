@@ -15,6 +15,8 @@ namespace nurbsub {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+// Largest neighbourhood analysed (dense: 6000^2 doubles are 288 MB).
+constexpr int kMaxMatrixRows = 6000;
 
 EdgeKnots uniform_knots(Index edges, double interval) {
   EdgeKnots k;
@@ -191,6 +193,13 @@ SubdivisionMatrix subdivision_matrix(const SectorMesh& sm, const SchemeOptions& 
   out.rule = rule->name();
   out.rings = opt.rings > 0 ? opt.rings : default_rings(d, n, *rule);
   const int R = out.rings;
+  // The matrix and its blocks are dense: refuse sizes whose storage would be out of proportion.
+  const double rows = d % 2 ? 1.0 + double(n) * R * (R + 1) : double(n) * (R + 1) * (R + 1);
+  if (rows > kMaxMatrixRows)
+    throw ResourceError("the subdivision matrix of degree " + std::to_string(d) + " at valence " +
+                        std::to_string(n) + " with " + std::to_string(R) + " rings would have " +
+                        std::to_string(std::llround(rows)) + " rows; the dense analysis takes at most " +
+                        std::to_string(kMaxMatrixRows));
   const PolyTopology& t = sm.topology;
   if (d % 2 == 1) {
     out.centre = 1;

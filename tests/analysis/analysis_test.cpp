@@ -167,6 +167,8 @@ TEST(AnalysisMatrix, NonInvariantNeighbourhoodIsRefused) {
   EXPECT_THROW(matrix(5, 5, unmodified_rule(), 1), InputError);
   EXPECT_THROW(matrix(3, 3, bounded_curvature_rule(), 1), InputError);
   EXPECT_THROW(matrix(3, 2, unmodified_rule()), InputError);
+  // Neighbourhoods too large for a dense analysis: refused before anything is built.
+  EXPECT_THROW(matrix(63, 64, unmodified_rule()), ResourceError);
 }
 
 // The blocks hold every eigenvalue of the whole matrix, with multiplicity.
