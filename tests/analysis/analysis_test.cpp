@@ -432,6 +432,13 @@ TEST(AnalysisCharacteristicMap, RegularAndInjective) {
       const CharacteristicMap cm = characteristic_map(matrix(d, n, unmodified_rule()));
       EXPECT_TRUE(cm.regular && cm.injective) << "dual d " << d << " n " << n;
     }
+  // Larger nets of the same eigenvectors (more rings): still regular and injective.
+  for (int n : {3, 5, 12, 30}) {
+    const CharacteristicMap cc = characteristic_map(matrix(3, n, catmull_clark_rule(), 4));
+    EXPECT_TRUE(cc.regular && cc.injective) << "catmull-clark, 4 rings, n " << n;
+    const CharacteristicMap bc = characteristic_map(matrix(5, n, bounded_curvature_rule(), 5));
+    EXPECT_TRUE(bc.regular && bc.injective) << "bounded-curvature d 5, 5 rings, n " << n;
+  }
 }
 
 // The checks themselves: a folded cell is not regular; a net whose boundary runs round twice
