@@ -55,12 +55,15 @@ int run_analyze(const AnalyzeArgs& a) {
   const EvSpectrum sp = ev_spectrum(m);
   const LimitStencil ls = limit_stencil(m);
   const CharacteristicMap cm = characteristic_map(m);
+  std::optional<PatchCheck> pc;
+  if (a.degree % 2 == 1) pc = characteristic_map_patches(so);
   if (a.matrix) write_output(*a.matrix, matrix_market(m));
   if (a.characteristic_map) {
     const bool svg = ends_with(lower(*a.characteristic_map), ".svg");
     write_output(*a.characteristic_map, svg ? characteristic_map_svg(cm) : characteristic_map_obj(cm));
   }
-  write_output("-", a.json ? analysis_json(m, sp, ls, cm) : analysis_text(m, sp, ls, cm));
+  const PatchCheck* pp = pc ? &*pc : nullptr;
+  write_output("-", a.json ? analysis_json(m, sp, ls, cm, pp) : analysis_text(m, sp, ls, cm, pp));
   return 0;
 }
 
@@ -80,8 +83,9 @@ int run_tune(const TuneArgs& a) {
        "// (docs/analysis.md): bounded-curvature multipliers {degree, valence, alpha, beta, gamma, zeta,\n"
        "// published}. published: Cashman et al. 2009 Table 1 (and Table 2's zeta at valence 3) as\n"
        "// printed; otherwise the analysis layer's tuner with the criterion beta = gamma. zeta is\n"
-       "// kNoZeta except at valence 3. Every entry's characteristic map (control net) was checked\n"
-       "// regular and injective, and lambda^2 - mu0, lambda^2 - mu2 are listed relative to lambda^2.\n";
+       "// kNoZeta except at valence 3. Every entry's characteristic map (its B-spline patches,\n"
+       "// characteristic_map_patches) was checked regular and injective, and lambda^2 - mu0,\n"
+       "// lambda^2 - mu2 are listed relative to lambda^2.\n";
   for (int d = 3; d <= a.max_degree; d += 2)
     for (int n = 3; n <= a.max_valence; ++n) {
       if (n == 4) continue;
@@ -100,7 +104,8 @@ int run_tune(const TuneArgs& a) {
       const SubdivisionMatrix m = subdivision_matrix(
           {.degree = d, .valence = n, .rule = multiplier_rule({vm}), .rings = 0});
       const EvSpectrum sp = ev_spectrum(m);
-      const CharacteristicMap cm = characteristic_map(m);
+      const PatchCheck cm = characteristic_map_patches(
+          {.degree = d, .valence = n, .rule = multiplier_rule({vm}), .rings = 0});
       if (!cm.regular || !cm.injective)
         throw ValidationError("tune --table: degree " + std::to_string(d) + ", valence " + std::to_string(n) +
                               ": the characteristic map is not regular and injective");

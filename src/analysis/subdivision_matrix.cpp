@@ -98,11 +98,10 @@ void fill(SubdivisionMatrix& out, const QuadLevel& L, const std::vector<Index>& 
   const auto M = composite_rows(L, fine, cols);
   std::unordered_map<Index, Index> pos;
   for (std::size_t a = 0; a < coarse.size(); ++a) pos[coarse[a]] = Index(a);
-  const Index s = Index(coarse.size());
-  out.S = Eigen::MatrixXd::Zero(s, s);
+  out.S = Eigen::MatrixXd::Zero(Index(fine.size()), Index(coarse.size()));
   out.outside_weight = 0;
   out.row_sum_error = 0;
-  for (Index a = 0; a < s; ++a) {
+  for (Index a = 0; a < Index(fine.size()); ++a) {
     for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(M, a); it; ++it) {
       const auto at = pos.find(cols[std::size_t(it.col())]);
       if (at == pos.end())
@@ -180,7 +179,7 @@ std::vector<Index> face_neighbourhood(const PolyTopology& t, Index first, int r)
   return out;
 }
 
-SubdivisionMatrix subdivision_matrix(const SectorMesh& sm, const SchemeOptions& opt) {
+SubdivisionMatrix subdivision_matrix(const SectorMesh& sm, const SchemeOptions& opt, bool sector_rows_only) {
   const int d = opt.degree, n = sm.valence;
   if (d < 1 || d > kMaxDegree)
     throw InputError("degree " + std::to_string(d) + " is out of range (1 .. " +
@@ -195,11 +194,13 @@ SubdivisionMatrix subdivision_matrix(const SectorMesh& sm, const SchemeOptions& 
   const int R = out.rings;
   // The matrix and its blocks are dense: refuse sizes whose storage would be out of proportion.
   const double rows = d % 2 ? 1.0 + double(n) * R * (R + 1) : double(n) * (R + 1) * (R + 1);
-  if (rows > kMaxMatrixRows)
+  const double read = sector_rows_only && d % 2 ? 1.0 + double(R) * (R + 1) : rows;
+  if (read * rows > double(kMaxMatrixRows) * kMaxMatrixRows)
     throw ResourceError("the subdivision matrix of degree " + std::to_string(d) + " at valence " +
                         std::to_string(n) + " with " + std::to_string(R) + " rings would have " +
                         std::to_string(std::llround(rows)) + " rows; the dense analysis takes at most " +
-                        std::to_string(kMaxMatrixRows));
+                        std::to_string(kMaxMatrixRows) + " (or as many entries)");
+  out.sector_rows_only = sector_rows_only && d % 2 == 1;
   const PolyTopology& t = sm.topology;
   if (d % 2 == 1) {
     out.centre = 1;
@@ -211,7 +212,8 @@ SubdivisionMatrix subdivision_matrix(const SectorMesh& sm, const SchemeOptions& 
     // refine_topology: refined halfedge 4 h runs from from[h] along h, and turning around the
     // vertex commutes with it, so sector k of both levels is the same ray.
     const std::vector<Index> coarse = ev_neighbourhood(t, h0, R);
-    const std::vector<Index> fine = ev_neighbourhood(L.output, 4 * h0, R);
+    std::vector<Index> fine = ev_neighbourhood(L.output, 4 * h0, R);
+    if (out.sector_rows_only) fine.resize(std::size_t(1 + out.per_sector));
     fill(out, L, coarse, fine);
   } else {
     out.face_centred = true;
@@ -245,7 +247,7 @@ SubdivisionMatrix subdivision_matrix(const SectorMesh& sm, const SchemeOptions& 
   return out;
 }
 
-SubdivisionMatrix subdivision_matrix(const SchemeOptions& opt) {
+SubdivisionMatrix subdivision_matrix(const SchemeOptions& opt, bool sector_rows_only) {
   if (opt.valence < 3 || opt.valence > 64)
     throw InputError("valence " + std::to_string(opt.valence) + " is out of range (3 .. 64)");
   if (opt.rings < 0) throw InputError("rings must be positive");
@@ -258,7 +260,7 @@ SubdivisionMatrix subdivision_matrix(const SchemeOptions& opt) {
   std::string why;
   for (int l = L; l <= L + 2; ++l) {
     try {
-      SubdivisionMatrix m = subdivision_matrix(sector_mesh(opt.valence, l), opt);
+      SubdivisionMatrix m = subdivision_matrix(sector_mesh(opt.valence, l), opt, sector_rows_only);
       m.spread_levels = l;
       if (m.outside_weight <= 1e-14) return m;
       why = "its rows put weight " + std::to_string(m.outside_weight) +

@@ -69,7 +69,7 @@ std::string matrix_market(const SubdivisionMatrix& m) {
 }
 
 std::string analysis_json(const SubdivisionMatrix& m, const EvSpectrum& sp, const LimitStencil& ls,
-                          const CharacteristicMap& cm) {
+                          const CharacteristicMap& cm, const PatchCheck* patches) {
   std::ostringstream o;
   o << "{\"degree\": " << m.degree << ", \"valence\": " << m.valence << ", \"rule\": \"" << m.rule
     << "\", \"rings\": " << m.rings << ", \"face_centred\": " << (m.face_centred ? "true" : "false")
@@ -85,8 +85,15 @@ std::string analysis_json(const SubdivisionMatrix& m, const EvSpectrum& sp, cons
   o << "], \"lambda\": " << num(sp.lambda) << ", \"mu0\": " << num(sp.mu0) << ", \"mu2\": " << num(sp.mu2)
     << ", \"residuals\": {\"lambda2_minus_mu0\": " << num(sp.residual0())
     << ", \"lambda2_minus_mu2\": " << num(sp.residual2()) << "}";
-  o << ", \"characteristic_map\": {\"regular\": " << (cm.regular ? "true" : "false")
-    << ", \"injective\": " << (cm.injective ? "true" : "false") << "}";
+  auto tf = [](bool b) { return b ? "true" : "false"; };
+  if (patches)
+    o << ", \"characteristic_map\": {\"regular\": " << tf(patches->regular) << ", \"injective\": "
+      << tf(patches->injective) << ", \"check\": \"patches\", \"rings\": " << patches->rings
+      << ", \"winding\": " << num(patches->winding) << ", \"net\": {\"regular\": " << tf(cm.regular)
+      << ", \"injective\": " << tf(cm.injective) << "}}";
+  else
+    o << ", \"characteristic_map\": {\"regular\": " << tf(cm.regular) << ", \"injective\": " << tf(cm.injective)
+      << ", \"check\": \"net\"}";
   std::vector<double> edge, face;
   neighbour_weights(m, ls, edge, face);
   o << ", \"limit_stencil\": {\"center\": " << (m.centre ? num(ls.centre) : "null") << ", \"edge\": " << list(edge)
@@ -99,7 +106,7 @@ std::string analysis_json(const SubdivisionMatrix& m, const EvSpectrum& sp, cons
 }
 
 std::string analysis_text(const SubdivisionMatrix& m, const EvSpectrum& sp, const LimitStencil& ls,
-                          const CharacteristicMap& cm) {
+                          const CharacteristicMap& cm, const PatchCheck* patches) {
   std::ostringstream o;
   o.precision(10);
   o << "degree " << m.degree << ", valence " << m.valence << ", rule " << m.rule << ", " << m.rings
@@ -118,6 +125,9 @@ std::string analysis_text(const SubdivisionMatrix& m, const EvSpectrum& sp, cons
       o << " (" << z.real() << (z.imag() < 0 ? "" : "+") << z.imag() << "i)";
   }
   if (shown < sp.values.size()) o << " ... (" << sp.values.size() << " in all)";
+  if (patches)
+    o << "\ncharacteristic map (B-spline patches, " << patches->rings << " rings): "
+      << (patches->regular ? "regular" : "NOT regular") << ", " << (patches->injective ? "injective" : "NOT injective");
   o << "\ncharacteristic map (control net): " << (cm.regular ? "regular" : "NOT regular") << ", "
     << (cm.injective ? "injective" : "NOT injective") << "\n";
   std::vector<double> edge, face;

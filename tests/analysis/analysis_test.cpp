@@ -441,6 +441,29 @@ TEST(AnalysisCharacteristicMap, RegularAndInjective) {
   }
 }
 
+// The map itself, from its B-spline patches (characteristic_map_patches).
+TEST(AnalysisCharacteristicMap, PatchesRegularAndInjective) {
+  for (int n : {3, 5, 6, 8, 12, 20, 30}) {
+    const PatchCheck cc = characteristic_map_patches({.degree = 3, .valence = n, .rule = catmull_clark_rule(), .rings = 0});
+    EXPECT_TRUE(cc.regular && cc.injective) << "catmull-clark n " << n << " winding " << cc.winding;
+    EXPECT_EQ(cc.rings, 5);
+    for (int d : {3, 5, 7}) {
+      const PatchCheck bc = characteristic_map_patches({.degree = d, .valence = n, .rule = bounded_curvature_rule(), .rings = 0});
+      EXPECT_TRUE(bc.regular && bc.injective) << "bounded-curvature d " << d << " n " << n << " winding " << bc.winding;
+    }
+  }
+}
+
+// A case the patch check rejects: valence 3 with beta = gamma = 10 (alpha 1) folds the map
+// (the control net alone looks fine there, which is why the map itself is checked).
+TEST(AnalysisCharacteristicMap, PatchCheckRejectsAFoldedMap) {
+  const auto rule = multiplier_rule({{.valence = 3, .alpha = 1, .beta = 10, .gamma = 10}});
+  const PatchCheck pc = characteristic_map_patches({.degree = 3, .valence = 3, .rule = rule, .rings = 0});
+  EXPECT_FALSE(pc.regular);
+  EXPECT_FALSE(pc.injective);
+  EXPECT_GT(pc.samples, 0);
+}
+
 // The checks themselves: a folded cell is not regular; a net whose boundary runs round twice
 // is regular but not injective.
 TEST(AnalysisCharacteristicMap, ChecksCatchFoldsAndDoubleCovers) {

@@ -39,6 +39,8 @@ def test_analyze_json_shape_and_catmull_clark_values(run, tmp_path):
     assert out["size"] == 11
     assert set(out["characteristic_map"]) >= {"regular", "injective"}
     assert out["characteristic_map"]["regular"] is True and out["characteristic_map"]["injective"] is True
+    assert out["characteristic_map"]["check"] == "patches"
+    assert abs(out["characteristic_map"]["winding"] - 1) < 1e-9
     ev = out["eigenvalues"]
     assert len(ev) == 11
     mods = [abs(complex(*z)) if isinstance(z, list) else abs(z) for z in ev]
@@ -78,6 +80,7 @@ def test_analyze_even_degree_dual(run):
     assert out["size"] == 6
     assert abs(out["lambda"] - (0.5 + math.cos(2 * math.pi / 6) / 4)) < 1e-13
     assert out["limit_stencil"]["center"] is None
+    assert out["characteristic_map"]["check"] == "net" and out["characteristic_map"]["regular"] is True
 
 
 def test_analyze_bounded_curvature_table(run):

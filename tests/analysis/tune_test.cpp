@@ -96,6 +96,15 @@ TEST(AnalysisTable, EveryEntryIsBoundedCurvature) {
       const CharacteristicMap cm = characteristic_map(m);
       EXPECT_TRUE(cm.regular && cm.injective);
     }
+  // The map itself (B-spline patches): every valence for d = 3, 5, 7; a few for higher degrees
+  // (a d = 15 check takes seconds; `nurbsub tune --table` checks every entry).
+  for (int d = 3; d <= 15; d += 2)
+    for (int n = 3; n <= 30; ++n) {
+      if (n == 4 || (d > 7 && n != 3 && n != 7 && !(d == 9 && n == 20))) continue;
+      const PatchCheck pc =
+          characteristic_map_patches({.degree = d, .valence = n, .rule = bounded_curvature_rule(), .rings = 0});
+      EXPECT_TRUE(pc.regular && pc.injective) << "patches, d " << d << ", n " << n;
+    }
   EXPECT_THROW(subdivision_matrix({.degree = 17, .valence = 5, .rule = bounded_curvature_rule(), .rings = 0}),
                InputError);
   EXPECT_THROW(subdivision_matrix({.degree = 5, .valence = 31, .rule = bounded_curvature_rule(), .rings = 0}),

@@ -27,4 +27,20 @@ CharacteristicMap characteristic_map(const SubdivisionMatrix& m);
 // orientation): for nets made elsewhere, and for tests.
 void check_characteristic_net(CharacteristicMap& cm);
 
+// The characteristic map itself (odd degree, uniform knots), not its net: block 1's eigenvector
+// of lambda on the neighbourhood of 3m + 2 rings (d = 2m + 1; only sector 0's rows are read),
+// evaluated as the regular degree-d tensor B-spline patches of the cells (i, j), i in [a, 2a),
+// j in [-2a, 2a), a = m + 1 (the patches whose control points avoid the centre). By the rotation
+// symmetry and the self-similarity (one step maps the parameter square of radius 2a onto that of
+// radius a), these patches cover the whole punctured disk. regular: the Jacobian has one sign at
+// every sample (5 x 5 per patch, corners included); injective: regular, and the image of the
+// boundary square of radius 2a (sampled 4 times per unit, over all sectors) is a simple polygon
+// winding once around the centre.
+struct PatchCheck {
+  bool regular = false, injective = false;
+  int rings = 0, patches = 0, samples = 0;
+  double winding = 0;  // of the sampled boundary around the centre
+};
+PatchCheck characteristic_map_patches(const SchemeOptions& opt);
+
 }  // namespace nurbsub

@@ -65,15 +65,20 @@ struct SubdivisionMatrix {
   // neighbourhood row puts outside the neighbourhood (0 up to rounding: invariant).
   double row_sum_error = 0, outside_weight = 0;
   int spread_levels = 0;  // of the sector mesh it was read from
-  Index size() const { return S.rows(); }
+  // Only the rows of the centre and of sector 0 were read (S is (1 + per_sector) x size()):
+  // enough for fourier_block and ev_spectrum, by the rotation symmetry; odd degree only.
+  bool sector_rows_only = false;
+  Index size() const { return S.cols(); }
 };
 
 // Reads the matrix off the quad path on sector_mesh(valence, L) with L the smallest spread that
 // keeps the neighbourhood invariant (tried upwards); throws InputError when no spread up to 6
 // does (more rings than the mesh holds) or the rule refuses.
-SubdivisionMatrix subdivision_matrix(const SchemeOptions& opt);
+// sector_rows_only: read only the centre's and sector 0's rows (large neighbourhoods).
+SubdivisionMatrix subdivision_matrix(const SchemeOptions& opt, bool sector_rows_only = false);
 // The same on a given sector mesh (tests: the mesh the quad path is compared on).
-SubdivisionMatrix subdivision_matrix(const SectorMesh& m, const SchemeOptions& opt);
+SubdivisionMatrix subdivision_matrix(const SectorMesh& m, const SchemeOptions& opt,
+                                     bool sector_rows_only = false);
 
 // The sector rotation as a permutation matrix on the neighbourhood (sector k -> k + 1).
 Eigen::MatrixXd rotation_matrix(const SubdivisionMatrix& m);

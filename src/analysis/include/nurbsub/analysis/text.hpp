@@ -15,10 +15,12 @@ std::string matrix_market(const SubdivisionMatrix& m);
 // {"degree","valence","rule","size","eigenvalues","lambda","mu0","mu2",
 //  "characteristic_map":{"regular","injective"},"limit_stencil":{"center","edge","face"}, ...}
 // (docs/analysis.md lists every key).
+// `patches` (odd degree): the check of the map itself, which "characteristic_map" then reports
+// (the net's check goes under "net"); null: the net's check (even degree).
 std::string analysis_json(const SubdivisionMatrix& m, const EvSpectrum& sp, const LimitStencil& ls,
-                          const CharacteristicMap& cm);
+                          const CharacteristicMap& cm, const PatchCheck* patches = nullptr);
 std::string analysis_text(const SubdivisionMatrix& m, const EvSpectrum& sp, const LimitStencil& ls,
-                          const CharacteristicMap& cm);
+                          const CharacteristicMap& cm, const PatchCheck* patches = nullptr);
 std::string tune_json(const TuneOptions& opt, const TuneResult& r);
 std::string tune_text(const TuneOptions& opt, const TuneResult& r);
 std::string characteristic_map_svg(const CharacteristicMap& cm);
