@@ -1,11 +1,11 @@
 #pragma once
 // The characteristic map of a subdivision matrix: the planar control net given by the real and
-// imaginary parts of block 1's eigenvector of lambda, and its checks. What is checked is the
-// piecewise-bilinear net of rings 1..R (the cells of the neighbourhood), not the limit map
-// itself (see docs/analysis.md): regular = every cell's four corner triangles turn the same way
-// as every other cell's (so each bilinear cell has a Jacobian of one sign, the same for all);
-// injective = regular and the outer boundary polygon simple, which for a local homeomorphism of
-// a disk means one-to-one.
+// imaginary parts of block 1's eigenvector of lambda, and its checks. characteristic_map checks
+// the piecewise-bilinear net of rings 1..R (the cells of the neighbourhood), a proxy;
+// characteristic_map_patches (below) checks the map itself (docs/analysis.md). The net's
+// checks: regular = every cell's four corner triangles turn the same way as every other cell's
+// (so each bilinear cell has a Jacobian of one sign, the same for all); injective = regular and
+// the outer boundary polygon simple, which for a local homeomorphism of a disk means one-to-one.
 #include <complex>
 #include <string>
 #include <vector>
