@@ -2,8 +2,9 @@
 // (docs/analysis.md): bounded-curvature multipliers {degree, valence, alpha, beta, gamma, zeta,
 // published}. published: Cashman et al. 2009 Table 1 (and Table 2's zeta at valence 3) as
 // printed; otherwise the analysis layer's tuner with the criterion beta = gamma. zeta is
-// kNoZeta except at valence 3. Every entry's characteristic map (control net) was checked
-// regular and injective, and lambda^2 - mu0, lambda^2 - mu2 are listed relative to lambda^2.
+// kNoZeta except at valence 3. Every entry's characteristic map (its B-spline patches,
+// characteristic_map_patches) was checked regular and injective, and lambda^2 - mu0,
+// lambda^2 - mu2 are listed relative to lambda^2.
 {3, 3, 1.3333333333333333, 1.256, 1.4012, 0.0013, true},  // lambda 0.369278907, residuals 5.4e-04 8.5e-06
 {3, 5, 2.6079, 0.6499, 0.6224, kNoZeta, true},  // lambda 0.626191728, residuals 1.7e-05 1.2e-06
 {3, 6, 4.6412, 0.4364, 0.4115, kNoZeta, true},  // lambda 0.719187981, residuals 2.5e-05 8.4e-06
