@@ -3,6 +3,7 @@
 #   kernel (Eigen) <- surface <- mesh (OpenMesh) <- quad (any quad mesh, extraordinary vertices)
 #                                             \  <- validate (CGAL)
 #   quad <- formats (nlohmann-json; the knot data of grids and of quad meshes in every format)
+#   quad <- analysis (subdivision matrices, spectra, tuning at extraordinary vertices)
 #   formats, validate <- pipeline (one subdivision job, document to document)
 #
 # Each layer keeps its public headers in <layer>/include/nurbsub/<layer>/ and exposes only that
@@ -72,4 +73,5 @@ add_subdirectory(mesh)
 add_subdirectory(quad)
 add_subdirectory(formats)
 add_subdirectory(validate)
+add_subdirectory(analysis)
 add_subdirectory(pipeline)

@@ -4,7 +4,9 @@
 // multipliers while it builds each stage's weight table, lets it rewrite the rows it wants, and
 // asks it for an optional final stage. docs/quad-meshes.md explains the hooks, and
 // tests/quad/custom_rule_test.cpp is a worked example of a rule written outside the library.
+#include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -69,10 +71,30 @@ class EvRule {
 std::shared_ptr<const EvRule> unmodified_rule();
 // Degree 3 only: alpha = n - 3, beta = gamma = 1, which is exactly Catmull-Clark.
 std::shared_ptr<const EvRule> catmull_clark_rule();
-// Cashman et al. 2009 Table 1 (alpha, beta, gamma for n = 3, 5, 6, 8, 20 and d = 3, 5, 7, 9)
-// and Table 2 (zeta for the valence-3 final stage, d = 3 .. 13); other valences and degrees
-// are refused (their numbers are in the paper's auxiliary material, not available here).
+// Bounded-curvature multipliers (alpha, beta, gamma, and the valence-3 final stage with zeta)
+// from the shipped table: odd degrees 3 .. 15, valences 3 .. 30; Cashman et al. 2009 Tables 1
+// and 2 where published (n = 3, 5, 6, 8, 20; d = 3, 5, 7, 9), the analysis layer's tuner (beta =
+// gamma) elsewhere (src/quad/bounded_curvature_table.inc, docs/analysis.md). Entries outside
+// the table are refused.
 std::shared_ptr<const EvRule> bounded_curvature_rule();
+
+// Caller-given bounded-curvature multipliers (EXTRAORDINARY.md Section 2.7-2.8) for one
+// valence: alpha (target the EV itself), beta (edge neighbour), gamma (diagonal), in every stage
+// of the level; zeta (valence 3 only) turns on the final stage v' = theta v + (1 - theta)(1 -
+// zeta)/3 sum e_i + (1 - theta) zeta/3 sum f_i. NaN zeta: no final stage.
+struct ValenceMultipliers {
+  int valence = 4;
+  double alpha = 1, beta = 1, gamma = 1;
+  double zeta = std::numeric_limits<double>::quiet_NaN();
+};
+// A rule with these multipliers for the listed valences and 1 (the unmodified rule) for every
+// other valence; odd degrees only (check() refuses even ones). The analysis layer's tuner uses it.
+std::shared_ptr<const EvRule> multiplier_rule(std::vector<ValenceMultipliers> entries,
+                                              std::string name = "multipliers");
+
+// The published multipliers (Cashman et al. 2009 Table 1, with Table 2's zeta at valence 3) as
+// printed, for degrees 3, 5, 7, 9 and valences 3, 5, 6, 8, 20; nothing for other entries.
+std::optional<ValenceMultipliers> published_multipliers(int degree, int valence);
 
 // "unmodified", "catmull-clark", "bounded-curvature"; UsageError naming the choices otherwise.
 std::shared_ptr<const EvRule> ev_rule_from_string(const std::string& name);
