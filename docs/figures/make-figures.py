@@ -13,6 +13,10 @@ Pictures:
                         by knot-interval area, with isolines of the exact surface
   convergence.png       distance from each level's control polygon to the exact limit curve,
                         against level, per degree (matplotlib)
+  quad-meshes-levels.png  the bundled cube (8 extraordinary vertices of valence 3) and the top
+                        (valences 3 and 6) at levels 0-3 through the quad-mesh path, degree 3,
+                        Catmull-Clark at the extraordinary vertices (the CLI's OBJ output drawn
+                        with matplotlib)
 """
 import argparse
 import json
@@ -122,6 +126,70 @@ def plot(results, levels, out, small):
     plt.close(fig)
 
 
+# ---- Quad meshes with extraordinary vertices ---------------------------------------------------
+
+def read_obj_mesh(path):
+    """Vertices and faces (0-based corner lists) of a polygon-mesh OBJ."""
+    pts, faces = [], []
+    for line in pathlib.Path(path).read_text().splitlines():
+        w = line.split()
+        if not w:
+            continue
+        if w[0] == "v":
+            pts.append(tuple(float(x) for x in w[1:4]))
+        elif w[0] == "f":
+            faces.append([int(c.split("/")[0]) - 1 for c in w[1:]])
+    return pts, faces
+
+
+def quad_mesh_levels(exe, work, meshes, levels, out, small):
+    """Each mesh at levels 0..levels (nurbsub subdivide MESH -o level.obj --levels K), one row
+    per mesh, faces shaded by their normal's angle to a light."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    commands = []
+    fig = plt.figure(figsize=(2 * (levels + 1), 2.1 * len(meshes)) if small else (3.2 * (levels + 1), 3.3 * len(meshes)),
+                     dpi=60 if small else 110)
+    light = (0.4, -0.5, 0.77)
+    elev, azim = math.radians(24), math.radians(-58)
+    eye = (math.cos(elev) * math.cos(azim), math.cos(elev) * math.sin(azim), math.sin(elev))
+    for row, mesh in enumerate(meshes):
+        for k in range(levels + 1):
+            path = work / f"{mesh.stem}-{k}.obj"
+            commands.append(run(exe, "subdivide", mesh, "-o", path, "--levels", k))
+            pts, faces = read_obj_mesh(path)
+            polys, shade = [], []
+            for f in faces:
+                p = [pts[i] for i in f]
+                a = [p[2][j] - p[0][j] for j in range(3)]
+                b = [p[3 % len(p)][j] - p[1][j] for j in range(3)]
+                n = (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+                length = math.sqrt(sum(x * x for x in n)) or 1.0
+                if sum(n[j] * eye[j] for j in range(3)) <= 0:
+                    continue  # facing away (the faces are outward oriented): matplotlib has no depth test
+                polys.append(p)
+                shade.append(max(0.0, sum(n[j] * light[j] for j in range(3)) / length))
+            ax = fig.add_subplot(len(meshes), levels + 1, row * (levels + 1) + k + 1, projection="3d")
+            colours = [(0.35 + 0.55 * t, 0.45 + 0.45 * t, 0.75 + 0.2 * t) for t in shade]
+            ax.add_collection3d(Poly3DCollection(polys, facecolors=colours, edgecolors=(0.1, 0.1, 0.2),
+                                                 linewidths=0.3 if k < 3 else 0.1))
+            lo = [min(p[j] for p in pts) for j in range(3)]
+            hi = [max(p[j] for p in pts) for j in range(3)]
+            c, r = [(lo[j] + hi[j]) / 2 for j in range(3)], max(hi[j] - lo[j] for j in range(3)) / 2
+            ax.set_xlim(c[0] - r, c[0] + r)
+            ax.set_ylim(c[1] - r, c[1] + r)
+            ax.set_zlim(c[2] - r, c[2] + r)
+            ax.view_init(elev=math.degrees(elev), azim=math.degrees(azim))
+            ax.set_axis_off()
+            ax.set_title(f"{mesh.name}, level {k}" if k == 0 else f"level {k}", fontsize=8 if small else 10)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+    return commands
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--exe", default=str(ROOT / "build/release/apps/nurbsub/nurbsub"))
@@ -142,6 +210,9 @@ def main():
         results, commands = convergence(exe, pathlib.Path(tmp), [2, 3, 4, 5], 3 if a.small else 6,
                                         201 if a.small else 2001)
     plot(results, 3 if a.small else 6, out / "convergence.png", a.small)
+    with tempfile.TemporaryDirectory() as tmp:
+        quad_commands = quad_mesh_levels(exe, pathlib.Path(tmp), [DATA / "cube.obj", DATA / "top-6.obj"],
+                                         levels, out / "quad-meshes-levels.png", a.small)
 
     for cmd in made:
         print(shown(cmd))
@@ -149,6 +220,9 @@ def main():
           "points with degrees 2-5, then matplotlib")
     for d, dist in results.items():
         print(f"  degree {d}: " + " ".join(f"{x:.3g}" for x in dist))
+    print(f"quad-meshes-levels.png: {len(quad_commands)} runs of the form "
+          f"{shown(quad_commands[-1]).replace(str(pathlib.Path(quad_commands[-1][4]).parent) + '/', '')}, "
+          "drawn with matplotlib")
     return 0
 
 

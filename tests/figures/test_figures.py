@@ -61,7 +61,8 @@ def png_size(path):
 
 def test_the_script_makes_every_picture(figures):
     out, _ = figures
-    assert sorted(p.name for p in out.iterdir()) == ["convergence.png", "curve-levels.svg", "grid-crease-levels.png"]
+    assert sorted(p.name for p in out.iterdir()) == ["convergence.png", "curve-levels.svg", "grid-crease-levels.png",
+                                                     "quad-meshes-levels.png"]
 
 
 def test_curve_levels_svg(figures):
@@ -81,10 +82,16 @@ def test_convergence_png(figures):
     assert w > 100 and h > 100
 
 
+def test_quad_meshes_levels_png(figures):
+    w, h = png_size(figures[0] / "quad-meshes-levels.png")
+    assert w > 200 and h > 100
+
+
 def test_the_commands_are_printed(figures):
     _, text = figures
     assert "nurbsub subdivide data/grid-crease.obj -o " in text
     assert "nurbsub subdivide data/curve-cubic-nonuniform.json -o " in text
+    assert "quad-meshes-levels.png: 6 runs of the form nurbsub subdivide data/top-6.obj -o top-6-2.obj --levels 2" in text
     # Every degree's distances shrink from level to level.
     for line in text.splitlines():
         if line.strip().startswith("degree "):
