@@ -58,35 +58,47 @@ std::vector<P3> points_of(const Mesh& m) {
   return out;
 }
 
-// The largest distance from a point of `a` to its match in `b`, relative to `size`, both sets
-// hashed on a grid of cells `tol` wide; -1 when the sets differ in size or a point has no
-// unique match within tol.
+// The largest distance from a point of `a` to its match in `b`, relative to `size`; -1 when the
+// sets differ in size or a point has no unique match within tol * size. `b` is hashed on cells
+// 64 tolerances wide, so a match can only lie in a neighbouring cell along an axis where the
+// point is within one tolerance of its cell's side: most points look in their own cell only.
 double set_difference(const std::vector<P3>& a, const std::vector<P3>& b, double size, double tol) {
   if (a.size() != b.size()) return -1;
-  const double cell = tol * size;
-  auto key = [&](const P3& p, int dx, int dy, int dz) {
-    const auto q = [&](double x, int o) { return std::int64_t(std::floor(x / cell)) + o; };
-    return (q(p[0], dx) * 73856093) ^ (q(p[1], dy) * 19349663) ^ (q(p[2], dz) * 83492791);
+  const double reach = tol * size, cell = 64 * reach;
+  auto key = [](const std::array<std::int64_t, 3>& c) {
+    return (c[0] * 73856093) ^ (c[1] * 19349663) ^ (c[2] * 83492791);
+  };
+  auto cell_of = [&](const P3& p) {
+    return std::array<std::int64_t, 3>{std::int64_t(std::floor(p[0] / cell)),
+                                       std::int64_t(std::floor(p[1] / cell)),
+                                       std::int64_t(std::floor(p[2] / cell))};
   };
   std::unordered_multimap<std::int64_t, std::size_t> grid;
   grid.reserve(b.size());
-  for (std::size_t i = 0; i < b.size(); ++i) grid.emplace(key(b[i], 0, 0, 0), i);
+  for (std::size_t i = 0; i < b.size(); ++i) grid.emplace(key(cell_of(b[i])), i);
   std::vector<char> used(b.size(), 0);
   double worst = 0;
   for (const P3& p : a) {
+    const auto c = cell_of(p);
+    int lo[3], hi[3];  // the neighbouring cells worth looking in, per axis
+    for (int k = 0; k < 3; ++k) {
+      const double f = p[std::size_t(k)] - double(c[std::size_t(k)]) * cell;
+      lo[k] = f < reach ? -1 : 0;
+      hi[k] = f > cell - reach ? 1 : 0;
+    }
     double best = 1e300;
     std::size_t bi = 0;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          auto [lo, hi] = grid.equal_range(key(p, dx, dy, dz));
-          for (auto it = lo; it != hi; ++it) {
+    for (int dx = lo[0]; dx <= hi[0]; ++dx)
+      for (int dy = lo[1]; dy <= hi[1]; ++dy)
+        for (int dz = lo[2]; dz <= hi[2]; ++dz) {
+          auto [first, last] = grid.equal_range(key({c[0] + dx, c[1] + dy, c[2] + dz}));
+          for (auto it = first; it != last; ++it) {
             const P3& q = b[it->second];
             const double d = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
             if (d < best) best = d, bi = it->second;
           }
         }
-    if (best > cell || used[bi]++) return -1;
+    if (best > reach || used[bi]++) return -1;
     worst = std::max(worst, best / size);
   }
   return worst;
