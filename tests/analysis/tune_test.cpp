@@ -81,10 +81,21 @@ TEST(AnalysisTune, BetaEqualsGammaSolvesTheConditions) {
 // degree 3 .. 15 and valence 3 .. 30 is accepted, gives lambda^2 = mu0 = mu2 (published
 // entries to the tables' digits, tuned ones to rounding) and a regular, injective
 // characteristic map.
+// Under the sanitizers (ten times slower and more) a sample of the entries is checked, the
+// smallest and largest degrees and valences among them; the release build checks every one.
+#ifdef NURBSUB_SANITIZED_TESTS
+constexpr bool kSampleOnly = true;
+#else
+constexpr bool kSampleOnly = false;
+#endif
+bool sampled(int d, int n) {
+  return (d == 3 || d == 5 || d == 15) && (n == 3 || n == 5 || n == 6 || n == 13 || n == 30);
+}
+
 TEST(AnalysisTable, EveryEntryIsBoundedCurvature) {
   for (int d = 3; d <= 15; d += 2)
     for (int n = 3; n <= 30; ++n) {
-      if (n == 4) continue;
+      if (n == 4 || (kSampleOnly && !sampled(d, n))) continue;
       SCOPED_TRACE("d " + std::to_string(d) + ", n " + std::to_string(n));
       const SubdivisionMatrix m =
           subdivision_matrix({.degree = d, .valence = n, .rule = bounded_curvature_rule(), .rings = 0});
@@ -101,6 +112,7 @@ TEST(AnalysisTable, EveryEntryIsBoundedCurvature) {
   for (int d = 3; d <= 15; d += 2)
     for (int n = 3; n <= 30; ++n) {
       if (n == 4 || (d > 7 && n != 3 && n != 7 && !(d == 9 && n == 20))) continue;
+      if (kSampleOnly && !(d <= 5 && (n == 3 || n == 5 || n == 7))) continue;
       const PatchCheck pc =
           characteristic_map_patches({.degree = d, .valence = n, .rule = bounded_curvature_rule(), .rings = 0});
       EXPECT_TRUE(pc.regular && pc.injective) << "patches, d " << d << ", n " << n;
