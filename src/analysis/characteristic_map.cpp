@@ -51,8 +51,9 @@ CharacteristicMap characteristic_map(const SubdivisionMatrix& m) {
     }
     return k * P + i * (R + 1) + j;
   };
-  // Phase: sector 0's first ring point on the positive real axis.
-  const C ref = v[at(0, 1, 0) - c];
+  // Phase: sector 0's first ring point (1, 0) on the positive real axis; around a face, its
+  // corner (0, 0) (the only point per sector at degree 2).
+  const C ref = v[c ? at(0, 1, 0) - c : at(0, 0, 0)];
   if (std::abs(ref) > 0) v *= std::abs(ref) / ref;
   for (int k = 0; k < n; ++k) {
     const C w = std::polar(1.0, 2 * std::numbers::pi * k / n);
