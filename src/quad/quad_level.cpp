@@ -303,8 +303,9 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
   return planned;
 }
 
-// The sources of a regular refined point p in slot order (see RegularRow), by formula from the
-// input topology, as the planner's ring walk lists them.
+// The sources of a regular refined point p in slot order (see RegularRow): per_face::neighbourhood's
+// lists for a valence-4 point, written straight into an array (this runs for every point of
+// every stage); the compact-level test checks the two agree, bit for bit in the result.
 inline void regular_sources(const PolyTopology& t, Index p, int type, Index* src) {
   const Index nV = t.vertex_count, E0 = nV, F0 = nV + t.edge_count;
   src[0] = p;
