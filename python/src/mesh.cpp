@@ -59,6 +59,22 @@ std::unique_ptr<Mesh> build_mesh(const InArray<double>& pts, const std::vector<s
   return mesh;
 }
 
+// Row r (i, j, h) of an `intervals` array (rows of 3 checked by the caller), i and j checked to
+// be vertex indices; `where` names the row for messages.
+struct IntervalRow {
+  int i, j;
+  double h;
+  std::string where;
+};
+IntervalRow interval_row(const InArray<double>& rows, py::ssize_t r, std::size_t n_vertices) {
+  const double fi = rows.data[3 * r], fj = rows.data[3 * r + 1], h = rows.data[3 * r + 2];
+  std::string row = "intervals row " + std::to_string(r);
+  if (fi != std::floor(fi) || fj != std::floor(fj) || fi < 0 || fj < 0 ||
+      fi >= double(n_vertices) || fj >= double(n_vertices))
+    throw py::value_error(row + ": i and j must be vertex indices");
+  return {int(fi), int(fj), h, std::move(row)};
+}
+
 // Whether a quad mesh looks like one structured grid: every inner vertex of valence 4, every
 // boundary vertex of at most 3 (recover_grid has the last word).
 bool grid_like(const Mesh& m) {
@@ -119,19 +135,15 @@ py::tuple subdivide_quad_py(const InArray<double>& pts, const std::vector<std::v
     std::vector<double> per_strip(std::size_t(strips.count), 1.0);
     std::vector<py::ssize_t> set_by(std::size_t(strips.count), -1);
     for (py::ssize_t r = 0; r < (rows.size() > 0 ? rows.shape[0] : 0); ++r) {
-      const double fi = rows.data[3 * r], fj = rows.data[3 * r + 1], h = rows.data[3 * r + 2];
-      const std::string row = "intervals row " + std::to_string(r);
-      if (fi != std::floor(fi) || fj != std::floor(fj) || fi < 0 || fj < 0 ||
-          fi >= double(mesh.n_vertices()) || fj >= double(mesh.n_vertices()))
-        throw py::value_error(row + ": i and j must be vertex indices");
-      const auto he = mesh.find_halfedge(Mesh::VertexHandle(int(fi)), Mesh::VertexHandle(int(fj)));
+      const auto [i, j, h, row] = interval_row(rows, r, mesh.n_vertices());
+      const auto he = mesh.find_halfedge(Mesh::VertexHandle(i), Mesh::VertexHandle(j));
       if (!he.is_valid())
-        throw py::value_error(row + ": vertices " + std::to_string(std::int64_t(fi)) + " and " +
-                              std::to_string(std::int64_t(fj)) + " share no edge");
+        throw py::value_error(row + ": vertices " + std::to_string(i) + " and " + std::to_string(j) +
+                              " share no edge");
       const Index st = strips.of_edge[std::size_t(mesh.edge_handle(he).idx())];
       if (set_by[std::size_t(st)] >= 0 && !(per_strip[std::size_t(st)] == h))
-        throw py::value_error(row + ": the strip through edge (" + std::to_string(std::int64_t(fi)) +
-                              ", " + std::to_string(std::int64_t(fj)) + ") already has interval " +
+        throw py::value_error(row + ": the strip through edge (" + std::to_string(i) +
+                              ", " + std::to_string(j) + ") already has interval " +
                               std::to_string(per_strip[std::size_t(st)]) + " (row " +
                               std::to_string(set_by[std::size_t(st)]) + ")");
       per_strip[std::size_t(st)] = h;
@@ -235,11 +247,7 @@ py::tuple subdivide_mesh_py(const py::object& points, const py::object& faces, c
     const NodeIndex at(grid, mesh->n_vertices());
     std::map<std::pair<int, Index>, double> set;  // (direction, strip) -> interval
     for (py::ssize_t r = 0; r < (rows.size() > 0 ? rows.shape[0] : 0); ++r) {
-      const double fi = rows.data[3 * r], fj = rows.data[3 * r + 1], h = rows.data[3 * r + 2];
-      const std::string row = "intervals row " + std::to_string(r);
-      if (fi != std::floor(fi) || fj != std::floor(fj) || fi < 0 || fj < 0 ||
-          fi >= double(mesh->n_vertices()) || fj >= double(mesh->n_vertices()))
-        throw py::value_error(row + ": i and j must be vertex indices");
+      const auto [fi, fj, h, row] = interval_row(rows, r, mesh->n_vertices());
       auto [pi, pj] = at.of[std::size_t(fi)];
       auto [qi, qj] = at.of[std::size_t(fj)];
       Index a = -1;
@@ -247,12 +255,12 @@ py::tuple subdivide_mesh_py(const py::object& points, const py::object& faces, c
       if (pj == qj && (a = step(pi, qi, grid.nu, grid.periodic_u)) >= 0) dir = 0;
       else if (pi == qi && (a = step(pj, qj, grid.nv, grid.periodic_v)) >= 0) dir = 1;
       if (dir < 0)
-        throw py::value_error(row + ": vertices " + std::to_string(std::int64_t(fi)) + " and " +
-                              std::to_string(std::int64_t(fj)) + " share no edge");
+        throw py::value_error(row + ": vertices " + std::to_string(fi) + " and " +
+                              std::to_string(fj) + " share no edge");
       auto [it, fresh] = set.emplace(std::make_pair(dir, a), h);
       if (!fresh && !(it->second == h))
-        throw py::value_error(row + ": the strip through edge (" + std::to_string(std::int64_t(fi)) + ", " +
-                              std::to_string(std::int64_t(fj)) + ") already has interval " +
+        throw py::value_error(row + ": the strip through edge (" + std::to_string(fi) + ", " +
+                              std::to_string(fj) + ") already has interval " +
                               std::to_string(it->second));
       Direction& d = dir == 0 ? u : v;
       d.intervals[std::size_t(strip_interval(d, a))] = h;
