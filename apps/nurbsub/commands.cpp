@@ -48,21 +48,26 @@ class Phases {
   }
   void end(const std::string& name) {
     const auto now = Clock::now();
-    times_[name] += std::chrono::duration<double>(now - start_).count();
-    order_.push_back(name);
+    add(name, std::chrono::duration<double>(now - start_).count());
     start_ = now;
   }
+  // A phase that ran beside the others (on a thread of its own): its time, not a step of the
+  // sequence.
+  void add(const std::string& name, double seconds) {
+    times_[name] += seconds;
+    order_.push_back(name);
+  }
+  // Each phase, then the wall time since the program started them (phases that ran beside
+  // others are not summed twice).
   void print() {
     clear_line();
-    double total = 0;
     std::vector<std::string> seen;
     for (const auto& n : order_) {
       if (std::find(seen.begin(), seen.end(), n) != seen.end()) continue;
       seen.push_back(n);
       std::fprintf(stderr, "%-10s %9.3f s\n", n.c_str(), times_[n]);
-      total += times_[n];
     }
-    std::fprintf(stderr, "%-10s %9.3f s\n", "total", total);
+    std::fprintf(stderr, "%-10s %9.3f s\n", "total", std::chrono::duration<double>(Clock::now() - first_).count());
     // The resident-set high-water mark of this process image (VmHWM: unlike ru_maxrss, it does
     // not include the memory of the parent that started the program).
     if (std::FILE* f = std::fopen("/proc/self/status", "r")) {
@@ -81,7 +86,7 @@ class Phases {
     shown_ = false;
   }
   bool progress_, shown_ = false;
-  Clock::time_point start_ = Clock::now();
+  Clock::time_point first_ = Clock::now(), start_ = first_;
   std::map<std::string, double> times_;
   std::vector<std::string> order_;
 };
@@ -335,17 +340,31 @@ int run_subdivide(const SubdivideArgs& a) {
       ph.begin("subdividing: level " + std::to_string(level + 1) + " of " + std::to_string(levels));
     }
   };
+  // A mesh result is validated on a second thread while it is written, and the output replaces
+  // the file only once it passed (a failure leaves no file behind, as before).
+  job.validate_beside = a.validate;
   JobResult r = run_job(std::move(doc), job);
   ph.end(r.report ? "validate" : "subdivide");
-  if (r.report)
-    for (const auto& n : r.report->notes)
+  auto show_notes = [&](const ValidationReport& rep) {
+    for (const auto& n : rep.notes)
       if (n.check != kCheckClosed && n.check != kCheckEuler && n.check != kCheckBoundaryLoops)
         note(a.files.output + ": " + n.message);
+  };
+  if (r.report) show_notes(*r.report);
 
-  ph.begin("writing " + a.files.output);
   WriteOptions wo = w;
   wo.levels = std::move(r.curve_levels);
   wo.surface_levels = std::move(r.surface_levels);
+  if (r.pending) {
+    ph.begin("validating while writing " + a.files.output);
+    wo.before_commit = [&] {
+      const ValidationReport& rep = r.pending->wait();
+      ph.add("validate", r.pending->seconds());
+      show_notes(rep);
+    };
+  } else {
+    ph.begin("writing " + a.files.output);
+  }
   write_document(a.files.output, r.result, wo);
   ph.end("write");
   if (a.timings) ph.print();

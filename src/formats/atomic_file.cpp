@@ -125,7 +125,7 @@ class TempFile {
     return file_;
   }
 
-  void commit() {
+  void commit(const std::function<void()>& before_rename) {
     if (file_) {
       errno = 0;
       if (std::fflush(file_) != 0 || std::ferror(file_)) fail_here(errno ? errno : EIO);
@@ -139,6 +139,7 @@ class TempFile {
       fd_ = -1;
       if (::close(fd) != 0) fail_here(errno);
     }
+    if (before_rename) before_rename();  // throws: the destructor removes the temporary
     if (std::rename(name_.c_str(), target_.c_str()) != 0) fail_here(errno);
     committed_ = true;
     unregister_temporary(slot_);
@@ -176,27 +177,35 @@ void remove_temporaries_on_signals() {
   }
 }
 
-void write_file_atomic(const std::string& path, std::string_view content) {
+void write_file_atomic(const std::string& path, std::string_view content,
+                       const std::function<void()>& before_commit) {
   TempFile tmp(path);
   tmp.write_all(content);
-  tmp.commit();
+  tmp.commit(before_commit);
 }
 
-void write_file_atomic(const std::string& path, const std::function<void(std::FILE*)>& writer) {
+void write_file_atomic(const std::string& path, const std::function<void(std::FILE*)>& writer,
+                       const std::function<void()>& before_commit) {
   TempFile tmp(path);
   writer(tmp.stream());
-  tmp.commit();
+  tmp.commit(before_commit);
 }
 
-void write_output(const std::string& path, std::string_view content) {
-  write_output(path, [&](std::FILE* f) {
-    if (std::fwrite(content.data(), 1, content.size(), f) != content.size())
-      fail("write", path == "-" ? "<stdout>" : path, errno);
-  });
+void write_output(const std::string& path, std::string_view content,
+                  const std::function<void()>& before_commit) {
+  write_output(
+      path,
+      [&](std::FILE* f) {
+        if (std::fwrite(content.data(), 1, content.size(), f) != content.size())
+          fail("write", path == "-" ? "<stdout>" : path, errno);
+      },
+      before_commit);
 }
 
-void write_output(const std::string& path, const std::function<void(std::FILE*)>& writer) {
-  if (path != "-") return write_file_atomic(path, writer);
+void write_output(const std::string& path, const std::function<void(std::FILE*)>& writer,
+                  const std::function<void()>& before_commit) {
+  if (path != "-") return write_file_atomic(path, writer, before_commit);
+  if (before_commit) before_commit();
   writer(stdout);
   if (std::fflush(stdout) != 0 || std::ferror(stdout)) fail("write", "<stdout>", errno ? errno : EIO);
 }

@@ -245,14 +245,14 @@ void write_document(const std::string& path, const Document& doc, const WriteOpt
           }
         }
         if (!grid) {
-          write_output(path, write_json_mesh(doc.mesh()));
+          write_output(path, write_json_mesh(doc.mesh()), opt.before_commit);
           return;
         }
       }
       Model m;
       if (doc.is_curve()) m = std::get<Curve>(doc.content);
       else m = document_surface(doc);
-      write_output(path, format == Format::json ? write_json_model(m) : write_obj_freeform(m));
+      write_output(path, format == Format::json ? write_json_model(m) : write_obj_freeform(m), opt.before_commit);
       return;
     }
     case Format::svg:
@@ -261,13 +261,15 @@ void write_document(const std::string& path, const Document& doc, const WriteOpt
         const Curve& c = std::get<Curve>(doc.content);
         const std::vector<Curve> all = opt.levels.empty() ? std::vector<Curve>{c} : opt.levels;
         write_output(path, format == Format::svg ? curve_levels_svg(all, all.front(), 400)
-                                                 : curve_levels_png(all, all.front(), 400, opt.png_width));
+                                                 : curve_levels_png(all, all.front(), 400, opt.png_width),
+                     opt.before_commit);
         return;
       }
       const std::vector<Surface> all =
           opt.surface_levels.empty() ? std::vector<Surface>{document_surface(doc)} : opt.surface_levels;
       write_output(path, format == Format::svg ? surface_levels_svg(all, opt.picture)
-                                               : surface_levels_png(all, opt.png_width, opt.picture));
+                                               : surface_levels_png(all, opt.png_width, opt.picture),
+                   opt.before_commit);
       return;
     }
     case Format::step:
@@ -275,7 +277,7 @@ void write_document(const std::string& path, const Document& doc, const WriteOpt
       Model m;
       if (doc.is_curve()) m = std::get<Curve>(doc.content);
       else m = document_surface(doc);
-      write_output(path, cad_text(m, cad_of(format), path == "-" ? "<stdout>" : path));
+      write_output(path, cad_text(m, cad_of(format), path == "-" ? "<stdout>" : path), opt.before_commit);
       return;
     }
     case Format::obj_mesh:
@@ -283,10 +285,12 @@ void write_document(const std::string& path, const Document& doc, const WriteOpt
     case Format::om:
     case Format::ply:
       if (doc.is_mesh()) {
-        write_output(path, [&](std::FILE* f) { write_mesh(f, mesh_format_of(format), doc.mesh()); });
+        write_output(path, [&](std::FILE* f) { write_mesh(f, mesh_format_of(format), doc.mesh()); },
+                     opt.before_commit);
       } else {
         const Mesh mesh = surface_to_mesh(std::get<Surface>(doc.content));
-        write_output(path, [&](std::FILE* f) { write_mesh(f, mesh_format_of(format), mesh); });
+        write_output(path, [&](std::FILE* f) { write_mesh(f, mesh_format_of(format), mesh); },
+                     opt.before_commit);
       }
       return;
   }

@@ -3,10 +3,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <sstream>
+#include <system_error>
 
 #include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/kernel/errors.hpp"
@@ -29,19 +31,41 @@ constexpr double kMeshBytesPerVertex = 200;
 // some ten weights per point and stage at degree 3.
 constexpr double kQuadBytesPerPoint = 600;
 
+ValidationError failed_validation(const std::string& source, const ValidationReport& r) {
+  return ValidationError("the subdivided mesh of " + source + " failed validation:\n" + r.summary());
+}
+
+// With `quads` false, "all quads" failures become notes.
+void allow_non_quads(ValidationReport& r, bool quads) {
+  if (quads) return;
+  for (auto it = r.failures.begin(); it != r.failures.end();)
+    if (it->check == kCheckAllQuads) {
+      it->message += " (as expected here)";
+      r.notes.push_back(std::move(*it));
+      it = r.failures.erase(it);
+    } else {
+      ++it;
+    }
+}
+
+// Validates the result's mesh now, or starts its validation beside (opt.validate_beside).
 // `quads`: whether every face of the result must be a quad (not for even degree around
 // extraordinary vertices, whose dual mesh has an n-gon there, nor for a polygon mesh taken
 // through zero levels); when not, a face that is not a quad is a note.
-ValidationReport checked(const Mesh& mesh, ValidationOptions v, const JobOptions& opt,
-                         const std::string& source, bool quads = true) {
-  if (opt.progress) opt.progress("validate", opt.levels, opt.levels);
+void validate_result(JobResult& r, const MeshPtr& mesh, ValidationOptions v, const JobOptions& opt,
+                     const std::string& source, bool quads = true) {
+  if (!opt.validate) return;
   v.check_self_intersections = opt.check_self_intersections;
   // grow and filter repeat control points on purpose, which makes zero-area faces.
   v.allow_zero_area = may_repeat_points(opt.level.multiplicity);
-  ValidationReport r = validate_mesh_faces(mesh, v, quads);
-  if (!r.ok())
-    throw ValidationError("the subdivided mesh of " + source + " failed validation:\n" + r.summary());
-  return r;
+  if (opt.validate_beside) {
+    r.pending = std::make_shared<PendingValidation>(mesh, v, quads, source);
+    return;
+  }
+  if (opt.progress) opt.progress("validate", opt.levels, opt.levels);
+  ValidationReport rep = validate_mesh_faces(*mesh, v, quads);
+  if (!rep.ok()) throw failed_validation(source, rep);
+  r.report = std::move(rep);
 }
 
 SubdivideOptions level_options(const JobOptions& opt, int level) {
@@ -82,7 +106,7 @@ JobResult surface_job(Document in, const JobOptions& opt) {
     return r;
   }
   MeshPtr mesh(new Mesh(surface_to_mesh(s)));
-  if (opt.validate) r.report = checked(*mesh, expect, opt, in.source);
+  validate_result(r, mesh, expect, opt, in.source);
   if (opt.result_as_mesh)
     r.result = Document{Format::om, std::move(mesh), in.source};
   else
@@ -121,7 +145,7 @@ JobResult quad_job(Document in, const JobOptions& opt) {
   bool evs = false;
   for (auto v : mesh.vertices()) evs = evs || mesh.valence(v) != 4;
   const bool quads = opt.levels == 0 ? all_quads : q.degree % 2 == 1 || (!evs && all_quads);
-  if (opt.validate) r.report = checked(*out, expect, opt, in.source, quads);
+  validate_result(r, out, expect, opt, in.source, quads);
   r.result = Document{in.format, std::move(out), in.source};
   return r;
 }
@@ -146,7 +170,7 @@ JobResult mesh_job(Document in, const JobOptions& opt, MeshPath path) {
     // The input as the grid surface it describes: checked as a level would check it.
     (void)document_surface(in, opt.defaults);
   }
-  if (opt.validate) r.report = checked(*cur, expect, opt, in.source);
+  validate_result(r, cur, expect, opt, in.source);
   r.result = Document{in.format, std::move(cur), in.source};
   return r;
 }
@@ -230,16 +254,44 @@ ValidationOptions topology_expectations(const Mesh& input) {
 
 ValidationReport validate_mesh_faces(const Mesh& mesh, const ValidationOptions& v, bool quads) {
   ValidationReport r = validate_mesh(mesh, v);
-  if (quads) return r;
-  for (auto it = r.failures.begin(); it != r.failures.end();)
-    if (it->check == kCheckAllQuads) {
-      it->message += " (as expected here)";
-      r.notes.push_back(std::move(*it));
-      it = r.failures.erase(it);
-    } else {
-      ++it;
-    }
+  allow_non_quads(r, quads);
   return r;
+}
+
+PendingValidation::PendingValidation(std::shared_ptr<const Mesh> mesh, const ValidationOptions& v,
+                                     bool quads, std::string source)
+    : mesh_(std::move(mesh)), options_(v), quads_(quads), source_(std::move(source)) {
+  try {
+    thread_ = std::thread([this] { run(); });
+  } catch (const std::system_error&) {
+    run();  // no thread to be had (a process at its thread limit): check here, now
+  }
+}
+
+PendingValidation::~PendingValidation() {
+  if (thread_.joinable()) thread_.join();
+}
+
+void PendingValidation::run() noexcept {
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    report_ = validate_mesh_read_only(*mesh_, options_);
+  } catch (...) {
+    error_ = std::current_exception();
+  }
+  seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+const ValidationReport& PendingValidation::wait() {
+  if (thread_.joinable()) thread_.join();
+  if (error_) std::rethrow_exception(error_);
+  // Not a valid polygon mesh: the element-by-element path names the defects (nothing else reads
+  // the mesh now).
+  if (!report_) report_ = validate_mesh(*mesh_, options_);
+  allow_non_quads(*report_, quads_);
+  quads_ = true;  // done once
+  if (!report_->ok()) throw failed_validation(source_, *report_);
+  return *report_;
 }
 
 MeshPath mesh_path(const Mesh& m) {

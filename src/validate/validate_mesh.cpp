@@ -19,6 +19,7 @@
 #include <iostream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -494,9 +495,9 @@ ValidationReport validate_mesh_reference(const Mesh& mesh, const ValidationOptio
 // The plain scan decides and measures everything in four linear passes; a mesh it does not find
 // valid goes through the element-by-element path, which names the defects (with CGAL's reason).
 // Both give the same report (validate_tests compares them, and the scan's parts with CGAL's).
-ValidationReport validate_mesh(const Mesh& mesh, const ValidationOptions& opt) {
+std::optional<ValidationReport> validate_mesh_read_only(const Mesh& mesh, const ValidationOptions& opt) {
   vd::PolygonMeshScan scan = vd::scan_polygon_mesh(mesh, kZeroAreaRelTol);
-  if (!scan.valid) return vd::validate_mesh_reference(mesh, opt);
+  if (!scan.valid) return std::nullopt;
   ReportBuilder rb;
   rb.pass(kCheckValidPolygonMesh);
   const bool finite = check_finite(std::move(scan.non_finite), rb);
@@ -509,6 +510,11 @@ ValidationReport validate_mesh(const Mesh& mesh, const ValidationOptions& opt) {
   check_zero_area(std::move(scan.zero_area), opt, rb);
   check_self_intersections_if_asked(mesh, opt, true, finite, rb);
   return rb.take();
+}
+
+ValidationReport validate_mesh(const Mesh& mesh, const ValidationOptions& opt) {
+  if (std::optional<ValidationReport> r = validate_mesh_read_only(mesh, opt)) return std::move(*r);
+  return vd::validate_mesh_reference(mesh, opt);
 }
 
 }  // namespace nurbsub

@@ -61,6 +61,26 @@ def test_a_signal_leaves_no_temporary_and_the_old_output(exe, run, tmp_path, sig
     assert out.read_text() == "the user's earlier result\n"
 
 
+@pytest.mark.parametrize("ext", ["obj", "om", "ply", "json"])
+def test_a_result_that_fails_validation_replaces_nothing(run, tmp_path, ext):
+    # Validation runs beside the writing; the output replaces the file only once it passed.
+    flat = tmp_path / "flat.obj"
+    lines = [f"v 0 0 0" for _ in range(16)]
+    lines += [f"f {j * 4 + i + 1} {j * 4 + i + 2} {j * 4 + i + 6} {j * 4 + i + 5}" for j in range(3) for i in range(3)]
+    flat.write_text("\n".join(lines) + "\n")
+    out = tmp_path / f"out.{ext}"
+    out.write_text("the user's earlier result\n")
+    p = run("subdivide", flat, "-o", out)
+    assert p.returncode == 4 and "zero-area" in p.stderr, p.stderr
+    assert out.read_text() == "the user's earlier result\n"
+    assert temporaries(tmp_path) == []
+    assert run("subdivide", flat, "-o", tmp_path / f"new.{ext}").returncode == 4
+    assert not (tmp_path / f"new.{ext}").exists()
+    # To standard output nothing is written either: validation comes first there.
+    p = run("subdivide", flat, "-o", "-", "--format", ext if ext != "om" else "obj")
+    assert p.returncode == 4 and p.stdout == ""
+
+
 def test_a_file_named_like_a_temporary_is_never_touched(run, tmp_path):
     out = tmp_path / "out.ply"
     for name in ["out.ply.tmp", "out.ply.nurbsub-tmp-", "out.ply~"]:

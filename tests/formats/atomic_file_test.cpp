@@ -93,6 +93,32 @@ TEST_F(AtomicFile, ThrowingCallback_TargetUntouchedAndNoTemporary) {
   EXPECT_EQ(entries(), std::vector<std::string>{"keep.txt"});
 }
 
+TEST_F(AtomicFile, BeforeCommit_RunsOnceTheContentIsWrittenAndCanStillRefuseIt) {
+  write_file_atomic(path("keep.txt"), "original");
+  // Called with the new content complete in the temporary and the target not yet replaced.
+  int calls = 0;
+  write_file_atomic(path("keep.txt"), "replaced", [&] {
+    ++calls;
+    EXPECT_EQ(read_file(path("keep.txt")), "original");
+    const std::vector<std::string> names = entries();
+    ASSERT_EQ(names.size(), 2u);
+    const std::string tmp = names[0] == "keep.txt" ? names[1] : names[0];
+    EXPECT_EQ(tmp.rfind("keep.txt.nurbsub-tmp-", 0), 0u) << tmp;
+    EXPECT_EQ(read_file(path(tmp)), "replaced");
+  });
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(read_file(path("keep.txt")), "replaced");
+  EXPECT_EQ(entries(), std::vector<std::string>{"keep.txt"});
+  // A check that throws: nothing replaced, no temporary left, the exception passed on.
+  auto refuse = [] { throw ValidationError("the result failed its check"); };
+  EXPECT_THROW(write_file_atomic(path("keep.txt"), "refused", refuse), ValidationError);
+  EXPECT_THROW(write_file_atomic(path("keep.txt"), [](std::FILE* f) { std::fputs("refused", f); }, refuse),
+               ValidationError);
+  EXPECT_THROW(write_output(path("new.txt"), "refused", refuse), ValidationError);
+  EXPECT_EQ(read_file(path("keep.txt")), "replaced");
+  EXPECT_EQ(entries(), std::vector<std::string>{"keep.txt"});
+}
+
 TEST_F(AtomicFile, CallbackWriter_LargeOutputComplete) {
   const std::size_t lines = 200000;
   write_file_atomic(path("big.txt"), [&](std::FILE* f) {

@@ -3,6 +3,7 @@
 // and the refusals of the quad-mesh path.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <string>
 
 #include "nurbsub/formats/documents.hpp"
@@ -89,6 +90,51 @@ TEST(Job, QuadPath_Refusals) {
   opt.defaults = {};
   opt.level.variant = Variant::two_point;
   EXPECT_THROW(run_job(read_document(data("cube.obj")), opt), UsageError);
+}
+
+// Validation beside the caller's work gives the report the job gives when it validates itself,
+// and its failures on wait().
+TEST(Job, ValidateBeside_SameReportAndFailuresOnWait) {
+  for (const char* name : {"torus.off", "plain-grid.obj", "cube.obj", "icosahedron.obj", "surface-small.json"}) {
+    JobOptions now;
+    now.levels = 2;
+    now.result_as_mesh = true;
+    JobOptions beside = now;
+    beside.validate_beside = true;
+    const JobResult a = run_job(read_document(data(name)), now);
+    JobResult b = run_job(read_document(data(name)), beside);
+    ASSERT_TRUE(a.report) << name;
+    EXPECT_FALSE(a.pending) << name;
+    EXPECT_FALSE(b.report) << name;
+    ASSERT_TRUE(b.pending) << name;
+    EXPECT_EQ(b.pending->wait().summary(), a.report->summary()) << name;
+    EXPECT_GE(b.pending->seconds(), 0.0);
+  }
+  // Every point at one place: the result's faces have zero area.
+  auto points = std::make_shared<Mesh>(read_document(data("plain-grid.obj")).mesh());
+  for (auto v : points->vertices()) points->set_point(v, Mesh::Point(0, 0, 0));
+  const Document flat{Format::obj_mesh, points, "flat"};
+  JobOptions opt;
+  EXPECT_THROW(run_job(flat, opt), ValidationError);
+  opt.validate_beside = true;
+  JobResult r = run_job(flat, opt);
+  ASSERT_TRUE(r.pending);
+  try {
+    r.pending->wait();
+    FAIL() << "no error";
+  } catch (const ValidationError& e) {
+    EXPECT_NE(std::string(e.what()).find("zero-area"), std::string::npos) << e.what();
+  }
+  // A mesh that is not a valid polygon mesh is checked again on wait(), which names the defect.
+  auto bad = std::make_shared<Mesh>(read_document(data("plain-grid.obj")).mesh());
+  bad->add_vertex(Mesh::Point(9, 9, 9));
+  PendingValidation p(bad, {}, true, "bad");
+  try {
+    p.wait();
+    FAIL() << "no error";
+  } catch (const ValidationError& e) {
+    EXPECT_NE(std::string(e.what()).find("isolated vertex"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -350,6 +350,22 @@ TEST(ValidateMesh_QuadsSharingOnlyAVertex_ManifoldFailsOnVertex2, PinchedVertex)
   EXPECT_EQ(validate_detail::non_manifold_vertices_plain(m), (Ids{2}));
 }
 
+TEST(ValidateMesh_ReadOnly_SameReportOrNoneForInvalidMeshes, ValidAndInvalid) {
+  // Valid polygon meshes (defects of other checks included): the same report as validate_mesh.
+  const ValidationOptions expect{.expect_closed = true, .expect_euler = 0, .expect_boundary_loops = 0};
+  for (const Mesh& m : {make_grid(3, 3), make_periodic(5, 4, true), make_periodic(5, 2, false),
+                        make_grid_with_triangle(), make_bowtie_quads()}) {
+    const std::optional<ValidationReport> r = validate_mesh_read_only(m, expect);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->summary(), validate_mesh(m, expect).summary());
+  }
+  // Not a valid polygon mesh (an isolated vertex): left to validate_mesh, which names it.
+  Mesh m = make_grid(2, 2);
+  m.add_vertex(Mesh::Point(9, 9, 9));
+  EXPECT_FALSE(validate_mesh_read_only(m));
+  EXPECT_FALSE(validate_mesh(m).ok());
+}
+
 TEST(ValidateMesh_PlainManifoldCheck_AgreesOnAllShapes, CleanMeshes) {
   for (const Mesh& m : {make_grid(3, 3), make_periodic(5, 4, true), make_periodic(5, 2, false),
                         make_grid_with_triangle(), make_folded_grid(2)}) {

@@ -14,16 +14,26 @@ namespace nurbsub {
 
 // Writes `content` to `path` atomically. On failure the target is left untouched, the temporary
 // file is removed, and IoError names the path and the system's reason.
-void write_file_atomic(const std::string& path, std::string_view content);
+//
+// `before_commit`, when given, is called once the content is written and flushed to disk, just
+// before the temporary replaces the target: a last check that can still refuse the result (for
+// example a validation that ran beside the writing). If it throws, the temporary is removed, the
+// target is untouched and the exception is passed on unchanged.
+void write_file_atomic(const std::string& path, std::string_view content,
+                       const std::function<void()>& before_commit = {});
 
 // Same, for big outputs: `writer` writes to a buffered FILE* on the temporary file. If `writer`
 // throws, the temporary is removed and the exception is passed on unchanged.
-void write_file_atomic(const std::string& path, const std::function<void(std::FILE*)>& writer);
+void write_file_atomic(const std::string& path, const std::function<void(std::FILE*)>& writer,
+                       const std::function<void()>& before_commit = {});
 
 // An output by name: write_file_atomic to a file, or straight to standard output for "-"
-// (flushed; IoError names "<stdout>").
-void write_output(const std::string& path, std::string_view content);
-void write_output(const std::string& path, const std::function<void(std::FILE*)>& writer);
+// (flushed; IoError names "<stdout>"). Standard output cannot be taken back, so there
+// `before_commit` is called before anything is written.
+void write_output(const std::string& path, std::string_view content,
+                  const std::function<void()>& before_commit = {});
+void write_output(const std::string& path, const std::function<void(std::FILE*)>& writer,
+                  const std::function<void()>& before_commit = {});
 
 // Makes SIGINT, SIGTERM and SIGHUP remove the temporaries being written before the process ends
 // as the signal would end it (signals that are ignored stay ignored). For programs: a library

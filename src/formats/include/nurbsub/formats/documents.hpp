@@ -88,6 +88,9 @@ struct WriteOptions {
   std::vector<Surface> surface_levels;
   NetPictureOptions picture;
   int png_width = 1600;  // pixels
+  // Called once the output is written and flushed, before it replaces the file (for standard
+  // output: before anything is written); if it throws, nothing is written (write_file_atomic).
+  std::function<void()> before_commit;
 };
 
 // The format a document is written in to `path`: from the options or the extension. A curve or

@@ -4,9 +4,12 @@
 // meshes through the quad-mesh path, subdivide_quad_mesh; models through the curve and surface
 // kernels), and validation of the result against what the input's topology promises (closed
 // where the input is closed, the same Euler characteristic and boundary loops).
+#include <exception>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "nurbsub/formats/documents.hpp"
@@ -25,6 +28,10 @@ struct JobOptions {
   // catmull-clark at degree 3, unmodified otherwise).
   std::shared_ptr<const EvRule> ev_rule;
   bool validate = true;   // surfaces and meshes: validate the result's mesh (CGAL)
+  // With `validate`: the result's mesh is validated on a thread of its own, started as the job
+  // returns (JobResult::pending), so that the caller can write the result meanwhile and keep it
+  // only once it passed. Otherwise the job validates before it returns.
+  bool validate_beside = false;
   bool check_self_intersections = false;
   // Refuse jobs whose output has more control points than this; default: what fits in the
   // memory available when the job starts.
@@ -39,11 +46,43 @@ struct JobOptions {
   std::function<void(const char* phase, int level, int levels)> progress;
 };
 
+// A validation running on a thread of its own (JobOptions::validate_beside). The thread only
+// reads the mesh (validate_mesh_read_only), so the mesh can be written meanwhile; a mesh the
+// plain scan does not find valid is validated again by wait(), on the caller's thread, to name
+// its defects. The mesh is kept alive until the thread is done; the destructor waits for it.
+class PendingValidation {
+ public:
+  PendingValidation(std::shared_ptr<const Mesh> mesh, const ValidationOptions& v, bool quads,
+                    std::string source);
+  ~PendingValidation();
+  PendingValidation(const PendingValidation&) = delete;
+  PendingValidation& operator=(const PendingValidation&) = delete;
+
+  // The report, once the check is done: throws ValidationError, as run_job would, when the mesh
+  // failed, or the check's own exception.
+  const ValidationReport& wait();
+  // How long the check took on its thread (after wait()).
+  double seconds() const { return seconds_; }
+
+ private:
+  void run() noexcept;
+
+  std::shared_ptr<const Mesh> mesh_;
+  ValidationOptions options_;
+  bool quads_;
+  std::string source_;
+  std::optional<ValidationReport> report_;
+  std::exception_ptr error_;
+  double seconds_ = 0;
+  std::thread thread_;
+};
+
 struct JobResult {
   Document result;
   std::vector<Curve> curve_levels;          // a curve's control polygon at levels 0 .. levels
   std::vector<Surface> surface_levels;      // with keep_surface_levels: the grids at levels 0 .. levels
   std::optional<ValidationReport> report;   // when validated (notes included)
+  std::shared_ptr<PendingValidation> pending;  // with validate_beside: the validation under way
 };
 
 struct ResourceEstimate {

@@ -69,6 +69,12 @@ inline constexpr double kZeroAreaRelTol = 1e-14;
 
 ValidationReport validate_mesh(const Mesh& mesh, const ValidationOptions& opt = {});
 
+// validate_mesh for a mesh that other threads may be reading meanwhile (a writer, say): the same
+// report when the plain scan finds the mesh a valid polygon mesh, and then the mesh is only read;
+// nullopt when it does not, because the element-by-element path that names the defects may
+// attach a temporary property: call validate_mesh once nothing else reads the mesh.
+std::optional<ValidationReport> validate_mesh_read_only(const Mesh& mesh, const ValidationOptions& opt = {});
+
 int euler_characteristic(const Mesh& mesh);  // V - E + F (isolated vertices count)
 int boundary_loop_count(const Mesh& mesh);   // cycles of border halfedges
 
