@@ -460,10 +460,26 @@ void report(std::ostream& o, const std::vector<Record>& rs, const Plan& p, const
         << ", the element-by-element path with CGAL's checks " << fmt_time(b) << " ("
         << fmt(b->median_s / a->median_s) << "x); " << a->check << ".\n";
   }
+  std::string floor_note;
+  for (Index n : p.mesh_grids) {
+    const Record* f = find(rs, "mesh", "nurbsub", "floor: output mesh", 3, n);
+    const Record* cg = find(rs, "mesh", "cgal-cc", "", 3, n);
+    const Record* om = find(rs, "mesh", "openmesh-cc", "", 3, n);
+    const Record* ours = find(rs, "mesh", "nurbsub", "", 3, n);
+    if (!f) continue;
+    o << "\nFloor (" << n << "^2): an OpenMesh mesh of the output's size, allocated by one resize and every "
+      << "point written once (no connectivity, no knot data): " << fmt_time(f);
+    if (ours) o << "; ours " << fmt(ours->median_s / f->median_s) << "x the floor";
+    if (cg) o << "; CGAL " << fmt(cg->median_s / f->median_s) << "x";
+    if (om) o << "; OpenMesh " << fmt(om->median_s / f->median_s) << "x";
+    o << ". A path whose result is an OpenMesh mesh is at most (peer / floor) times faster than a peer.\n";
+    if (cg && om)
+      floor_note = "; the floor allows at most " + fmt(std::min(cg->median_s, om->median_s) / f->median_s) + "x";
+  }
   o << "\n";
   if (worst_mesh < 1e18)
     targets.push_back({"mesh to mesh at least 4x faster than CGAL's and OpenMesh's Catmull-Clark",
-                       "worst " + fmt(worst_mesh) + "x (" + worst_mesh_at + ")", worst_mesh >= 4 ? 1 : 0});
+                       "worst " + fmt(worst_mesh) + "x (" + worst_mesh_at + ")" + floor_note, worst_mesh >= 4 ? 1 : 0});
 
   // 5/6. CLI and I/O.
   o << "### 6. End to end through the CLI, and mesh file I/O\n\n";

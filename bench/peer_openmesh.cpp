@@ -100,6 +100,22 @@ void job_mesh_ours(Runner& r, Index n) {
     if (!(d <= 1e-12) || !knots) r.fail("our mesh path: wrong output");
   }
   out.reset();
+  // The floor of any mesh-to-mesh path with an OpenMesh result: a mesh of the output's size
+  // (4 n^2 vertices, 8 n^2 edges, 4 n^2 faces), its arrays allocated and initialised by one
+  // resize and every point written once, with no connectivity computed and no knot property.
+  Record fl = rec;
+  fl.variant = "floor: output mesh";
+  fl.note = "";
+  const std::size_t nv = std::size_t(4 * n * n);
+  r.time(
+      fl, mesh_trials(n),
+      [&] {
+        out.reset(new Mesh());
+        out->resize(nv, 2 * nv, nv);
+        for (std::size_t i = 0; i < nv; ++i) out->set_point(Mesh::VertexHandle(int(i)), Mesh::Point(double(i), 0, 0));
+      },
+      [&] { out.reset(); }, 0, true);
+  out.reset();
   // Phases.
   Surface s, t;
   Record a = rec;
