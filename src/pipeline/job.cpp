@@ -304,8 +304,8 @@ MeshPath mesh_path(const Mesh& m) {
       break;
   }
   // Without knot data: a grid has quads only, valence 4 inside and at most 3 on the boundary
-  // (whether it is one structured grid is for recover_grid to say, on the grid path, with a
-  // message naming what is wrong). One pass through the halfedge arrays, in memory order.
+  // (one pass through the halfedge arrays, in memory order), and is one structured grid, which
+  // recover_grid decides (a closed mesh of valence 4 can be a torus whose rows do not close).
   std::vector<std::uint8_t> sides(m.n_faces(), 0), edges(m.n_vertices(), 0), open(m.n_vertices(), 0);
   for (std::size_t h = 0; h < m.n_halfedges(); ++h) {
     const Mesh::HalfedgeHandle hh{int(h)};
@@ -323,6 +323,11 @@ MeshPath mesh_path(const Mesh& m) {
     if (n != 4) return MeshPath::quad;
   for (std::size_t v = 0; v < edges.size(); ++v)
     if (open[v] ? edges[v] > 3 : edges[v] != 4) return MeshPath::quad;
+  try {
+    (void)recover_grid(m);
+  } catch (const InputError&) {
+    return MeshPath::quad;
+  }
   return MeshPath::grid;
 }
 

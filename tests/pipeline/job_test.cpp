@@ -3,6 +3,8 @@
 // and the refusals of the quad-mesh path.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -11,6 +13,8 @@
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/pipeline/job.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
+// After the mesh type: CatmullClarkT needs OpenMesh's core headers first.
+#include <OpenMesh/Tools/Subdivider/Uniform/CatmullClarkT.hh>
 
 namespace nurbsub {
 namespace {
@@ -90,6 +94,47 @@ TEST(Job, QuadPath_Refusals) {
   opt.defaults = {};
   opt.level.variant = Variant::two_point;
   EXPECT_THROW(run_job(read_document(data("cube.obj")), opt), UsageError);
+}
+
+// A closed mesh of valence 4 that is not one grid: a torus whose rows are shifted by two
+// columns where they close (helical). recover_grid refuses it, so it takes the quad-mesh path,
+// whose result equals Catmull-Clark (OpenMesh's CatmullClarkT as the oracle, as point sets).
+TEST(Job, MeshPath_HelicalTorusTakesTheQuadPath) {
+  const int nu = 8, nv = 6, shift = 2;
+  std::vector<std::array<double, 3>> p;
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const double a = 2 * M_PI * (i + double(shift) * j / nv) / nu, b = 2 * M_PI * j / nv;
+      p.push_back({(3 + std::cos(b)) * std::cos(a), (3 + std::cos(b)) * std::sin(a), std::sin(b)});
+    }
+  auto at = [&](int i, int j) {
+    if (j == nv) i += shift, j = 0;
+    return ((i % nu) + nu) % nu + nu * j;
+  };
+  std::vector<std::vector<int>> faces;
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+  const auto mesh = std::make_shared<Mesh>(mesh_from_polygons(p, faces));
+  EXPECT_THROW((void)recover_grid(*mesh), InputError);
+  EXPECT_EQ(mesh_path(*mesh), MeshPath::quad);
+  const JobResult r = run_job(Document{Format::obj_mesh, mesh, "helical"}, JobOptions{});
+  ASSERT_TRUE(r.report);
+  EXPECT_TRUE(r.report->ok()) << r.report->summary();
+  Mesh cc = *mesh;
+  OpenMesh::Subdivider::Uniform::CatmullClarkT<Mesh> sub;
+  sub.attach(cc);
+  sub(1);
+  sub.detach();
+  const Mesh& ours = r.result.mesh();
+  ASSERT_EQ(ours.n_vertices(), cc.n_vertices());
+  ASSERT_EQ(ours.n_faces(), 4 * faces.size());
+  double worst = 0;
+  for (auto v : ours.vertices()) {
+    double nearest = 1e300;
+    for (auto w : cc.vertices()) nearest = std::min(nearest, (ours.point(v) - cc.point(w)).norm());
+    worst = std::max(worst, nearest);
+  }
+  EXPECT_LT(worst, 1e-14);
 }
 
 // Validation beside the caller's work gives the report the job gives when it validates itself,
