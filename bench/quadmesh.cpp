@@ -150,6 +150,19 @@ void job_quadmesh(Runner& r, int cube_levels, Index torus_n, int threads) {
     if (r.checking() && points_of(*ours) != ours3) r.fail("quadmesh: threads change the result");
   }
   ours.reset();
+  {  // The floor of any path with an OpenMesh result: a mesh of the output's size, its arrays
+     // allocated by one resize and every point written once (no connectivity, no knot data).
+    Record rec = quad_record("floor", 3, base, out_n);
+    rec.variant = "output mesh";
+    rec.note = "Mesh::resize to the output's counts, every point written once";
+    const std::size_t faces = 4 * base.n_faces(), edges = 2 * base.n_edges() + 4 * base.n_faces();
+    r.time(rec, trials, [&] {
+      ours.reset(new Mesh());
+      ours->resize(out_n, edges, faces);
+      for (std::size_t i = 0; i < out_n; ++i) ours->set_point(Mesh::VertexHandle(int(i)), Mesh::Point(double(i), 0, 0));
+    }, [&] { ours.reset(); });
+    ours.reset();
+  }
   const double size = std::sqrt(3.0);
   auto check = [&](const char* impl, const std::vector<P3>& peer) {
     const double dev = set_difference(ours3, peer, size, 1e-9);
@@ -264,11 +277,17 @@ void report_quadmesh(std::ostream& o, const std::vector<Record>& rs) {
     o << buf;
   }
   o << "\nTargets (issue 11):\n";
+  const Record* floor = get("floor", "output mesh", 3);
   for (const char* peer : {"openmesh-cc", "cgal-cc", "opensubdiv"})
     if (const Record* p = get(peer, "", 3)) {
       const double ratio = p->median_s / ours->median_s;
-      std::snprintf(buf, sizeof buf, "- at least 2x faster than %s: %.2fx (%s)\n", peer, ratio, ratio >= 2 ? "met" : "missed");
+      std::snprintf(buf, sizeof buf, "- at least 2x faster than %s: %.2fx (%s)", peer, ratio, ratio >= 2 ? "met" : "missed");
       o << buf;
+      if (floor) {
+        std::snprintf(buf, sizeof buf, "; the floor of an OpenMesh result allows at most %.2fx", p->median_s / floor->median_s);
+        o << buf;
+      }
+      o << "\n";
     }
   for (int d : {5, 7})
     if (const Record* x = get("nurbsub", "", d)) {
