@@ -59,6 +59,7 @@ void validate_result(JobResult& r, const MeshPtr& mesh, ValidationOptions v, con
   // grow and filter repeat control points on purpose, which makes zero-area faces.
   v.allow_zero_area = may_repeat_points(opt.level.multiplicity);
   if (opt.validate_beside) {
+    v.threads = 1;  // the caller's work (the writing) takes the other core
     r.pending = std::make_shared<PendingValidation>(mesh, v, quads, source);
     return;
   }

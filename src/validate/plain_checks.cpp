@@ -389,14 +389,14 @@ void append(std::vector<int>& to, const std::vector<int>& from) { to.insert(to.e
 
 }  // namespace
 
-PolygonMeshScan scan_polygon_mesh(const Mesh& m, double rel_tol) {
+PolygonMeshScan scan_polygon_mesh(const Mesh& m, double rel_tol, int threads) {
   PolygonMeshScan r;
   const int nv = int(m.n_vertices()), nf = int(m.n_faces()), nh = int(m.n_halfedges());
   if (count_deleted(m) > 0) return r;
   // Large meshes are scanned by two threads (each pass reads the whole halfedge array; the
   // passes only read the mesh).
   const unsigned hw = std::thread::hardware_concurrency();
-  const std::size_t n_parts = nh >= (1 << 20) && hw >= 2 ? 2 : 1;
+  const std::size_t n_parts = nh >= (1 << 20) && hw >= 2 && threads != 1 ? 2 : 1;
   auto bound = [&](int n, std::size_t k) { return int(std::int64_t(n) * std::int64_t(k) / std::int64_t(n_parts)); };
 
   std::vector<ScanPart> parts(n_parts);

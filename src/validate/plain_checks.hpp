@@ -73,7 +73,9 @@ struct PolygonMeshScan {
   std::vector<int> border_halfedges;   // halfedges with no face, sorted
   ZeroAreaResult zero_area;            // as zero_area_faces(mesh, rel_tol)
 };
-PolygonMeshScan scan_polygon_mesh(const Mesh& mesh, double zero_area_rel_tol);
+// `threads`: at most this many (0: two on meshes of at least 2^20 halfedges when the machine
+// has two cores, else one).
+PolygonMeshScan scan_polygon_mesh(const Mesh& mesh, double zero_area_rel_tol, int threads = 0);
 
 // boundary_edges() and boundary_loop_representatives() from the border halfedges of a scan of
 // a valid mesh, without another pass over the whole mesh.

@@ -496,7 +496,7 @@ ValidationReport validate_mesh_reference(const Mesh& mesh, const ValidationOptio
 // valid goes through the element-by-element path, which names the defects (with CGAL's reason).
 // Both give the same report (validate_tests compares them, and the scan's parts with CGAL's).
 std::optional<ValidationReport> validate_mesh_read_only(const Mesh& mesh, const ValidationOptions& opt) {
-  vd::PolygonMeshScan scan = vd::scan_polygon_mesh(mesh, kZeroAreaRelTol);
+  vd::PolygonMeshScan scan = vd::scan_polygon_mesh(mesh, kZeroAreaRelTol, opt.threads);
   if (!scan.valid) return std::nullopt;
   ReportBuilder rb;
   rb.pass(kCheckValidPolygonMesh);

@@ -236,6 +236,17 @@ TEST(PlainScan_AgreesWithCgal, LargeMeshScannedInParts) {
   EXPECT_EQ(s.non_manifold, pmp_non_manifold(m));
   for (const ValidationOptions& o : option_sets())
     expect_same_report(validate_mesh(m, o), vd::validate_mesh_reference(m, o), "512^2");
+  // One thread (a validation beside other work): the same scan.
+  const vd::PolygonMeshScan one = vd::scan_polygon_mesh(m, kZeroAreaRelTol, 1);
+  ASSERT_TRUE(one.valid);
+  EXPECT_EQ(one.non_finite, s.non_finite);
+  EXPECT_EQ(one.zero_area.faces, s.zero_area.faces);
+  EXPECT_EQ(one.border_halfedges, s.border_halfedges);
+  EXPECT_EQ(one.non_manifold, s.non_manifold);
+  EXPECT_EQ(one.non_quads, s.non_quads);
+  ValidationOptions single;
+  single.threads = 1;
+  expect_same_report(validate_mesh(m, single), vd::validate_mesh_reference(m, single), "512^2, one thread");
 }
 
 // Corrupts one or two links of a valid mesh at random (next, vertex or face of a halfedge,

@@ -31,6 +31,9 @@ struct ValidationOptions {
   std::optional<bool> expect_closed = std::nullopt;  // closed exactly where the input is closed
   std::optional<int> expect_euler = std::nullopt;    // Euler characteristic unchanged
   std::optional<int> expect_boundary_loops = std::nullopt;
+  // Threads of the scan on large meshes: 0 for two where the machine has them, 1 for one (a
+  // validation that runs beside other work).
+  int threads = 0;
 };
 
 struct ValidationIssue {
