@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/mesh/grid_mesh.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 #include "nurbsub/quad/quad_mesh.hpp"
@@ -682,8 +683,9 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
   const std::vector<double> weights = vertex_weights(mesh);
   for (std::size_t i = 0; i < weights.size(); ++i)
     if (!(weights[i] > 0) || !std::isfinite(weights[i]))
-      throw InputError("vertex " + std::to_string(i) + ": weight " + std::to_string(weights[i]) +
-                       " is not a positive finite number");
+      throw MeshElementError(MeshElementError::Element::vertex, int(i),
+                             "vertex " + std::to_string(i) + ": weight " + std::to_string(weights[i]) +
+                             " is not a positive finite number");
   if (opt.levels == 0) return mesh;
   const bool had_intervals = OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(
       const_cast<Mesh&>(mesh), kQuadIntervalProperty);

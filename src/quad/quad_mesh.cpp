@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/mesh/grid_mesh.hpp"
 
 namespace nurbsub {
 namespace {
@@ -80,9 +81,11 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
       t.edge.push_back(h.idx() >> 1);
       h = mesh.next_halfedge_handle(h);
       if (++n > Index(nh))
-        throw InputError("face " + std::to_string(f.idx()) + " does not close (corrupt links)");
+        throw MeshElementError(MeshElementError::Element::face, int(f.idx()),
+                               "face " + std::to_string(f.idx()) + " does not close (corrupt links)");
     } while (h != h0);
-    if (n < 3) throw InputError("face " + std::to_string(f.idx()) + " has fewer than 3 sides");
+    if (n < 3) throw MeshElementError(MeshElementError::Element::face, int(f.idx()),
+                                      "face " + std::to_string(f.idx()) + " has fewer than 3 sides");
     if (n != 4) quads = false;
     t.face_start.push_back(Index(t.from.size()));
   }
@@ -111,7 +114,8 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   }
   for (Index v = 0; v < t.vertex_count; ++v) {
     if (t.valence[v] == 0)
-      throw InputError("vertex " + std::to_string(v) + " is isolated (in no face)");
+      throw MeshElementError(MeshElementError::Element::vertex, int(v),
+                             "vertex " + std::to_string(v) + " is isolated (in no face)");
     // Manifold: turning around the vertex from one of its halfedges meets all its edges (a
     // vertex on the boundary is left to OpenMesh's own check).
     const Index q0 = t.vertex_halfedge[v];
@@ -127,8 +131,8 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
     } while (q != q0 && count <= t.valence[v]);
     const bool manifold = open ? mesh.is_manifold(VH(int(v))) : count == t.valence[v];
     if (!manifold)
-      throw InputError("vertex " + std::to_string(v) +
-                       " is not manifold (its faces form more than one fan)");
+      throw MeshElementError(MeshElementError::Element::vertex, int(v), "vertex " + std::to_string(v) +
+                             " is not manifold (its faces form more than one fan)");
   }
   return t;
 }
@@ -176,20 +180,22 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
       for (Index k = 0; k < 2; ++k) {
         const Index ea = t.edge[h0 + k], eb = t.edge[h0 + k + 2];
         if (interval[ea] != interval[eb])
-          throw InputError("face " + std::to_string(f) + ": opposite edges " +
-                           edge_name(t, ea) + " and " + edge_name(t, eb) +
-                           " have different intervals " + num(interval[ea]) + " and " +
-                           num(interval[eb]) + " (intervals must be constant along each strip)");
+          throw MeshElementError(MeshElementError::Element::face, int(f),
+                                 "face " + std::to_string(f) + ": opposite edges " +
+                                 edge_name(t, ea) + " and " + edge_name(t, eb) +
+                                 " have different intervals " + num(interval[ea]) + " and " +
+                                 num(interval[eb]) + " (intervals must be constant along each strip)");
       }
     } else {
       for (Index k = 1; k < n; ++k)
         if (interval[t.edge[h0 + k]] != interval[t.edge[h0]])
-          throw InputError("face " + std::to_string(f) + " has " + std::to_string(n) +
-                           " sides and edges with different intervals (" +
-                           edge_name(t, t.edge[h0]) + ": " + num(interval[t.edge[h0]]) + ", " +
-                           edge_name(t, t.edge[h0 + k]) + ": " +
-                           num(interval[t.edge[h0 + k]]) +
-                           "): a face that is not a quad needs uniform knots");
+          throw MeshElementError(MeshElementError::Element::face, int(f),
+                                 "face " + std::to_string(f) + " has " + std::to_string(n) +
+                                 " sides and edges with different intervals (" +
+                                 edge_name(t, t.edge[h0]) + ": " + num(interval[t.edge[h0]]) + ", " +
+                                 edge_name(t, t.edge[h0 + k]) + ": " +
+                                 num(interval[t.edge[h0 + k]]) +
+                                 "): a face that is not a quad needs uniform knots");
     }
   }
   const bool has_ratios = OpenMesh::hasProperty<HH, double>(const_cast<Mesh&>(mesh), kQuadRatioProperty);
@@ -247,8 +253,9 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
       const Index st = s.of_edge[t.edge[h0 + k]];
       const double r = std::isnan(strip_ratio[st]) ? default_ratio : strip_ratio[st];
       if (r != 0.5)
-        throw InputError("face " + std::to_string(f) + " is not a quad: its " +
-                         edge_name(t, t.edge[h0 + k]) + " needs the midpoint ratio, got " + num(r));
+        throw MeshElementError(MeshElementError::Element::face, int(f),
+                               "face " + std::to_string(f) + " is not a quad: its " +
+                               edge_name(t, t.edge[h0 + k]) + " needs the midpoint ratio, got " + num(r));
     }
   }
   return split_intervals(t, s, std::move(interval), default_ratio, strip_ratio);
@@ -449,8 +456,8 @@ Mesh mesh_from_polygons(const std::vector<std::array<double, 3>>& points,
           comp[std::size_t(root(int(i)))] = root(int(j));
     for (std::size_t i = 1; i < cs.size(); ++i)
       if (root(int(i)) != root(0))
-        throw InputError("vertex " + std::to_string(v) +
-                         " is not manifold (its faces form more than one fan)");
+        throw MeshElementError(MeshElementError::Element::vertex, int(v), "vertex " + std::to_string(v) +
+                               " is not manifold (its faces form more than one fan)");
   }
   Mesh mesh;
   for (const auto& p : points) mesh.add_vertex(Mesh::Point(p[0], p[1], p[2]));
@@ -459,7 +466,8 @@ Mesh mesh_from_polygons(const std::vector<std::array<double, 3>>& points,
     hs.clear();
     for (int i : faces[f]) hs.push_back(VH(i));
     if (!mesh.add_face(hs).is_valid())
-      throw InputError("face " + std::to_string(f) + " could not be added to the mesh");
+      throw MeshElementError(MeshElementError::Element::face, int(f),
+                             "face " + std::to_string(f) + " could not be added to the mesh");
   }
   return mesh;
 }

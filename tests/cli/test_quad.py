@@ -408,3 +408,15 @@ def test_threads_give_the_same_file(run, tmp_path):
     run("subdivide", DATA / "top-6.obj", "-o", a, "--levels", "3", "-j", "1", check=0)
     run("subdivide", DATA / "top-6.obj", "-o", b, "--levels", "3", "-j", "2", check=0)
     assert a.read_bytes() == b.read_bytes()
+
+
+def test_quad_path_errors_name_the_file_line_of_the_element(run, tmp_path):
+    # The quad layer names the vertex; the CLI adds the line that defines it.
+    lines = (DATA / "cube.obj").read_text().splitlines()
+    lines.append("v 5 5 5")
+    bad = tmp_path / "isolated.obj"
+    bad.write_text("\n".join(lines) + "\n")
+    p = run("subdivide", bad, "-o", tmp_path / "out.obj")
+    assert p.returncode == INPUT
+    assert f"{bad}:{len(lines)}: vertex 8 is isolated" in p.stderr, p.stderr
+    assert not (tmp_path / "out.obj").exists()
