@@ -277,34 +277,23 @@ MeshPath mesh_path(const Mesh& m) {
 void check_quad_input(const Document& input) {
   const Mesh& m = input.mesh();
   // An extraordinary vertex on the boundary (a boundary vertex of a quad mesh is regular with
-  // 3 edges, or 2 at a corner): named first, as the more specific reason.
+  // 3 edges, or 2 at a corner): named before any work. Extraordinary vertices near the
+  // boundary are refused by the level itself, which knows how far its stencils reach.
   for (auto v : m.vertices())
     if (m.is_boundary(v) && m.valence(v) > 3) {
       std::ostringstream msg;
       msg << input.source << ": vertex " << v.idx() << " is extraordinary (" << m.valence(v)
-          << " edges) and on the boundary: extraordinary vertices on or near a boundary are not "
-             "covered by the published rules (see docs/quad-meshes.md), and the quad-mesh path "
-             "does not handle meshes with boundary yet";
+          << " edges) and on the boundary: extraordinary vertices on a boundary are not "
+             "covered by the published rules (see docs/quad-meshes.md)";
+      if (knot_kind(m) == KnotKind::none) {
+        try {
+          (void)recover_grid(m);
+        } catch (const InputError& g) {
+          msg << "; nor is the mesh a structured grid (" << located(input, g).what() << ")";
+        }
+      }
       throw InputError(msg.str());
     }
-  for (auto e : m.edges()) {
-    if (!m.is_boundary(e)) continue;
-    const auto h = m.halfedge_handle(e, 0);
-    std::ostringstream msg;
-    msg << input.source << ": edge " << e.idx() << " (vertices " << m.from_vertex_handle(h).idx() << " - "
-        << m.to_vertex_handle(h).idx()
-        << ") is on the boundary: the quad-mesh path (for meshes that are not grids) does not handle "
-           "meshes with boundary yet (extraordinary vertices on or near a boundary are not covered by "
-           "the published rules; see docs/quad-meshes.md)";
-    if (knot_kind(m) == KnotKind::none) {
-      try {
-        (void)recover_grid(m);
-      } catch (const InputError& g) {
-        msg << "; nor is it a structured grid (" << located(input, g).what() << ")";
-      }
-    }
-    throw InputError(msg.str());
-  }
 }
 
 int quad_degree(const Mesh& mesh, const MeshDefaults& defaults) {

@@ -15,6 +15,7 @@
 #include "nurbsub/mesh/mesh_build.hpp"
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 #include "nurbsub/quad/quad_mesh.hpp"
+#include "charted_level.hpp"
 #include "point_rules.hpp"
 
 namespace nurbsub {
@@ -417,6 +418,18 @@ void apply_level(const PolyTopology& t, const PlannedLevel& pl, std::span<const 
 
 QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
                           const EvRule& rule) {
+  if (charted::needed(t, knots)) {
+    // A boundary or a zero interval: one stage of whole rows (charted_level.hpp).
+    charted::Level cl = charted::plan(t, knots, d, rule);
+    QuadLevel L;
+    L.degree = d;
+    const std::vector<std::array<double, 3>> origin(std::size_t(cl.stage.output_size()),
+                                                     std::array<double, 3>{0, 0, 0});
+    L.output = topology_from_mesh(mesh_from_polygons(origin, cl.faces));
+    L.output_intervals = charted::output_intervals(cl, L.output);
+    L.stages.push_back(std::move(cl.stage));
+    return L;
+  }
   return plan_level_impl(t, knots, d, rule, true).level;
 }
 
@@ -435,6 +448,14 @@ Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
   p.rule = opt.ev_rule ? opt.ev_rule : default_ev_rule(p.degree);
   p.topology = topology_from_mesh(mesh);
   p.knots = read_edge_knots(mesh, p.topology, opt.ratio);
+  if (p.degree % 2 == 1 && charted::has_boundary(p.topology) &&
+      !OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(const_cast<Mesh&>(mesh),
+                                                           kQuadIntervalProperty)) {
+    // No knot data on a mesh with boundary: clamped ends, as the grid path's defaults.
+    const std::vector<double> iv = charted::clamped_intervals(p.topology, p.degree);
+    for (std::size_t e = 0; e < iv.size(); ++e)
+      if (iv[e] == 0) p.knots.interval[e] = p.knots.left[e] = p.knots.right[e] = 0.0;
+  }
   return p;
 }
 
@@ -466,6 +487,50 @@ std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels, double r
     pr.knots = next_knots(pr.topology, std::move(planned.level.output_intervals), ratio);
   }
   return pts;
+}
+
+// `levels` (at least 1) charted levels (a boundary or zero intervals), each written to a mesh
+// whose topology and intervals the next level reads.
+template <class P>
+Mesh subdivide_charted(Prepared& pr, std::vector<P> pts, const QuadOptions& opt) {
+  for (int l = 0;; ++l) {
+    charted::Level cl = charted::plan(pr.topology, pr.knots, pr.degree, *pr.rule);
+    const Stage& st = cl.stage;
+    // Sums in extended precision: a row here is a whole level (up to (d + 2)^2 terms).
+    constexpr std::size_t D = std::tuple_size_v<P>;
+    std::vector<P> next(std::size_t(st.output_size()));
+    for (Index r = 0; r < st.output_size(); ++r) {
+      std::array<long double, D> acc{};
+      const auto src = st.sources(r);
+      const auto w = st.weights(r);
+      for (std::size_t j = 0; j < src.size(); ++j)
+        for (std::size_t c = 0; c < D; ++c)
+          acc[c] += static_cast<long double>(w[j]) * pts[std::size_t(src[j])][c];
+      for (std::size_t c = 0; c < D; ++c) next[std::size_t(r)][c] = double(acc[c]);
+    }
+    pts = std::move(next);
+    std::vector<std::array<double, 3>> xyz(pts.size());
+    std::vector<double> weights;
+    for (std::size_t v = 0; v < pts.size(); ++v) {
+      if constexpr (std::tuple_size_v<P> == 3) {
+        xyz[v] = pts[v];
+      } else {
+        for (std::size_t k = 0; k < 3; ++k) xyz[v][k] = pts[v][k] / pts[v][3];
+        weights.push_back(pts[v][3]);
+      }
+    }
+    Mesh res = mesh_from_polygons(xyz, cl.faces);
+    PolyTopology t = topology_from_mesh(res);
+    std::vector<double> iv = charted::output_intervals(cl, t);
+    if (l + 1 >= opt.levels) {
+      set_edge_intervals(res, iv);
+      set_degree(res, pr.degree);
+      if (!weights.empty()) set_weights(res, weights);
+      return res;
+    }
+    pr.knots = next_knots(t, std::move(iv), opt.ratio);
+    pr.topology = std::move(t);
+  }
 }
 
 }  // namespace
@@ -687,6 +752,23 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
   if (opt.levels == 0) return mesh;
   const bool had_intervals = OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(
       const_cast<Mesh&>(mesh), kQuadIntervalProperty);
+  if (charted::needed(pr.topology, pr.knots)) {
+    if (weights.empty()) {
+      std::vector<std::array<double, 3>> pts(mesh.n_vertices());
+      for (auto v : mesh.vertices()) {
+        const auto& q = mesh.point(v);
+        pts[std::size_t(v.idx())] = {q[0], q[1], q[2]};
+      }
+      return subdivide_charted(pr, std::move(pts), opt);
+    }
+    std::vector<std::array<double, 4>> pts(mesh.n_vertices());
+    for (auto v : mesh.vertices()) {
+      const auto& q = mesh.point(v);
+      const double w = weights[std::size_t(v.idx())];
+      pts[std::size_t(v.idx())] = {w * q[0], w * q[1], w * q[2], w};
+    }
+    return subdivide_charted(pr, std::move(pts), opt);
+  }
   // Prvalues, so that the result is built in place: OpenMesh's kernels have no move
   // constructor, and a named mesh returned beside another return statement is copied.
   if (weights.empty()) {

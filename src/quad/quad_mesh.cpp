@@ -165,10 +165,6 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
     if (!std::isfinite(h))
       throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is not finite");
     if (h < 0) throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is negative");
-    if (h == 0)
-      throw InputError(edge_name(mesh, e) +
-                       ": interval 0 (a multiple knot) is not supported on quad meshes yet "
-                       "(it needs selective insertion per face, see docs/quad-meshes.md)");
   }
   for (Index f = 0; f < t.face_count(); ++f) {
     const Index h0 = t.first_halfedge(f), n = t.face_size(f);

@@ -344,13 +344,14 @@ def test_resource_estimate_counts_the_quads(run, tmp_path):
 
 
 def test_refusals(run, tmp_path):
-    # An open quad mesh with an extraordinary vertex: the boundary is named.
+    # An open quad mesh with extraordinary vertices next to its boundary: the vertex is named.
     open_mesh = tmp_path / "open.obj"
     pts, faces = read_input("cube.obj")
     open_mesh.write_text("".join("v %r %r %r\n" % p for p in pts) +
                          "".join("f " + " ".join(str(i + 1) for i in f) + "\n" for f in faces[1:]))
     p = run("subdivide", open_mesh, "-o", tmp_path / "o.obj")
-    assert p.returncode == INPUT and "is on the boundary" in p.stderr and "edge " in p.stderr
+    assert p.returncode == INPUT and "too close to the boundary" in p.stderr
+    assert "extraordinary vertex " in p.stderr
     assert not (tmp_path / "o.obj").exists()
     # Pictures are of grid surfaces.
     p = run("subdivide", DATA / "cube.obj", "-o", tmp_path / "c.svg")

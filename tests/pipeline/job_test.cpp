@@ -79,7 +79,8 @@ TEST(Job, QuadPath_Refusals) {
   } catch (const InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("open-cube: "), std::string::npos) << what;
-    EXPECT_NE(what.find("is on the boundary"), std::string::npos) << what;
+    EXPECT_NE(what.find("too close to the boundary"), std::string::npos) << what;
+    EXPECT_NE(what.find("extraordinary vertex "), std::string::npos) << what;
   }
   opt.keep_surface_levels = true;  // pictures are of grid surfaces
   EXPECT_THROW(run_job(read_document(data("cube.obj")), opt), UsageError);

@@ -232,15 +232,28 @@ TEST(QuadRefusals, NanNegativeZeroInterval_NameTheEdge) {
     std::vector<double> iv(m.n_edges(), 1.0);
     iv[5] = h;
     set_edge_intervals(m, iv);
+    if (h == 0) set_strip_interval(m, Mesh::EdgeHandle(5), 0.0);  // a strip, to be consistent
     const std::string e = error_of([&] { subdivide_quad_mesh(m); });
+    if (h == 0) {
+      // Accepted away from extraordinary vertices; on a cube every vertex is one: the zero
+      // strip through edge 5 is named (by one of its edges) with the vertex it is too close to.
+      EXPECT_TRUE(HasSubstr(e, "too close to a zero interval"));
+      EXPECT_TRUE(HasSubstr(e, "extraordinary vertex "));
+      EXPECT_TRUE(HasSubstr(e, "edge "));
+      continue;
+    }
     EXPECT_TRUE(HasSubstr(e, "edge 5 "));
-    EXPECT_TRUE(HasSubstr(e, std::isnan(h) ? "not finite" : h < 0 ? "negative" : "multiple knot"));
+    EXPECT_TRUE(HasSubstr(e, std::isnan(h) ? "not finite" : "negative"));
   }
 }
 
-TEST(QuadRefusals, Boundary_NamesTheEdge) {
+TEST(QuadRefusals, SingleQuad_BoundaryStripsNotClamped_NamesTheEdge) {
+  // One quad has no boundary vertex of valence 3, so no strip to clamp by default: at degree 3
+  // its boundary strips would need interval 0 (clamped ends), and the message names an edge.
   Mesh m = mesh_from_polygons({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 1, 2, 3}});
-  EXPECT_TRUE(HasSubstr(error_of([&] { subdivide_quad_mesh(m); }), "on the boundary"));
+  const std::string e = error_of([&] { subdivide_quad_mesh(m); });
+  EXPECT_TRUE(HasSubstr(e, "strips along the boundary"));
+  EXPECT_TRUE(HasSubstr(e, "edge "));
 }
 
 TEST(QuadRefusals, NonManifoldEdgeAndVertex_AreNamed) {

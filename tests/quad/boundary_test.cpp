@@ -1,0 +1,353 @@
+// Quad meshes with boundary (and zero intervals) on the quad path: open grids and tubes against
+// the grid path (tensor-product surfaces through the curve kernel, an independent code path),
+// meshes with an extraordinary vertex inside against the same neighbourhood in a closed mesh,
+// and the refusals.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/mesh/knot_properties.hpp"
+#include "nurbsub/surface/surface.hpp"
+#include "quad_support.hpp"
+
+namespace nurbsub {
+namespace {
+
+using test::bbox_diagonal;
+using test::match_points;
+using test::MatchResult;
+using test::P3;
+using test::points_of;
+using test::Poly;
+using test::to_mesh;
+using test::unit;
+
+::testing::AssertionResult Has(const std::string& text, const std::string& part) {
+  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "'" << part << "' not in: " << text;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// A grid nu x nv, periodic along u (a tube) or not (a rectangle): vertex i * nv + j.
+Poly grid(int nu, int nv, bool tube, std::uint64_t seed) {
+  Poly m;
+  std::mt19937_64 rng(seed);
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double a = 2 * test::kPi * i / nu;
+      m.points.push_back(tube ? P3{std::cos(a), std::sin(a), 0.4 * j} : P3{0.5 * i, 0.5 * j, 0.0});
+      for (auto& c : m.points.back()) c += 0.2 * (unit(rng) - 0.5);
+    }
+  const int cu = tube ? nu : nu - 1;
+  for (int i = 0; i < cu; ++i)
+    for (int j = 0; j + 1 < nv; ++j) {
+      const int i1 = (i + 1) % nu;
+      m.faces.push_back({i * nv + j, i1 * nv + j, i1 * nv + j + 1, i * nv + j + 1});
+    }
+  return m;
+}
+
+// Random edge intervals of an open direction of n points, degree d: the m edges at each end 0
+// (clamped), the others in [0.5, 2), with some zero intervals (double knots) inside, apart
+// from each other and from the ends.
+std::vector<double> open_edges(int n, int d, std::mt19937_64& rng, bool zeros) {
+  const int m = (d - 1) / 2;
+  std::vector<double> e(std::size_t(n - 1));
+  for (auto& h : e) h = 0.5 + 1.5 * unit(rng);
+  for (int k = 0; k < m; ++k) e[std::size_t(k)] = e[e.size() - 1 - std::size_t(k)] = 0.0;
+  if (zeros && d >= 3)
+    for (int k = m + 2; k + m + 2 < n - 1; k += 3)
+      if (unit(rng) < 0.6) e[std::size_t(k)] = 0.0;
+  return e;
+}
+
+std::vector<double> full_open(const std::vector<double>& edges, int d) {
+  const int m = (d - 1) / 2;
+  std::vector<double> iv(std::size_t(m + 1), 0.0);
+  iv.insert(iv.end(), edges.begin(), edges.end());
+  iv.insert(iv.end(), std::size_t(m + 1), 0.0);
+  return iv;
+}
+
+// The grid or tube with per-strip intervals eu (along u) and ev (along v), as a quad mesh.
+Mesh quad_mesh_of(const Poly& p, int nu, int nv, const std::vector<double>& eu,
+                  const std::vector<double>& ev, int d) {
+  Mesh m = to_mesh(p);
+  std::vector<double> iv(m.n_edges());
+  for (auto e : m.edges()) {
+    const auto h = m.halfedge_handle(e, 0);
+    const int a = m.from_vertex_handle(h).idx(), b = m.to_vertex_handle(h).idx();
+    const int ia = a / nv, ja = a % nv, ib = b / nv, jb = b % nv;
+    if (ja == jb) {  // along u: the edge from min to next
+      const int i = (ib == (ia + 1) % nu) ? ia : ib;
+      iv[std::size_t(e.idx())] = eu[std::size_t(i)];
+    } else {
+      iv[std::size_t(e.idx())] = ev[std::size_t(std::min(ja, jb))];
+    }
+  }
+  set_edge_intervals(m, iv);
+  set_degree(m, d);
+  return m;
+}
+
+std::vector<P3> grid_points(const Surface& s) {
+  std::vector<P3> g;
+  for (Index i = 0; i < s.points.nu; ++i)
+    for (Index j = 0; j < s.points.nv; ++j)
+      g.push_back({s.points.point(i, j)[0], s.points.point(i, j)[1], s.points.point(i, j)[2]});
+  return g;
+}
+
+Surface surface_of(const Poly& p, int nu, int nv, Direction u, Direction v) {
+  Surface s;
+  s.u = std::move(u);
+  s.v = std::move(v);
+  s.points = Grid(nu, nv, 3);
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j)
+      for (int k = 0; k < 3; ++k) s.points.point(i, j)[k] = p.points[std::size_t(i * nv + j)][std::size_t(k)];
+  return s;
+}
+
+// (a) Rectangles and tubes with random per-strip intervals (zero strips inside) equal the grid
+// path over one and two levels, with the grid path's vertex and face counts. One level to
+// 1e-15 of the size; two to 2e-15: each charted row is the whole level's product of stage
+// weights (rounded once more than the grid path's stage-by-stage sums), and the second level
+// starts from the first one's rounding.
+TEST(QuadBoundary, OpenGridsAndTubes_EqualTheGridPath) {
+  for (int levels : {1, 2})
+  for (bool tube : {false, true})
+    for (int d : {1, 3, 5, 7}) {
+      SCOPED_TRACE(std::string(tube ? "tube" : "rectangle") + ", degree " + std::to_string(d) +
+                   ", levels " + std::to_string(levels));
+      const int nu = tube ? 9 + d : 8 + 2 * d, nv = 7 + 2 * d;
+      std::mt19937_64 rng(1000 + std::uint64_t(d) + (tube ? 50 : 0));
+      const Poly p = grid(nu, nv, tube, 7 + std::uint64_t(d));
+      std::vector<double> eu;
+      if (tube) {
+        for (int i = 0; i < nu; ++i) eu.push_back(0.5 + 1.5 * unit(rng));
+        if (d >= 3) eu[2] = eu[6] = 0.0;
+      } else {
+        eu = open_edges(nu, d, rng, true);
+      }
+      const std::vector<double> ev = open_edges(nv, d, rng, true);
+      const Direction du = tube ? Direction::periodic_from_intervals(d, eu) : Direction{d, false, 0.0, full_open(eu, d)};
+      const Direction dv{d, false, 0.0, full_open(ev, d)};
+      SubdivideOptions so;
+      so.levels = levels;
+      const Surface want = subdivide(surface_of(p, nu, nv, du, dv), so);
+      QuadOptions qo;
+      qo.levels = levels;
+      const Mesh got = subdivide_quad_mesh(quad_mesh_of(p, nu, nv, eu, ev, d), qo);
+      EXPECT_EQ(Index(got.n_vertices()), want.points.nu * want.points.nv);
+      const Index cells_u = tube ? want.points.nu : want.points.nu - 1;
+      EXPECT_EQ(Index(got.n_faces()), cells_u * (want.points.nv - 1));
+      const double size = bbox_diagonal(p.points);
+      const MatchResult r = match_points(points_of(got), grid_points(want), 1e-15 * levels * size);
+      EXPECT_TRUE(r.ok) << r.why << " (largest distance " << r.max_dist / size << " of the size)";
+      // The output's intervals are the grid path's, zero strips included.
+      std::vector<double> gi = edge_intervals(got), wi;
+      const auto& ou = want.u.intervals;
+      const auto& ov = want.v.intervals;
+      const std::size_t mu = tube ? 0 : std::size_t((d - 1) / 2 + 1), mv = std::size_t((d - 1) / 2 + 1);
+      for (std::size_t k = mu; k + mu < ou.size(); ++k)
+        for (Index j = 0; j < want.points.nv; ++j) wi.push_back(ou[k]);
+      for (std::size_t k = mv; k + mv < ov.size(); ++k)
+        for (Index i = 0; i < want.points.nu; ++i) wi.push_back(ov[k]);
+      std::sort(gi.begin(), gi.end());
+      std::sort(wi.begin(), wi.end());
+      ASSERT_EQ(gi.size(), wi.size());
+      for (std::size_t k = 0; k < gi.size(); ++k) EXPECT_NEAR(gi[k], wi[k], 1e-15 * std::max(1.0, wi[k]));
+    }
+}
+
+// Without knot data a mesh with boundary has the grid path's defaults: uniform intervals and
+// clamped ends (the strips along the boundary zero), so a grid gives subdivide_mesh's points.
+TEST(QuadBoundary, DefaultKnotsAreTheGridPathDefaults) {
+  for (int d : {1, 3, 5, 7}) {
+    SCOPED_TRACE("degree " + std::to_string(d));
+    const int nu = 6 + 2 * d, nv = 5 + 2 * d;
+    const Poly p = grid(nu, nv, false, 40 + std::uint64_t(d));
+    Mesh m = to_mesh(p);
+    SubdivideOptions so;
+    const Mesh want = subdivide_mesh(m, so, MeshDefaults{d, d});
+    QuadOptions qo;
+    qo.degree = d;
+    const Mesh got = subdivide_quad_mesh(m, qo);
+    EXPECT_EQ(got.n_vertices(), want.n_vertices());
+    EXPECT_EQ(got.n_faces(), want.n_faces());
+    const double size = bbox_diagonal(p.points);
+    const MatchResult r = match_points(points_of(got), points_of(want), 1e-15 * size);
+    EXPECT_TRUE(r.ok) << r.why;
+  }
+}
+
+// A cup: an open cylinder of 2n vertices around and `rings` rings (ring 0 the boundary),
+// capped at the top by a pole of valence n (the cap ring's odd vertices have valence 3): the
+// spinning top of quad_support.hpp without its bottom cap. Vertex numbering as there, the top
+// pole at index rings * 2n.
+Poly cup(int n, int rings, std::uint64_t seed) {
+  Poly top = test::spinning_top(n, rings, seed);
+  const int k = 2 * n, bottom = rings * k;
+  Poly c;
+  c.points.assign(top.points.begin(), top.points.begin() + bottom);
+  c.points.push_back(top.points[std::size_t(bottom + 1)]);
+  for (const auto& f : top.faces) {
+    if (std::find(f.begin(), f.end(), bottom) != f.end()) continue;
+    std::vector<int> g;
+    for (int v : f) g.push_back(v == bottom + 1 ? bottom : v);
+    c.faces.push_back(g);
+  }
+  return c;
+}
+
+// (b) Extraordinary vertices inside a mesh with boundary: every row sums to 1 and has no
+// negative weight (unmodified rule), and away from the boundary the rows are those of the
+// closed mesh (the rules are local).
+TEST(QuadBoundary, CupRowsAreConvexAndLocal) {
+  for (int d : {3, 5}) {
+    for (const auto& rule : {unmodified_rule(), catmull_clark_rule()}) {
+      if (rule->name() == "catmull-clark" && d != 3) continue;
+      SCOPED_TRACE("degree " + std::to_string(d) + ", " + rule->name());
+      const int n = 5, k = 2 * n, rings = 8 + 3 * d;
+      const Poly closed = test::spinning_top(n, rings, 3);
+      const Poly open = cup(n, rings, 3);
+      const Mesh mo = to_mesh(open);
+      QuadOptions qopt;
+      qopt.degree = d;
+      qopt.ev_rule = rule;
+      const QuadLevel lo = plan_quad_level(mo, qopt);
+      const Mesh mc = to_mesh(closed);
+      const QuadLevel lc = plan_quad_level(mc, qopt);
+      const auto Mo = quad_level_matrix(lo);
+      const auto Mc = quad_level_matrix(lc);
+      if (rule->name() == "unmodified")
+        for (Index r = 0; r < Mo.rows(); ++r) {
+          double sum = 0;
+          for (decltype(Mo)::InnerIterator it(Mo, r); it; ++it) {
+            EXPECT_GE(it.value(), 0.0) << "row " << r;
+            sum += it.value();
+          }
+          EXPECT_NEAR(sum, 1.0, 1e-14) << "row " << r;
+        }
+      // Closed vertex -> open vertex (the bottom pole has none), and the ring of each vertex.
+      const int bottom = rings * k;
+      auto open_of = [&](Index v) -> Index { return v < bottom ? v : v == bottom ? -1 : bottom; };
+      auto ring_of = [&](Index v) -> int { return v < bottom ? int(v / k) : v == bottom ? -1 : rings; };
+      // Output points of both levels, matched by position (the points of the two meshes agree).
+      auto apply = [](const Eigen::SparseMatrix<double, Eigen::RowMajor>& M, const std::vector<P3>& pts) {
+        std::vector<P3> out(std::size_t(M.rows()), P3{0, 0, 0});
+        for (Index r = 0; r < M.rows(); ++r)
+          for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(M, r); it; ++it)
+            for (int c = 0; c < 3; ++c) out[std::size_t(r)][std::size_t(c)] += it.value() * pts[std::size_t(it.col())][std::size_t(c)];
+        return out;
+      };
+      const std::vector<P3> po = apply(Mo, open.points), pc = apply(Mc, closed.points);
+      int compared = 0, near_pole = 0;
+      const int far = 2 * d + 2;  // rings from the boundary beyond which the closed rows apply
+      for (Index r = 0; r < Mc.rows(); ++r) {
+        bool inside = true;
+        for (decltype(Mc)::InnerIterator it(Mc, r); it; ++it) inside = inside && ring_of(it.col()) >= far;
+        if (!inside) continue;
+        // The open output point at the same place.
+        Index best = -1;
+        double bd = 1e300;
+        for (Index q = 0; q < Mo.rows(); ++q) {
+          const double dd = test::dist(po[std::size_t(q)], pc[std::size_t(r)]);
+          if (dd < bd) {
+            bd = dd;
+            best = q;
+          }
+        }
+        ASSERT_LT(bd, 1e-12) << "closed output point " << r;
+        std::map<Index, double> a, b;
+        for (decltype(Mc)::InnerIterator it(Mc, r); it; ++it) a[open_of(it.col())] += it.value();
+        for (decltype(Mo)::InnerIterator it(Mo, best); it; ++it) b[it.col()] += it.value();
+        ASSERT_EQ(a.size(), b.size()) << "closed output point " << r;
+        for (const auto& [src, w] : a) EXPECT_NEAR(b[src], w, 1e-15) << "closed output point " << r;
+        ++compared;
+        for (decltype(Mc)::InnerIterator it(Mc, r); it; ++it) near_pole += it.col() == bottom + 1 ? 1 : 0;
+      }
+      EXPECT_GT(compared, 100);
+      EXPECT_GT(near_pole, 0);
+    }
+  }
+}
+
+// Subdivided twice through the CLI-level API; the result has the input's boundary loop and
+// Euler characteristic, and its knot data subdivides again.
+TEST(QuadBoundary, CupTwoLevels_KeepsTopology) {
+  const Mesh m = to_mesh(cup(5, 14, 9));
+  QuadOptions o;
+  o.levels = 2;
+  const Mesh out = subdivide_quad_mesh(m, o);
+  auto euler = [](const Mesh& x) { return int(x.n_vertices()) - int(x.n_edges()) + int(x.n_faces()); };
+  EXPECT_EQ(euler(out), euler(m));
+  int bnd_in = 0, bnd_out = 0;
+  for (auto e : m.edges()) bnd_in += m.is_boundary(e) ? 1 : 0;
+  for (auto e : out.edges()) bnd_out += out.is_boundary(e) ? 1 : 0;
+  // The boundary ring: its edges are split (uniform strips across it) each level.
+  EXPECT_EQ(bnd_out, 4 * bnd_in);
+  for (auto f : out.faces()) EXPECT_EQ(out.valence(f), 4u);
+  const Mesh again = subdivide_quad_mesh(out, {});
+  EXPECT_GT(again.n_vertices(), out.n_vertices());
+}
+
+// (c) Refusals, each naming the element.
+TEST(QuadBoundary, Refusals_NameTheElement) {
+  // Extraordinary vertices next to the boundary: the cube without a face.
+  {
+    Poly c = test::cube(1);
+    c.faces.erase(c.faces.begin());
+    const std::string e = error_of([&] { subdivide_quad_mesh(to_mesh(c)); });
+    EXPECT_TRUE(Has(e, "extraordinary vertex "));
+    EXPECT_TRUE(Has(e, "too close to the boundary"));
+  }
+  // A cup too shallow for its degree.
+  {
+    const std::string e = error_of([&] {
+      QuadOptions o;
+      o.degree = 5;
+      subdivide_quad_mesh(to_mesh(cup(5, 4, 2)), o);
+    });
+    EXPECT_TRUE(Has(e, "vertex "));
+    EXPECT_TRUE(Has(e, "too close to the boundary"));
+  }
+  // A boundary vertex of valence 4 (an L of three quads: the inner corner).
+  {
+    const Poly l{{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0}},
+                 {{0, 1, 4, 3}, {1, 2, 5, 4}, {3, 4, 7, 6}}};
+    const std::string e = error_of([&] { subdivide_quad_mesh(to_mesh(l)); });
+    EXPECT_TRUE(Has(e, "vertex 4 is on the boundary with 4 edges"));
+  }
+  // Even degree with boundary.
+  {
+    QuadOptions o;
+    o.degree = 2;
+    const std::string e = error_of([&] { subdivide_quad_mesh(to_mesh(grid(6, 6, false, 1)), o); });
+    EXPECT_TRUE(Has(e, "degree 2 on a mesh with boundary"));
+    EXPECT_TRUE(Has(e, "not published"));
+  }
+  // A strip along the boundary that is not clamped.
+  {
+    std::mt19937_64 rng(5);
+    const Poly p = grid(9, 8, false, 1);
+    std::vector<double> eu = open_edges(9, 3, rng, false), ev = open_edges(8, 3, rng, false);
+    eu[0] = 1.0;
+    const std::string e = error_of([&] { subdivide_quad_mesh(quad_mesh_of(p, 9, 8, eu, ev, 3)); });
+    EXPECT_TRUE(Has(e, "strips along the boundary"));
+    EXPECT_TRUE(Has(e, "must be 0"));
+  }
+}
+
+}  // namespace
+}  // namespace nurbsub
