@@ -109,7 +109,7 @@ class Charter {
   }
 
   bool build(Index hb0, Chart& c, std::string& why) const {
-    const Index r = d_ + 1;  // cells each side: d + 1 intervals beyond the point's knot
+    const Index r = d_;  // cells -d .. d: the d knots each side of the point that its row reads
     if (!quad(hb0, why)) return false;
     // Extent along u (row 0) and v (column 0), stopped by the boundary or by r.
     std::vector<Index> row{hb0}, col{hb0};
@@ -510,23 +510,21 @@ bool needed(const PolyTopology& t, const EdgeKnots& knots) {
   return has_boundary(t);
 }
 
-std::vector<double> clamped_intervals(const PolyTopology& t, int degree) {
-  std::vector<double> iv(std::size_t(t.edge_count), 1.0);
-  const int m = (degree - 1) / 2;
-  if (m <= 0 || !has_boundary(t)) return iv;
-  const Strips s = find_strips(t);
+namespace {
+
+// Per strip: whether it is one of the m strips running along a boundary (reached from a
+// boundary vertex of valence 3 by its spoke into the mesh and straight on through regular
+// vertices, depth 1 .. m).
+std::vector<char> band_strips(const PolyTopology& t, const Strips& s, int m) {
   const std::vector<char> bnd = boundary_vertices(t);
-  std::vector<char> zero(std::size_t(s.count), 0);
-  for (Index h = 0; h < t.halfedge_count(); ++h) {
+  std::vector<char> band(std::size_t(s.count), 0);
+  for (Index h = 0; h < t.halfedge_count() && m > 0; ++h) {
     if (t.twin[h] >= 0 || t.face_size(t.face(h)) != 4) continue;
-    // The spoke into the mesh at the end of boundary halfedge h (a boundary vertex of valence
-    // 3), then straight on through regular vertices: the strips along the boundary, depth 1 ..
-    // m.
     const Index b = t.to(h);
     if (t.valence[b] != 3) continue;
     Index y = t.next(h);
     for (int depth = 1; depth <= m; ++depth) {
-      zero[std::size_t(s.of_edge[t.edge[y]])] = 1;
+      band[std::size_t(s.of_edge[t.edge[y]])] = 1;
       const Index c = t.to(y);
       if (depth == m || bnd[std::size_t(c)] || t.valence[c] != 4) break;
       Index x = t.twin[y];
@@ -540,6 +538,17 @@ std::vector<double> clamped_intervals(const PolyTopology& t, int degree) {
       y = x;
     }
   }
+  return band;
+}
+
+}  // namespace
+
+std::vector<double> clamped_intervals(const PolyTopology& t, int degree) {
+  std::vector<double> iv(std::size_t(t.edge_count), 1.0);
+  const int m = (degree - 1) / 2;
+  if (m <= 0 || !has_boundary(t)) return iv;
+  const Strips s = find_strips(t);
+  const std::vector<char> zero = band_strips(t, s, m);
   for (Index e = 0; e < t.edge_count; ++e)
     if (zero[std::size_t(s.of_edge[e])]) iv[std::size_t(e)] = 0.0;
   return iv;
@@ -663,14 +672,9 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
         if (!named.empty()) irregular = named;
         // A zero strip that reaches the boundary is one of its clamped strips.
         bool zero = planner.zero_edge >= 0;
-        if (zero) {
+        if (zero && open) {
           const Strips strips = find_strips(t);
-          const Index sz = strips.of_edge[std::size_t(planner.zero_edge)];
-          for (Index e = 0; e < t.edge_count && zero; ++e) {
-            const Index h = t.edge_halfedge[e];
-            if (strips.of_edge[std::size_t(e)] == sz && (t.twin[h] < 0 || bnd[std::size_t(t.from[h])] || bnd[std::size_t(t.to(h))]))
-              zero = false;
-          }
+          zero = !band_strips(t, strips, (d - 1) / 2)[std::size_t(strips.of_edge[std::size_t(planner.zero_edge)])];
         }
         throw InputError(irregular + " is too close to " +
                          (zero ? "a zero interval (multiple knot)" : "the boundary") + " for degree " +

@@ -351,3 +351,27 @@ TEST(QuadBoundary, Refusals_NameTheElement) {
 
 }  // namespace
 }  // namespace nurbsub
+
+namespace nurbsub {
+namespace {
+
+// How far inside the extraordinary vertices must be: docs/quad-meshes.md's table (edges from the
+// boundary to the nearest extraordinary vertex, on a cup whose cap ring has valence-3
+// vertices), accepted at the distance and refused one ring closer, naming the vertex.
+TEST(QuadBoundary, ReachOfTheStencils_AsDocumented) {
+  const std::map<int, int> reach{{1, 2}, {3, 5}, {5, 10}, {7, 14}};
+  for (const auto& [d, edges] : reach) {
+    SCOPED_TRACE("degree " + std::to_string(d));
+    QuadOptions o;
+    o.degree = d;
+    o.ev_rule = unmodified_rule();
+    // Ring 0 is the boundary, the cap ring (with the extraordinary vertices) is rings - 1.
+    EXPECT_EQ(error_of([&] { subdivide_quad_mesh(to_mesh(cup(5, edges + 1, 2)), o); }), "(no error)");
+    const std::string e = error_of([&] { subdivide_quad_mesh(to_mesh(cup(5, edges, 2)), o); });
+    EXPECT_TRUE(Has(e, "extraordinary vertex "));
+    EXPECT_TRUE(Has(e, "too close to the boundary"));
+  }
+}
+
+}  // namespace
+}  // namespace nurbsub
