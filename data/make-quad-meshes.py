@@ -4,7 +4,11 @@
 - data/icosahedron.obj: 20 triangles, 12 vertices of valence 5 (the first level makes quads:
   valence 5 at the old vertices, 3 at the face points);
 - data/top-6.obj: a quad "spinning top": a hexagonal prism of 12 vertices around and 3 rings,
-  each end capped by a pole of valence 6; the cap rings alternate valence 3 and 4."""
+  each end capped by a pole of valence 6; the cap rings alternate valence 3 and 4;
+- data/cup-5.obj: a quad mesh with boundary: an open cylinder of 10 vertices around and 7
+  rings, capped at the top by a pole of valence 5 (its cap ring alternates valence 3 and 4), open
+  at the bottom (one boundary loop of 10 vertices of valence 3); its extraordinary vertices are 6
+  edges from the boundary, farther than degree 3's stencils reach (docs/quad-meshes.md)."""
 import math
 
 CUBE_V = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
@@ -55,6 +59,15 @@ def top(n, rings):
     return pts, faces
 
 
+def cup(n, rings):
+    """top(n, rings) without its bottom cap and pole: ring 0 is the boundary."""
+    pts, faces = top(n, rings)
+    bottom = rings * 2 * n
+    keep = [f for f in faces if bottom not in f]
+    pts = pts[:bottom] + pts[bottom + 1:]
+    return pts, [tuple(i - 1 if i > bottom else i for i in f) for f in keep]
+
+
 if __name__ == "__main__":
     write_obj("data/cube-strip.obj",
               ["The unit cube with the strip around z (its vertical edges) at knot interval 2,",
@@ -64,3 +77,6 @@ if __name__ == "__main__":
     write_obj("data/icosahedron.obj", ["An icosahedron: 20 triangles, 12 vertices of valence 5."], v, f)
     v, f = top(6, 3)
     write_obj("data/top-6.obj", ["A quad spinning top: two poles of valence 6, cap rings of valence 3 and 4."], v, f)
+    v, f = cup(5, 7)
+    write_obj("data/cup-5.obj", ["A quad cup: a pole of valence 5 at the top, the cap ring alternating valence 3 and 4,",
+                                 "open at the bottom (one boundary loop of 10 vertices)."], v, f)

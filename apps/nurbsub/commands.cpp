@@ -126,10 +126,18 @@ MeshDefaults mesh_defaults(const Document& doc, const DegreeArgs& d, bool announ
     if (given && own_knots)
       throw UsageError(doc.source + " carries its own knot data (degree included): --degree is for meshes "
                        "without knot data");
-    if (announce && !own_knots)
-      note(doc.source + " has no knot data and is not a grid: uniform intervals, degree " +
-           std::to_string(quad_degree(doc.mesh(), m)) + (given ? "" : " (the default; --degree to change)") +
+    if (announce && !own_knots) {
+      const int degree = quad_degree(doc.mesh(), m);
+      bool open = false;
+      for (auto e : doc.mesh().edges()) open = open || doc.mesh().is_boundary(e);
+      note(doc.source + " has no knot data and is not a grid: uniform intervals" +
+           (open && degree % 2 == 1 && degree > 1
+                ? ", the " + std::to_string((degree - 1) / 2) + " strip" + (degree > 3 ? "s" : "") +
+                      " along the boundary 0 (clamped ends)"
+                : std::string()) +
+           ", degree " + std::to_string(degree) + (given ? "" : " (the default; --degree to change)") +
            ", through the quad-mesh path");
+    }
     return m;
   }
   if (given && own_knots)
@@ -219,8 +227,14 @@ void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
   const Mesh& mesh = doc.mesh();
   const bool own = knot_kind(mesh) == KnotKind::quad;
   const int degree = quad_degree(mesh, defaults);
+  bool open = false;
+  for (auto e : mesh.edges()) open = open || mesh.is_boundary(e);
+  const bool clamped = !own && open && degree % 2 == 1 && degree > 1;
   if (own)
     std::printf("knots: from the file (quad-mesh knot data, per strip)\n");
+  else if (clamped)
+    std::printf("knots: none in the file; defaults: uniform intervals, the %d strip%s along the boundary 0 "
+                "(clamped ends), degree %d\n", (degree - 1) / 2, degree > 3 ? "s" : "", degree);
   else
     std::printf("knots: none in the file; defaults: uniform intervals, degree %d\n", degree);
   std::printf("degree: %d%s; rule at extraordinary vertices by default: %s\n", degree,
@@ -233,7 +247,7 @@ void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
     return;
   }
   const Strips s = find_strips(t);
-  const std::vector<double> iv = edge_intervals(mesh);
+  const std::vector<double> iv = own ? edge_intervals(mesh) : default_edge_intervals(t, degree);
   std::map<double, long> by_interval;
   for (Index k = 0; k < s.count; ++k) ++by_interval[iv[std::size_t(s.first_edge[std::size_t(k)])]];
   std::printf("strips: %ld; intervals:", long(s.count));

@@ -710,3 +710,12 @@ std::vector<double> output_intervals(const Level& level, const PolyTopology& out
 }
 
 }  // namespace nurbsub::charted
+
+namespace nurbsub {
+
+std::vector<double> default_edge_intervals(const PolyTopology& t, int degree) {
+  return degree % 2 == 1 ? charted::clamped_intervals(t, degree)
+                         : std::vector<double>(std::size_t(t.edge_count), 1.0);
+}
+
+}  // namespace nurbsub

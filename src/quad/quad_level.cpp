@@ -452,7 +452,7 @@ Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
       !OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(const_cast<Mesh&>(mesh),
                                                            kQuadIntervalProperty)) {
     // No knot data on a mesh with boundary: clamped ends, as the grid path's defaults.
-    const std::vector<double> iv = charted::clamped_intervals(p.topology, p.degree);
+    const std::vector<double> iv = default_edge_intervals(p.topology, p.degree);
     for (std::size_t e = 0; e < iv.size(); ++e)
       if (iv[e] == 0) p.knots.interval[e] = p.knots.left[e] = p.knots.right[e] = 0.0;
   }

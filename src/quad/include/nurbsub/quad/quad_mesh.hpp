@@ -27,9 +27,8 @@ inline constexpr const char* kQuadWeightProperty = "nurbsub:weight";
 // The mesh's connectivity with OpenMesh's vertex and edge indices; halfedges face by face,
 // each face starting at its first corner as fv_range lists it; each vertex's halfedge is its
 // outgoing halfedge of lowest index (so a mesh written by mesh_from_topology reads back as the
-// same topology). Throws InputError naming the element for an
-// empty mesh, an isolated or non-manifold vertex, a boundary edge (meshes with boundary are
-// not handled yet), or a face with fewer than 3 sides.
+// same topology). A boundary halfedge has twin -1. Throws InputError naming the element for an
+// empty mesh, an isolated or non-manifold vertex, or a face with fewer than 3 sides.
 PolyTopology topology_from_mesh(const Mesh& mesh);
 
 // Knot data per edge: the interval and its split at the new knot. `left[e]` is the part at the
@@ -54,9 +53,15 @@ EdgeKnots split_intervals(const PolyTopology& t, const Strips& s, std::vector<do
 // Reads and checks the mesh's knot data: intervals finite, positive and equal along every
 // strip (the error names the face and both edges), ratios inside (0, 1), consistent along each
 // strip and 0.5 on a non-orientable one. A face that is not a quad needs all its edges to have
-// one interval and the midpoint. Zero intervals (multiple knots) are refused for now. The
+// one interval and the midpoint. Zero intervals (multiple knots) are accepted here; the level
+// refuses them within reach of an extraordinary vertex (docs/quad-meshes.md). The
 // strips are found only when ratios are stored or `default_ratio` is not the midpoint.
 EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double default_ratio = 0.5);
+
+// The intervals a mesh without knot data has: 1 on every edge, except, on a mesh with boundary
+// and odd degree d, the (d - 1) / 2 strips running along each boundary, which get 0 (clamped
+// ends, as the grid path's defaults; docs/quad-meshes.md).
+std::vector<double> default_edge_intervals(const PolyTopology& t, int degree);
 
 // The degree stored on the mesh, if any.
 std::optional<int> stored_degree(const Mesh& mesh);
