@@ -343,6 +343,76 @@ def test_resource_estimate_counts_the_quads(run, tmp_path):
     assert p.returncode == RESOURCE and "62 control points" in p.stderr
 
 
+def boundary_loop(faces):
+    """The boundary of a mesh as one loop of vertex indices (edges used by one face, in the
+    faces' direction)."""
+    used = {}
+    for f in faces:
+        for a, b in zip(f, f[1:] + f[:1]):
+            used[(a, b)] = True
+    nxt = {a: b for (a, b) in used if (b, a) not in used}
+    start = min(nxt)
+    loop, v = [start], nxt[start]
+    while v != start:
+        loop.append(v)
+        v = nxt[v]
+    assert len(loop) == len(nxt), "one boundary loop"
+    return loop
+
+
+def test_mesh_with_boundary_cup(run, tmp_path):
+    # data/cup-5.obj: extraordinary vertices inside, one boundary loop of valence-3 vertices.
+    pts, faces = read_input("cup-5.obj")
+    p = run("info", DATA / "cup-5.obj", check=0)
+    assert "1 boundary loops, Euler characteristic 1" in p.stdout
+    assert "the 1 strip along the boundary 0 (clamped ends)" in p.stdout
+    out = tmp_path / "cup-1.obj"
+    run("subdivide", DATA / "cup-5.obj", "-o", out, check=0)
+    p = run("validate", out, check=0)
+    assert "open, as expected" in p.stdout and "euler: 1, as expected" in p.stdout
+    opts, ofaces, knots = read_obj(out)
+    assert all(len(f) == 4 for f in ofaces) and knots["degree"] == 3
+    # Counts from the definition: the strip along the boundary (the edges into the mesh from
+    # the boundary loop) has interval 0, so those edges and the faces along the boundary are
+    # split one way only.
+    loop = boundary_loop(faces)
+    on = set(loop)
+    edges = {tuple(sorted(e)) for f in faces for e in zip(f, f[1:] + f[:1])}
+    spokes = [e for e in edges if (e[0] in on) != (e[1] in on)]
+    bottom = [f for f in faces if any(v in on for v in f)]
+    assert len(opts) == len(pts) + (len(edges) - len(spokes)) + (len(faces) - len(bottom))
+    # The boundary is the grid path's clamped side: the boundary loop refined as a closed
+    # uniform cubic B-spline ((P- + 6 P + P+) / 8 at vertices, midpoints at edges), in order.
+    n = len(loop)
+    want = []
+    for i in range(n):
+        a, b, c = (pts[loop[(i + k) % n]] for k in (-1, 0, 1))
+        want.append(tuple((x + 6 * y + z) / 8 for x, y, z in zip(a, b, c)))
+        want.append(tuple((y + z) / 2 for y, z in zip(b, c)))
+    got = [opts[v] for v in boundary_loop(ofaces)]
+    shift = min(range(len(got)), key=lambda k: math.dist(got[k], want[0]))
+    tol = 1e-14 * bbox(pts)
+    for i, w in enumerate(want):
+        assert math.dist(got[(shift + i) % len(got)], w) <= tol, f"boundary point {i}"
+    # The knot data of the output (zero strips included) comes back from OBJ and .om alike:
+    # both subdivide again to the same points.
+    om = tmp_path / "cup-1.om"
+    run("subdivide", DATA / "cup-5.obj", "-o", om, check=0)
+    a, b = tmp_path / "a.obj", tmp_path / "b.obj"
+    run("subdivide", out, "-o", a, check=0)
+    run("subdivide", om, "-o", b, check=0)
+    pa, fa, ka = read_obj(a)
+    pb, fb, kb = read_obj(b)
+    assert fa == fb and ka == kb and len(pa) == len(pb)
+    assert all(math.dist(x, y) <= tol for x, y in zip(pa, pb))
+    assert "intervals: 0 (1 strip), 0.25" in run("info", a, check=0).stdout
+    # Degree 5 needs its extraordinary vertices farther inside: refused, naming one.
+    p = run("subdivide", DATA / "cup-5.obj", "-o", tmp_path / "c5.obj", "--degree", "5")
+    assert p.returncode == INPUT and "extraordinary vertex " in p.stderr
+    assert "too close to the boundary" in p.stderr and "cup-5.obj" in p.stderr
+    assert not (tmp_path / "c5.obj").exists()
+
+
 def test_refusals(run, tmp_path):
     # An open quad mesh with extraordinary vertices next to its boundary: the vertex is named.
     open_mesh = tmp_path / "open.obj"
