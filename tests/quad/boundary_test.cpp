@@ -91,7 +91,8 @@ Mesh quad_mesh_of(const Poly& p, int nu, int nv, const std::vector<double>& eu,
       const int i = (ib == (ia + 1) % nu) ? ia : ib;
       iv[std::size_t(e.idx())] = eu[std::size_t(i)];
     } else {
-      iv[std::size_t(e.idx())] = ev[std::size_t(std::min(ja, jb))];
+      const int j = (jb == (ja + 1) % nv) ? ja : jb;
+      iv[std::size_t(e.idx())] = ev[std::size_t(j)];
     }
   }
   set_edge_intervals(m, iv);
@@ -168,6 +169,34 @@ TEST(QuadBoundary, OpenGridsAndTubes_EqualTheGridPath) {
       ASSERT_EQ(gi.size(), wi.size());
       for (std::size_t k = 0; k < gi.size(); ++k) EXPECT_NEAR(gi[k], wi[k], 1e-15 * std::max(1.0, wi[k]));
     }
+}
+
+// A closed mesh with zero strips (double knots) away from extraordinary vertices: a torus,
+// against the periodic grid path.
+TEST(QuadBoundary, TorusWithZeroStrips_EqualsTheGridPath) {
+  for (int d : {3, 5, 7}) {
+    SCOPED_TRACE("degree " + std::to_string(d));
+    const int nu = 10 + d, nv = 9 + d;
+    const Poly p = test::torus(nu, nv, 60 + std::uint64_t(d));
+    std::mt19937_64 rng(70 + std::uint64_t(d));
+    std::vector<double> eu, ev;
+    for (int i = 0; i < nu; ++i) eu.push_back(0.5 + 1.5 * unit(rng));
+    for (int j = 0; j < nv; ++j) ev.push_back(0.5 + 1.5 * unit(rng));
+    eu[1] = eu[5] = ev[3] = 0.0;
+    SubdivideOptions so;
+    so.levels = 2;
+    const Surface want = subdivide(surface_of(p, nu, nv, Direction::periodic_from_intervals(d, eu),
+                                              Direction::periodic_from_intervals(d, ev)),
+                                   so);
+    QuadOptions qo;
+    qo.levels = 2;
+    const Mesh got = subdivide_quad_mesh(quad_mesh_of(p, nu, nv, eu, ev, d), qo);
+    EXPECT_EQ(Index(got.n_vertices()), want.points.nu * want.points.nv);
+    EXPECT_EQ(Index(got.n_faces()), want.points.nu * want.points.nv);
+    const double size = bbox_diagonal(p.points);
+    const MatchResult r = match_points(points_of(got), grid_points(want), 2e-15 * size);
+    EXPECT_TRUE(r.ok) << r.why << " (largest distance " << r.max_dist / size << " of the size)";
+  }
 }
 
 // Without knot data a mesh with boundary has the grid path's defaults: uniform intervals and
