@@ -585,9 +585,10 @@ int run_knots(const KnotsArgs& a) {
     for (const auto& [fi, fj, h] : a.set_intervals) {
       std::string edge;
       const auto he = named_edge(target, fi, fj, edge);
-      if (!std::isfinite(h) || h <= 0)
+      if (!std::isfinite(h) || h < 0)
         throw UsageError("--set-interval: " + edge + ": the interval of a strip of a mesh that is not a grid must "
-                         "be positive (zero intervals, multiple knots, are not supported there yet)");
+                         "be finite and not negative (0 makes a multiple knot, refused within reach of an "
+                         "extraordinary vertex)");
       set_strip_interval(target, target.edge_handle(he), h);
     }
   } else if (!a.set_intervals.empty()) {
