@@ -169,12 +169,15 @@ ResourceEstimate estimate(const Document& input, int levels, std::optional<MeshP
     // with a face), each later one four of every quad; a closed quad mesh has F + chi vertices
     // (V - E + F = chi and E = 2 F); the even-degree dual mesh has one per quad of the last
     // refinement, as many as the odd degree's faces.
+    // With a boundary of B edges a quad mesh has F + chi + B / 2 vertices (4 F = 2 E - B), B
+    // doubling each level: an upper bound there, as strips of interval 0 are not split.
     const Mesh& m = input.mesh();
-    double corners = 0;
+    double corners = 0, boundary = 0;
     for (auto f : m.faces()) corners += double(m.valence(f));
+    for (auto edge : m.edges()) boundary += m.is_boundary(edge) ? 1.0 : 0.0;
     const double chi = double(euler_characteristic(m));
     const double faces = levels == 0 ? double(m.n_faces()) : corners * std::ldexp(1.0, 2 * (levels - 1));
-    const double odd = faces + chi, even = faces;
+    const double odd = faces + chi + boundary * std::ldexp(1.0, levels) / 2, even = faces;
     e.points = levels == 0 ? double(m.n_vertices())
                : degree == 0 ? std::max(odd, even)
                              : degree % 2 == 1 ? odd : even;

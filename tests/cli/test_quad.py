@@ -442,8 +442,15 @@ def test_knots_set_interval_on_a_quad_mesh(run, tmp_path):
     assert read_obj(a)[0] == read_obj(b)[0]
     p = run("knots", DATA / "cube.obj", "--set-interval", "0", "6", "2", "-o", tmp_path / "x.obj")
     assert p.returncode == USAGE and "not an edge" in p.stderr
-    p = run("knots", DATA / "cube.obj", "--set-interval", "0", "4", "0", "-o", tmp_path / "x.obj")
-    assert p.returncode == USAGE and "positive" in p.stderr
+    p = run("knots", DATA / "cube.obj", "--set-interval", "0", "4", "-1", "-o", tmp_path / "x.obj")
+    assert p.returncode == USAGE and "not negative" in p.stderr
+    # A zero strip is knot data like any other; on the cube every vertex is extraordinary, so
+    # subdividing refuses it, naming the vertex.
+    zero = tmp_path / "zero.obj"
+    run("knots", DATA / "cube.obj", "--set-interval", "0", "4", "0", "-o", zero, check=0)
+    p = run("subdivide", zero, "-o", tmp_path / "z.obj")
+    assert p.returncode == INPUT and "too close to a zero interval" in p.stderr
+    assert "extraordinary vertex " in p.stderr and not (tmp_path / "z.obj").exists()
 
 
 def test_ply_face_quality_is_the_strip_area(run, tmp_path):

@@ -52,6 +52,28 @@ TEST(Job, QuadPath_CountsValidationAndKnotData) {
   }
 }
 
+TEST(Job, QuadPath_MeshWithBoundary) {
+  // data/cup-5.obj: one boundary loop of 10 edges, EVs inside. Degree 1 splits every quad
+  // (nothing is clamped), so the estimate F + chi + B / 2 is the count; degree 3 leaves the
+  // clamped strip along the boundary unsplit, below the estimate. Validation holds either way.
+  for (int d : {1, 3})
+    for (int levels : {1, 2}) {
+      JobOptions opt;
+      opt.levels = levels;
+      opt.defaults = {d, d};
+      const JobResult r = run_job(read_document(data("cup-5.obj")), opt);
+      const Mesh& m = r.result.mesh();
+      ASSERT_TRUE(r.report);
+      EXPECT_TRUE(r.report->ok()) << r.report->summary();
+      EXPECT_EQ(int(m.n_vertices()) - int(m.n_edges()) + int(m.n_faces()), 1);
+      const double est = estimate_resources(read_document(data("cup-5.obj")), levels).points;
+      if (d == 1)
+        EXPECT_EQ(est, double(m.n_vertices()));
+      else
+        EXPECT_GT(est, double(m.n_vertices()));
+    }
+}
+
 TEST(Job, QuadPath_PolygonMeshEstimateAndEvenDegree) {
   // The icosahedron: one level makes 3 quads of each of the 20 triangles; F + 2 vertices.
   EXPECT_EQ(estimate_resources(read_document(data("icosahedron.obj")), 1).points, 62.0);

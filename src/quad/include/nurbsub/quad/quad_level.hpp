@@ -1,5 +1,5 @@
 #pragma once
-// One level of non-uniform refine-and-smooth on a closed polygon mesh with extraordinary
+// One level of non-uniform refine-and-smooth on a polygon mesh with extraordinary
 // vertices (Cashman, Augsdoerfer, Dodgson, Sabin 2009, as restated in EXTRAORDINARY.md
 // Section 2): linear subdivision, then per stage and per refined point a normalised sum of
 // per-quad contributions whose weights come from knot windows walked around the mesh. The
@@ -39,8 +39,10 @@ struct QuadLevel {
 // is refine_topology(input). Even degree: uniform knots only, by the dual scheme (linear
 // subdivision, then d - 1 centroid averages; EXTRAORDINARY.md Section 4), the output on the
 // dual of the refined mesh (n-gon faces around extraordinary vertices); the EV rule is only
-// asked to check(). Non-uniform even degree is refused: not published (Section 5). Throws
-// InputError for a mesh with boundary or what the rule refuses.
+// asked to check(). Non-uniform even degree is refused: not published (Section 5). A mesh with
+// boundary or a zero interval (odd degree only) gets one stage of whole rows and an output
+// whose zero-interval strips are not split (docs/quad-meshes.md, "Meshes with boundary").
+// Throws InputError for what cannot be done (named) or what the rule refuses.
 QuadLevel plan_quad_level(const PolyTopology& input, const EdgeKnots& knots, int degree,
                           const EvRule& rule);
 
