@@ -498,6 +498,19 @@ std::string nearest_irregular(const PolyTopology& t, Index v, int rings) {
 
 }  // namespace
 
+void check_rule(const PolyTopology& t, int d, const EvRule& rule, const std::vector<char>* skip) {
+  std::vector<char> seen(64, 0);
+  auto check = [&](int n) {
+    if (n == 4) return;
+    if (n < int(seen.size()) && seen[std::size_t(n)]) return;
+    if (n < int(seen.size())) seen[std::size_t(n)] = 1;
+    rule.check(d, n);
+  };
+  for (Index v = 0; v < t.vertex_count; ++v)
+    if (!skip || !(*skip)[std::size_t(v)]) check(t.valence[v]);
+  for (Index f = 0; f < t.face_count(); ++f) check(int(t.face_size(f)));
+}
+
 bool has_boundary(const PolyTopology& t) {
   for (Index h = 0; h < t.halfedge_count(); ++h)
     if (t.twin[h] < 0) return true;
@@ -571,18 +584,7 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
                        std::to_string(t.valence[v]) +
                        " edges (extraordinary): extraordinary vertices on a boundary are not "
                        "covered by the published rules (see docs/quad-meshes.md)");
-  {
-    std::vector<char> seen(64, 0);
-    auto check = [&](int n) {
-      if (n == 4) return;
-      if (n < int(seen.size()) && seen[std::size_t(n)]) return;
-      if (n < int(seen.size())) seen[std::size_t(n)] = 1;
-      rule.check(d, n);
-    };
-    for (Index v = 0; v < t.vertex_count; ++v)
-      if (!bnd[std::size_t(v)]) check(t.valence[v]);
-    for (Index f = 0; f < t.face_count(); ++f) check(int(t.face_size(f)));
-  }
+  check_rule(t, d, rule, &bnd);
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count();
   const auto& iv = knots.interval;
   // Output vertices: old vertices, split edges, faces split both ways.

@@ -19,6 +19,11 @@ namespace nurbsub::charted {
 
 bool has_boundary(const PolyTopology& t);
 
+// Asks the rule to check() every valence other than 4 among the vertices (those marked in
+// `skip` left out: boundary vertices are regular with 3 or 2 edges) and every face size.
+void check_rule(const PolyTopology& t, int degree, const EvRule& rule,
+                const std::vector<char>* skip = nullptr);
+
 // Whether a level takes this path: the mesh has a boundary or some interval is zero.
 bool needed(const PolyTopology& t, const EdgeKnots& knots);
 

@@ -169,21 +169,10 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
     return dual;
   }
   for (Index h = 0; h < t.halfedge_count(); ++h)
-    if (t.twin[h] < 0)
-      throw InputError(edge_name(t, t.edge[h]) +
-                       " is on the boundary: meshes with boundary are not handled by the quad "
-                       "path yet");
-  {
-    std::vector<char> seen(64, 0);
-    auto check = [&](int n) {
-      if (n == 4) return;
-      if (n < int(seen.size()) && seen[std::size_t(n)]) return;
-      if (n < int(seen.size())) seen[std::size_t(n)] = 1;
-      rule.check(d, n);
-    };
-    for (int n : t.valence) check(n);
-    for (Index f = 0; f < t.face_count(); ++f) check(int(t.face_size(f)));
-  }
+    if (t.twin[h] < 0)  // the callers send meshes with boundary to the charted level
+      throw std::logic_error("plan_level_impl: " + edge_name(t, t.edge[h]) +
+                             " is on the boundary; closed meshes only");
+  charted::check_rule(t, d, rule);
   const int m = (d - 1) / 2;
   PlannedLevel planned;
   QuadLevel& L = planned.level;
