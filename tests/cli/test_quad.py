@@ -406,6 +406,13 @@ def test_mesh_with_boundary_cup(run, tmp_path):
     assert fa == fb and ka == kb and len(pa) == len(pb)
     assert all(math.dist(x, y) <= tol for x, y in zip(pa, pb))
     assert "intervals: 0 (1 strip), 0.25" in run("info", a, check=0).stdout
+    for ext in ("json", "ply", "off"):
+        mid, again = tmp_path / f"cup-1.{ext}", tmp_path / f"again-{ext}.obj"
+        run("subdivide", DATA / "cup-5.obj", "-o", mid, check=0)
+        run("subdivide", mid, "-o", again, check=0)
+        pc, fc, kc = read_obj(again)
+        assert fc == fa and kc == ka, ext
+        assert all(math.dist(x, y) <= tol for x, y in zip(pc, pa)), ext
     # Degree 5 needs its extraordinary vertices farther inside: refused, naming one.
     p = run("subdivide", DATA / "cup-5.obj", "-o", tmp_path / "c5.obj", "--degree", "5")
     assert p.returncode == INPUT and "extraordinary vertex " in p.stderr
