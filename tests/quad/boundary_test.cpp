@@ -331,6 +331,33 @@ TEST(QuadBoundary, CupTwoLevels_KeepsTopology) {
   EXPECT_GT(again.n_vertices(), out.n_vertices());
 }
 
+// Rational data on a mesh with boundary: the level's rows applied to (w x, w y, w z, w), then
+// divided, with the weights carried.
+TEST(QuadBoundary, RationalCup_IsSubdividedHomogeneously) {
+  const Poly c = cup(5, 8, 4);
+  Mesh m = to_mesh(c);
+  std::mt19937_64 rng(8);
+  std::vector<double> w(m.n_vertices());
+  for (auto& x : w) x = 0.5 + unit(rng);
+  set_weights(m, w);
+  const Mesh out = subdivide_quad_mesh(m);
+  const auto M = quad_level_matrix(plan_quad_level(m));
+  const std::vector<double> wo = vertex_weights(out);
+  ASSERT_EQ(Index(wo.size()), M.rows());
+  const double size = bbox_diagonal(c.points);
+  for (Index r = 0; r < M.rows(); ++r) {
+    double h[4] = {0, 0, 0, 0};
+    for (decltype(M)::InnerIterator it(M, r); it; ++it) {
+      const double wi = w[std::size_t(it.col())];
+      for (int k = 0; k < 3; ++k) h[k] += it.value() * wi * c.points[std::size_t(it.col())][std::size_t(k)];
+      h[3] += it.value() * wi;
+    }
+    EXPECT_NEAR(wo[std::size_t(r)], h[3], 1e-15 * h[3]);
+    const auto& q = out.point(Mesh::VertexHandle(int(r)));
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(q[k], h[k] / h[3], 1e-14 * size);
+  }
+}
+
 // (c) Refusals, each naming the element.
 TEST(QuadBoundary, Refusals_NameTheElement) {
   // Extraordinary vertices next to the boundary: the cube without a face.
