@@ -67,11 +67,19 @@ class Charter {
     directions(c, iu, ru, iv, rv);
     clamped(c, iu, true);
     clamped(c, iv, false);
-    const auto& tu = row_1d(iu, ru, -c.i0, new_u);
-    const auto& tv = row_1d(iv, rv, -c.j0, new_v);
+    const std::vector<std::pair<Index, double>>* tu = nullptr;
+    const std::vector<std::pair<Index, double>>* tv = nullptr;
+    try {
+      tu = &row_1d(iu, ru, -c.i0, new_u);
+      tv = &row_1d(iv, rv, -c.j0, new_v);
+    } catch (const InputError& e) {
+      // Knots the curve kernel refuses (too few points between two boundaries, too many equal
+      // knots): named by the patch's vertex.
+      throw InputError("the quads around vertex " + std::to_string(t_.from[hb]) + ": " + e.what());
+    }
     out.clear();
-    for (const auto& [pu, wu] : tu)
-      for (const auto& [pv, wv] : tv) out.push_back({c.node(t_, c.i0 + pu, c.j0 + pv), wu * wv});
+    for (const auto& [pu, wu] : *tu)
+      for (const auto& [pv, wv] : *tv) out.push_back({c.node(t_, c.i0 + pu, c.j0 + pv), wu * wv});
     std::sort(out.begin(), out.end(),
               [](const auto& a, const auto& b) { return a.first < b.first; });
     // A patch that wraps around a closed strip meets a vertex twice: one term per vertex.
@@ -467,6 +475,8 @@ class Planner {
 // by rings of faces; empty if there is none within `rings`.
 std::string nearest_irregular(const PolyTopology& t, Index v, int rings) {
   const std::vector<char> bnd = boundary_vertices(t);
+  std::vector<std::vector<Index>> faces_at(std::size_t(t.vertex_count));
+  for (Index h = 0; h < t.halfedge_count(); ++h) faces_at[std::size_t(t.from[h])].push_back(t.face(h));
   std::vector<Index> ring{v};
   std::vector<char> seen(std::size_t(t.vertex_count), 0);
   seen[std::size_t(v)] = 1;
@@ -476,10 +486,7 @@ std::string nearest_irregular(const PolyTopology& t, Index v, int rings) {
       if (!bnd[std::size_t(x)] && t.valence[x] != 4)
         return "extraordinary vertex " + std::to_string(x) + " (valence " +
                std::to_string(t.valence[x]) + ")";
-      // The faces at x: from each outgoing halfedge (all halfedges from x are face halfedges).
-      for (Index h = 0; h < t.halfedge_count(); ++h) {
-        if (t.from[h] != x) continue;
-        const Index f = t.face(h);
+      for (const Index f : faces_at[std::size_t(x)]) {
         if (t.face_size(f) != 4)
           return "face " + std::to_string(f) + " (" + std::to_string(t.face_size(f)) + " sides)";
         for (Index k = 0; k < 4; ++k) {
