@@ -171,6 +171,44 @@ TEST(QuadBoundary, OpenGridsAndTubes_EqualTheGridPath) {
     }
 }
 
+// New knots off the midpoint (a ratio per strip) on a rectangle with zero strips: one level
+// against the grid path planned with the same ratios per direction.
+TEST(QuadBoundary, RectangleWithStripRatios_EqualsTheGridPath) {
+  for (int d : {3, 5}) {
+    SCOPED_TRACE("degree " + std::to_string(d));
+    const int nu = 9 + 2 * d, nv = 8 + 2 * d, m = (d - 1) / 2;
+    std::mt19937_64 rng(90 + std::uint64_t(d));
+    const Poly p = grid(nu, nv, false, 91 + std::uint64_t(d));
+    const std::vector<double> eu = open_edges(nu, d, rng, true), ev = open_edges(nv, d, rng, true);
+    Mesh mesh = quad_mesh_of(p, nu, nv, eu, ev, d);
+    std::vector<double> ru(std::size_t(nu + d), 0.5), rv(std::size_t(nv + d), 0.5);
+    for (int i = 0; i + 1 < nu; ++i) {
+      if (eu[std::size_t(i)] == 0) continue;
+      const double r = 0.2 + 0.6 * unit(rng);
+      ru[std::size_t(m + 1 + i)] = r;
+      set_strip_ratio(mesh, mesh.find_halfedge(Mesh::VertexHandle(i * nv), Mesh::VertexHandle((i + 1) * nv)), r);
+    }
+    for (int j = 0; j + 1 < nv; ++j) {
+      if (ev[std::size_t(j)] == 0) continue;
+      const double r = 0.2 + 0.6 * unit(rng);
+      rv[std::size_t(m + 1 + j)] = r;
+      set_strip_ratio(mesh, mesh.find_halfedge(Mesh::VertexHandle(j), Mesh::VertexHandle(j + 1)), r);
+    }
+    const Surface s = surface_of(p, nu, nv, Direction{d, false, 0.0, full_open(eu, d)},
+                                 Direction{d, false, 0.0, full_open(ev, d)});
+    const LevelPlan pu = plan_level(s.u, {.ratio = 0.5, .ratios = ru});
+    const LevelPlan pv = plan_level(s.v, {.ratio = 0.5, .ratios = rv});
+    Surface want;
+    want.u = pu.output;
+    want.v = pv.output;
+    want.points = apply_tensor(compile_stencil(pu), compile_stencil(pv), s.points);
+    const Mesh got = subdivide_quad_mesh(mesh);
+    const double size = bbox_diagonal(p.points);
+    const MatchResult r = match_points(points_of(got), grid_points(want), 1e-15 * size);
+    EXPECT_TRUE(r.ok) << r.why << " (largest distance " << r.max_dist / size << " of the size)";
+  }
+}
+
 // A closed mesh with zero strips (double knots) away from extraordinary vertices: a torus,
 // against the periodic grid path.
 TEST(QuadBoundary, TorusWithZeroStrips_EqualsTheGridPath) {
