@@ -194,12 +194,15 @@ ResourceEstimate estimate(const Document& input, int levels, std::optional<MeshP
     // with a face), each later one four of every quad; a closed quad mesh has F + chi vertices
     // (V - E + F = chi and E = 2 F); the even-degree dual mesh has one per quad of the last
     // refinement, as many as the odd degree's faces.
+    // With a boundary of B edges a quad mesh has F + chi + B / 2 vertices (4 F = 2 E - B), B
+    // doubling each level: an upper bound there, as strips of interval 0 are not split.
     const Mesh& m = input.mesh();
-    double corners = 0;
+    double corners = 0, boundary = 0;
     for (auto f : m.faces()) corners += double(m.valence(f));
+    for (auto edge : m.edges()) boundary += m.is_boundary(edge) ? 1.0 : 0.0;
     const double chi = double(euler_characteristic(m));
     const double faces = levels == 0 ? double(m.n_faces()) : corners * std::ldexp(1.0, 2 * (levels - 1));
-    const double odd = faces + chi, even = faces;
+    const double odd = faces + chi + boundary * std::ldexp(1.0, levels) / 2, even = faces;
     e.points = levels == 0 ? double(m.n_vertices())
                : degree == 0 ? std::max(odd, even)
                              : degree % 2 == 1 ? odd : even;
@@ -335,34 +338,23 @@ MeshPath mesh_path(const Mesh& m) {
 void check_quad_input(const Document& input) {
   const Mesh& m = input.mesh();
   // An extraordinary vertex on the boundary (a boundary vertex of a quad mesh is regular with
-  // 3 edges, or 2 at a corner): named first, as the more specific reason.
+  // 3 edges, or 2 at a corner): named before any work. Extraordinary vertices near the
+  // boundary are refused by the level itself, which knows how far its stencils reach.
   for (auto v : m.vertices())
     if (m.is_boundary(v) && m.valence(v) > 3) {
       std::ostringstream msg;
       msg << input.source << ": vertex " << v.idx() << " is extraordinary (" << m.valence(v)
-          << " edges) and on the boundary: extraordinary vertices on or near a boundary are not "
-             "covered by the published rules (see docs/quad-meshes.md), and the quad-mesh path "
-             "does not handle meshes with boundary yet";
+          << " edges) and on the boundary: extraordinary vertices on a boundary are not "
+             "covered by the published rules (see docs/quad-meshes.md)";
+      if (knot_kind(m) == KnotKind::none) {
+        try {
+          (void)recover_grid(m);
+        } catch (const InputError& g) {
+          msg << "; nor is the mesh a structured grid (" << located(input, g).what() << ")";
+        }
+      }
       throw InputError(msg.str());
     }
-  for (auto e : m.edges()) {
-    if (!m.is_boundary(e)) continue;
-    const auto h = m.halfedge_handle(e, 0);
-    std::ostringstream msg;
-    msg << input.source << ": edge " << e.idx() << " (vertices " << m.from_vertex_handle(h).idx() << " - "
-        << m.to_vertex_handle(h).idx()
-        << ") is on the boundary: the quad-mesh path (for meshes that are not grids) does not handle "
-           "meshes with boundary yet (extraordinary vertices on or near a boundary are not covered by "
-           "the published rules; see docs/quad-meshes.md)";
-    if (knot_kind(m) == KnotKind::none) {
-      try {
-        (void)recover_grid(m);
-      } catch (const InputError& g) {
-        msg << "; nor is it a structured grid (" << located(input, g).what() << ")";
-      }
-    }
-    throw InputError(msg.str());
-  }
 }
 
 int quad_degree(const Mesh& mesh, const MeshDefaults& defaults) {
