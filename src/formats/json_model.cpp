@@ -10,6 +10,7 @@
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/numbers.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
+#include "json_read.hpp"
 #include "knot_json.hpp"
 
 namespace nurbsub {
@@ -18,40 +19,15 @@ namespace {
 
 using json = nlohmann::json;
 
-// Locations are written the way a reader looks them up in the file: u.knots[7], points[3][1].
-std::string member(const std::string& parent, std::string_view key) {
-  return parent.empty() ? std::string(key) : parent + "." + std::string(key);
-}
-std::string element(const std::string& parent, std::size_t i) {
-  return parent + "[" + std::to_string(i) + "]";
-}
-
-// What a value is, for "expected X, got Y" messages.
-std::string what_is(const json& j) {
-  if (j.is_string()) {
-    std::string s = j.get<std::string>();
-    if (s.size() > 24) s = s.substr(0, 21) + "...";
-    return "the string \"" + s + "\"";
-  }
-  if (j.is_number()) return "the number " + j.dump();
-  if (j.is_boolean()) return j.get<bool>() ? "true" : "false";
-  if (j.is_null()) return "null";
-  return std::string("an ") + j.type_name();  // "an array", "an object"
-}
-
-class Reader {
+class Reader : public JsonReader {
  public:
-  explicit Reader(const std::string& source) : source_(source) {}
-
-  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
-    throw InputError(where.empty() ? source_ + ": " + what : source_ + ": " + where + ": " + what);
-  }
+  using JsonReader::JsonReader;
 
   Model model(const json& doc) const {
-    if (!doc.is_object()) fail("", "expected a JSON object at the top level, got " + what_is(doc));
+    if (!doc.is_object()) fail("", "expected a JSON object at the top level, got " + json_what_is(doc));
     const json& type = require(doc, "", "type");
     if (!type.is_string())
-      fail("type", "expected the string \"curve\" or \"surface\", got " + what_is(type));
+      fail("type", "expected the string \"curve\" or \"surface\", got " + json_what_is(type));
     const std::string t = type.get<std::string>();
     if (t == "curve") return curve(doc);
     if (t == "surface") return surface(doc);
@@ -67,22 +43,22 @@ class Reader {
     std::vector<std::array<double, 3>> points;
     points.reserve(pts.size());
     for (std::size_t i = 0; i < pts.size(); ++i) {
-      const std::string where = element("points", i);
+      const std::string where = json_element("points", i);
       const json& p = array(pts[i], where, "coordinates");
       if (p.size() != 3) fail(where, "expected 3 coordinates [x, y, z], got " + std::to_string(p.size()));
-      points.push_back({number(p[0], element(where, 0)), number(p[1], element(where, 1)),
-                        number(p[2], element(where, 2))});
+      points.push_back({number(p[0], json_element(where, 0)), number(p[1], json_element(where, 1)),
+                        number(p[2], json_element(where, 2))});
     }
     const json& fs = array(require(doc, "", "faces"), "faces", "faces (lists of vertex indices)");
     std::vector<std::vector<int>> faces;
     faces.reserve(fs.size());
     const int nv = int(std::min<std::size_t>(points.size(), 0x7fffffff));
     for (std::size_t f = 0; f < fs.size(); ++f) {
-      const std::string where = element("faces", f);
+      const std::string where = json_element("faces", f);
       const json& c = array(fs[f], where, "vertex indices");
       std::vector<int> corners;
       for (std::size_t k = 0; k < c.size(); ++k)
-        corners.push_back(integer(c[k], element(where, k), 0, nv - 1));
+        corners.push_back(integer(c[k], json_element(where, k), 0, nv - 1));
       faces.push_back(std::move(corners));
     }
     if (faces.empty()) fail("faces", "a mesh needs at least one face");
@@ -97,117 +73,6 @@ class Reader {
   }
 
  private:
-  // Knot data as read, remembering which key described it (for count errors).
-  struct DirectionRead {
-    Direction dir;
-    std::string count_key;  // location to blame for a wrong count: "knots" or "intervals"
-    bool from_knots = false;  // count_key names absolute knots (one more than the intervals)
-  };
-
-  const json& require(const json& obj, const std::string& where, const char* key) const {
-    auto it = obj.find(key);
-    if (it == obj.end()) fail(member(where, key), "missing");
-    return *it;
-  }
-  static const json* optional(const json& obj, const char* key) {
-    auto it = obj.find(key);
-    return it == obj.end() ? nullptr : &*it;
-  }
-  const json& array(const json& j, const std::string& where, const char* of) const {
-    if (!j.is_array()) fail(where, std::string("expected an array of ") + of + ", got " + what_is(j));
-    return j;
-  }
-
-  double number(const json& j, const std::string& where) const {
-    if (!j.is_number()) fail(where, "expected a number, got " + what_is(j));
-    double x = j.get<double>();
-    // JSON has no NaN, but a literal beyond the double range (1e999) parses as infinity.
-    if (!std::isfinite(x)) fail(where, "the number is too large for a double");
-    return x;
-  }
-  int integer(const json& j, const std::string& where, int lo, int hi) const {
-    if (!j.is_number()) fail(where, "expected an integer, got " + what_is(j));
-    double x = j.get<double>();
-    if (x != std::floor(x)) fail(where, "expected an integer, got " + j.dump());
-    if (!(x >= lo && x <= hi))
-      fail(where, j.dump() + " is outside " + std::to_string(lo) + ".." + std::to_string(hi));
-    return int(x);
-  }
-  bool boolean(const json& j, const std::string& where) const {
-    if (!j.is_boolean()) fail(where, "expected true or false, got " + what_is(j));
-    return j.get<bool>();
-  }
-  std::vector<double> numbers(const json& j, const std::string& where) const {
-    array(j, where, "numbers");
-    std::vector<double> v;
-    v.reserve(j.size());
-    for (std::size_t i = 0; i < j.size(); ++i) v.push_back(number(j[i], element(where, i)));
-    return v;
-  }
-  std::vector<double> intervals(const json& j, const std::string& where) const {
-    std::vector<double> h = numbers(j, where);
-    for (std::size_t i = 0; i < h.size(); ++i)
-      if (h[i] < 0) fail(element(where, i), "interval " + shortest(h[i]) + " is negative");
-    return h;
-  }
-
-  // A direction's knot data from the keys of `obj`; `where` is "" for a curve, "u"/"v" for a
-  // surface.
-  DirectionRead direction(const json& obj, const std::string& where) const {
-    DirectionRead r;
-    Direction& dir = r.dir;
-    dir.degree = integer(require(obj, where, "degree"), member(where, "degree"), 1, kMaxDegree);
-    if (const json* p = optional(obj, "periodic")) dir.periodic = boolean(*p, member(where, "periodic"));
-    const json* knots = optional(obj, "knots");
-    const json* given = optional(obj, "intervals");
-    const std::string kw = member(where, "knots"), iw = member(where, "intervals");
-    if (dir.periodic) {
-      if (knots) fail(kw, "a periodic direction is given by \"intervals\" (one per point), not knots");
-      if (!given) fail(iw, "missing (a periodic direction needs one interval per point)");
-      dir.intervals = intervals(*given, iw);
-      r.count_key = iw;
-      return r;
-    }
-    if (!knots && !given)
-      fail(kw, "missing (an open direction needs \"knots\", optionally with \"intervals\")");
-    if (!knots) {
-      dir.intervals = intervals(*given, iw);
-      if (const json* o = optional(obj, "origin")) dir.origin = number(*o, member(where, "origin"));
-      r.count_key = iw;
-      return r;
-    }
-    const std::vector<double> k = numbers(*knots, kw);
-    r.count_key = kw;
-    r.from_knots = true;
-    if (!given) {
-      for (std::size_t i = 1; i < k.size(); ++i)
-        if (k[i] < k[i - 1])
-          fail(element(kw, i), "knot " + shortest(k[i]) + " is less than the knot before it (" +
-                                   shortest(k[i - 1]) + "): knots must not decrease");
-      int degree = dir.degree;
-      dir = Direction::open_from_knots(degree, k);
-      return r;
-    }
-    // Both: the intervals are exact, the knots must agree with them.
-    dir.intervals = intervals(*given, iw);
-    if (k.empty()) fail(kw, "no knots");
-    if (dir.intervals.size() + 1 != k.size())
-      fail(iw, "expected " + std::to_string(k.size() - 1) + " intervals (one fewer than the " +
-                   std::to_string(k.size()) + " knots), got " + std::to_string(dir.intervals.size()));
-    dir.origin = k.front();
-    const std::vector<double> from_intervals = dir.knots();
-    const double span = k.back() - k.front();
-    for (std::size_t i = 0; i < k.size(); ++i) {
-      double tolerance = 1e-9 * std::max(std::abs(k[i]), span);
-      if (!(std::abs(from_intervals[i] - k[i]) <= tolerance))
-        fail(element(kw, i), "knot " + shortest(k[i]) + " disagrees with knots[0] + intervals = " +
-                                 shortest(from_intervals[i]) +
-                                 " (relative tolerance 1e-9); the intervals are authoritative, "
-                                 "correct or remove the knots");
-    }
-    return r;
-  }
-
   // The counts of knot data and points agree, then the kernel's own checks (multiplicities,
   // empty domain) with the source and location in front of its message.
   void check_direction(const DirectionRead& r, Index points, const std::string& points_where,
@@ -241,15 +106,15 @@ class Reader {
     if (j.empty()) fail(where, "no points");
     PointArray p;
     for (std::size_t i = 0; i < j.size(); ++i) {
-      const std::string w = element(where, i);
+      const std::string w = json_element(where, i);
       const json& pt = j[i];
-      if (!pt.is_array()) fail(w, "expected a point (an array of coordinates), got " + what_is(pt));
+      if (!pt.is_array()) fail(w, "expected a point (an array of coordinates), got " + json_what_is(pt));
       if (pt.empty()) fail(w, "a point needs at least one coordinate");
       if (i == 0) p = PointArray(Index(j.size()), int(pt.size()));
       if (Index(pt.size()) != p.dim)
-        fail(w, "has " + std::to_string(pt.size()) + " coordinates, but " + element(where, 0) +
+        fail(w, "has " + std::to_string(pt.size()) + " coordinates, but " + json_element(where, 0) +
                     " has " + std::to_string(p.dim));
-      for (std::size_t k = 0; k < pt.size(); ++k) p.point(Index(i))[k] = number(pt[k], element(w, k));
+      for (std::size_t k = 0; k < pt.size(); ++k) p.point(Index(i))[k] = number(pt[k], json_element(w, k));
     }
     return p;
   }
@@ -259,24 +124,24 @@ class Reader {
     if (j.empty()) fail(where, "no points");
     Grid g;
     for (std::size_t i = 0; i < j.size(); ++i) {
-      const std::string row_where = element(where, i);
+      const std::string row_where = json_element(where, i);
       const json& row = j[i];
       array(row, row_where, "points (one row of the grid)");
       if (row.empty()) fail(row_where, "empty row");
       if (i > 0 && Index(row.size()) != g.nv)
         fail(row_where, "row has " + std::to_string(row.size()) + " points, but " +
-                            element(where, 0) + " has " + std::to_string(g.nv));
+                            json_element(where, 0) + " has " + std::to_string(g.nv));
       for (std::size_t jj = 0; jj < row.size(); ++jj) {
-        const std::string w = element(row_where, jj);
+        const std::string w = json_element(row_where, jj);
         const json& pt = row[jj];
-        if (!pt.is_array()) fail(w, "expected a point (an array of coordinates), got " + what_is(pt));
+        if (!pt.is_array()) fail(w, "expected a point (an array of coordinates), got " + json_what_is(pt));
         if (pt.empty()) fail(w, "a point needs at least one coordinate");
         if (i == 0 && jj == 0) g = Grid(Index(j.size()), Index(row.size()), int(pt.size()));
         if (Index(pt.size()) != g.dim)
           fail(w, "has " + std::to_string(pt.size()) + " coordinates, but " + where +
                       "[0][0] has " + std::to_string(g.dim));
         for (std::size_t k = 0; k < pt.size(); ++k)
-          g.point(Index(i), Index(jj))[k] = number(pt[k], element(w, k));
+          g.point(Index(i), Index(jj))[k] = number(pt[k], json_element(w, k));
       }
     }
     return g;
@@ -299,7 +164,7 @@ class Reader {
       if (Index(w->size()) != c.points.count)
         fail("weights", "expected " + std::to_string(c.points.count) + " weights (one per point), got " +
                             std::to_string(w->size()));
-      for (std::size_t i = 0; i < w->size(); ++i) c.weights.push_back(weight((*w)[i], element("weights", i)));
+      for (std::size_t i = 0; i < w->size(); ++i) c.weights.push_back(weight((*w)[i], json_element("weights", i)));
     }
     validate(c, source_);
     return c;
@@ -309,8 +174,8 @@ class Reader {
     Surface s;
     const json& u = require(doc, "", "u");
     const json& v = require(doc, "", "v");
-    if (!u.is_object()) fail("u", "expected an object with the u direction's degree and knots, got " + what_is(u));
-    if (!v.is_object()) fail("v", "expected an object with the v direction's degree and knots, got " + what_is(v));
+    if (!u.is_object()) fail("u", "expected an object with the u direction's degree and knots, got " + json_what_is(u));
+    if (!v.is_object()) fail("v", "expected an object with the v direction's degree and knots, got " + json_what_is(v));
     DirectionRead du = direction(u, "u"), dv = direction(v, "v");
     s.points = grid(require(doc, "", "points"), "points");
     check_direction(du, s.points.nu, "points", " along u");
@@ -323,18 +188,16 @@ class Reader {
         fail("weights", "expected " + std::to_string(s.points.nu) + " rows of weights, got " +
                             std::to_string(w->size()));
       for (std::size_t i = 0; i < w->size(); ++i) {
-        const std::string rw = element("weights", i);
+        const std::string rw = json_element("weights", i);
         const json& row = array((*w)[i], rw, "numbers");
         if (Index(row.size()) != s.points.nv)
           fail(rw, "expected " + std::to_string(s.points.nv) + " weights, got " + std::to_string(row.size()));
-        for (std::size_t jj = 0; jj < row.size(); ++jj) s.weights.push_back(weight(row[jj], element(rw, jj)));
+        for (std::size_t jj = 0; jj < row.size(); ++jj) s.weights.push_back(weight(row[jj], json_element(rw, jj)));
       }
     }
     validate(s, source_);
     return s;
   }
-
-  const std::string& source_;
 };
 
 // ---- Locating syntax errors ------------------------------------------------------------------
@@ -368,9 +231,9 @@ class LocatingSax : public nlohmann::json_sax<json> {
       const Frame& fr = frames_[f];
       // The innermost array has not started the failing element: it is the next one.
       if (fr.array)
-        path_ = element(path_, std::size_t(f + 1 == frames_.size() ? fr.index + 1 : fr.index));
+        path_ = json_element(path_, std::size_t(f + 1 == frames_.size() ? fr.index + 1 : fr.index));
       else if (!fr.key.empty())
-        path_ = member(path_, fr.key);
+        path_ = json_member(path_, fr.key);
     }
     return false;
   }

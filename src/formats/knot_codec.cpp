@@ -1,5 +1,6 @@
-// The knot-data codec of the mesh formats: grid knot data through the mesh layer's comment
-// form, quad knot data (per strip, keyed by vertex indices) here.
+// The knot-data codec of the mesh formats: grid knot data (the comment's full interval vectors,
+// the legacy .om string's before/after form) and quad knot data (per strip, keyed by vertex
+// indices), all read through JsonReader.
 #include "nurbsub/formats/knot_codec.hpp"
 
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
@@ -8,6 +9,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <string>
 
@@ -16,6 +18,7 @@
 #include "nurbsub/mesh/knot_properties.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "nurbsub/quad/topology.hpp"
+#include "json_read.hpp"
 #include "knot_json.hpp"
 
 namespace nurbsub {
@@ -66,7 +69,172 @@ std::vector<double> strip_intervals(const PolyTopology& t, const Strips& s,
   return out;
 }
 
+// ---- Grid knot data ---------------------------------------------------------------------------
+
+using ordered_json = nlohmann::ordered_json;
+
+std::string grid_words(Index nu, Index nv, bool pu, bool pv) {
+  return std::to_string(nu) + " x " + std::to_string(nv) + " (" + (pu ? "periodic" : "open") +
+         " x " + (pv ? "periodic" : "open") + ")";
+}
+
+// `text` as a JSON object of version 1.
+json parse_versioned(const JsonReader& r, const std::string& text) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    r.fail("", std::string("not valid JSON (") + e.what() + ")");
+  }
+  if (!j.is_object()) r.fail("", "expected a JSON object, got " + json_what_is(j));
+  const json& version = r.require(j, "", "version");
+  if (!version.is_number_integer() || version.get<long long>() != 1)
+    r.fail("version", version.dump() + " is not a version this reader knows (1)");
+  return j;
+}
+
+// A pair of non-negative integers, j[key].
+std::pair<int, int> int_pair(const JsonReader& r, const json& j, const char* key, const char* of) {
+  const json& p = r.array(r.require(j, "", key), key, of);
+  if (p.size() != 2) r.fail(key, std::string("expected two ") + of + ", got " + std::to_string(p.size()));
+  constexpr int most = std::numeric_limits<int>::max();
+  return {r.integer(p[0], json_element(key, 0), 0, most), r.integer(p[1], json_element(key, 1), 0, most)};
+}
+
+// The grid size and corner of a grid knot object.
+void read_grid_frame(const JsonReader& r, const json& j, Index& nu, Index& nv, GridOrientation& corner) {
+  const auto [a, b] = int_pair(r, j, "points", "point counts [nu, nv]");
+  nu = a;
+  nv = b;
+  const auto [o, n] = int_pair(r, j, "corner", "vertex indices [node (0,0), node (1,0)]");
+  corner = {o, n};
+}
+
+void write_grid_frame(ordered_json& j, const GridTopology& g) {
+  j["version"] = 1;
+  j["points"] = {g.nu, g.nv};
+  j["corner"] = {g.orientation().origin, g.orientation().u_next};
+}
+
+const json& direction_object(const JsonReader& r, const json& j, const char* key) {
+  return r.object(r.require(j, "", key), key, "the direction's degree and knots");
+}
+
+// A grid knot comment as read: full interval vectors, weights by vertex.
+struct GridComment {
+  Index nu = 0, nv = 0;
+  GridOrientation corner;
+  Direction u, v;
+  std::optional<std::vector<double>> weights;
+};
+
+GridComment parse_grid_comment(const std::string& text) {
+  const JsonReader r("knot comment");
+  const json j = parse_versioned(r, text);
+  GridComment c;
+  read_grid_frame(r, j, c.nu, c.nv, c.corner);
+  c.u = r.direction(direction_object(r, j, "u"), "u").dir;
+  c.v = r.direction(direction_object(r, j, "v"), "v").dir;
+  if (const json* w = JsonReader::optional(j, "weights")) c.weights = r.numbers(*w, "weights");
+  return c;
+}
+
+// A grid knot comment laid out on the mesh's grid (recovered with the stored corner).
+GridKnots comment_on_mesh(const Mesh& mesh, const std::string& text, LinkCheck links) {
+  const std::string where = "knot comment";
+  GridComment c = parse_grid_comment(text);
+  GridKnots k;
+  k.grid = recover_grid(mesh, c.corner, links);
+  const GridTopology& g = k.grid;
+  if (g.nu != c.nu || g.nv != c.nv || g.periodic_u != c.u.periodic || g.periodic_v != c.v.periodic)
+    throw InputError("the mesh is a " + grid_words(g.nu, g.nv, g.periodic_u, g.periodic_v) +
+                     " grid but its " + where + " describes " +
+                     grid_words(c.nu, c.nv, c.u.periodic, c.v.periodic));
+  for (Direction* d : {&c.u, &c.v}) {
+    const Index points = d == &c.u ? g.nu : g.nv;
+    const Index expected = d->periodic ? points : points + d->degree;
+    if (Index(d->intervals.size()) != expected)
+      throw InputError(where + ": " + std::to_string(d->intervals.size()) + " " + (d == &c.u ? "u" : "v") +
+                       " intervals, degree " + std::to_string(d->degree) + " " +
+                       (d->periodic ? "periodic" : "open") + " with " + std::to_string(points) +
+                       " points needs " + std::to_string(expected));
+  }
+  k.u = std::move(c.u);
+  k.v = std::move(c.v);
+  if (c.weights) {
+    const std::vector<double>& w = *c.weights;
+    if (w.size() != mesh.n_vertices())
+      throw InputError(where + ": " + std::to_string(w.size()) + " weights for " +
+                       std::to_string(mesh.n_vertices()) + " vertices");
+    k.weights.resize(std::size_t(g.nu * g.nv));
+    for (Index p = 0; p < g.nu * g.nv; ++p)
+      k.weights[std::size_t(p)] = w[std::size_t(g.node(p / g.nv, p % g.nv).idx())];
+  }
+  return k;
+}
+
+std::string encode_grid_comment(const Mesh& mesh) {
+  const std::optional<GridKnots> k = grid_knots(mesh);
+  const GridTopology& g = k->grid;
+  ordered_json j;
+  write_grid_frame(j, g);
+  for (const Direction* d : {&k->u, &k->v}) {
+    ordered_json dj;
+    dj["degree"] = d->degree;
+    dj["periodic"] = d->periodic;
+    dj["origin"] = d->origin;
+    dj["intervals"] = d->intervals;
+    j[d == &k->u ? "u" : "v"] = dj;
+  }
+  if (!k->weights.empty()) {
+    std::vector<double> by_vertex(mesh.n_vertices());
+    for (Index p = 0; p < g.nu * g.nv; ++p)
+      by_vertex[std::size_t(g.node(p / g.nv, p % g.nv).idx())] = k->weights[std::size_t(p)];
+    j["weights"] = by_vertex;
+  }
+  return j.dump();
+}
+
+void decode_grid_comment(Mesh& mesh, const std::string& text, LinkCheck links) {
+  const GridKnots k = comment_on_mesh(mesh, text, links);
+  set_knot_data(mesh, k.grid, k.u, k.v, k.weights);
+}
+
+// The legacy string: the fields of GridKnotHeader, each direction's header keys beside
+// "before" and "after".
+GridKnotHeader parse_legacy_knots(const std::string& text) {
+  const JsonReader r(std::string("knot data (mesh property ") + kLegacyKnotsProperty + ")");
+  const json j = parse_versioned(r, text);
+  GridKnotHeader k;
+  read_grid_frame(r, j, k.nu, k.nv, k.corner);
+  for (const char* key : {"u", "v"}) {
+    const json& d = direction_object(r, j, key);
+    DirectionHeader& h = key[0] == 'u' ? k.u : k.v;
+    h.degree = r.integer(r.require(d, key, "degree"), json_member(key, "degree"), 1, kMaxDegree);
+    h.periodic = r.boolean(r.require(d, key, "periodic"), json_member(key, "periodic"));
+    h.origin = r.number(r.require(d, key, "origin"), json_member(key, "origin"));
+    h.before = r.intervals(r.require(d, key, "before"), json_member(key, "before"));
+    h.after = r.intervals(r.require(d, key, "after"), json_member(key, "after"));
+  }
+  return k;
+}
+
 }  // namespace
+
+void convert_legacy_knot_data(Mesh& mesh) {
+  OpenMesh::MPropHandleT<std::string> h;
+  if (!mesh.get_property_handle(h, kLegacyKnotsProperty)) return;
+  const GridKnotHeader k = parse_legacy_knots(mesh.property(h));
+  mesh.remove_property(h);
+  set_grid_knot_header(mesh, k);
+}
+
+Surface grid_comment_surface(const Mesh& mesh, const std::string& text, LinkCheck links) {
+  if (is_quad_knot_comment(text))
+    throw InputError("the knot comment holds quad-mesh knot data (per strip), not that of a grid surface");
+  GridKnots k = comment_on_mesh(mesh, text, links);
+  return grid_surface(mesh, k.grid, std::move(k.u), std::move(k.v), std::move(k.weights));
+}
 
 KnotKind knot_kind(const Mesh& mesh) {
   if (has_knot_data(mesh)) return KnotKind::grid;
@@ -289,7 +457,7 @@ std::optional<std::string> encode_knot_comment(const Mesh& mesh) {
     case KnotKind::none:
       return std::nullopt;
     case KnotKind::grid:
-      return knot_comment_json(mesh);
+      return encode_grid_comment(mesh);
     case KnotKind::quad:
       break;
   }
@@ -304,7 +472,7 @@ std::optional<std::string> encode_knot_comment(const Mesh& mesh) {
 
 void decode_knot_comment(Mesh& mesh, const std::string& text, LinkCheck links) {
   if (!is_quad_knot_comment(text)) {
-    set_knot_data_from_comment(mesh, text, links);
+    decode_grid_comment(mesh, text, links);
     return;
   }
   const json j = json::parse(text);

@@ -39,9 +39,11 @@ std::string lower_extension(const std::string& path) {
 
 std::string system_reason() { return std::strerror(errno); }
 
-// The quad knot properties of a mesh OpenMesh's own reader made (it does not mark them
-// persistent, so they would not be written again).
-void make_quad_knot_data_persistent(Mesh& m) {
+// The quad knot properties and the legacy grid knot string of a mesh OpenMesh's own reader
+// made (it does not mark them persistent, so they would not be written again).
+void make_other_knot_data_persistent(Mesh& m) {
+  OpenMesh::MPropHandleT<std::string> legacy;
+  if (m.get_property_handle(legacy, kLegacyKnotsProperty)) m.mproperty(legacy).set_persistent(true);
   OpenMesh::HPropHandleT<double> r;
   if (m.get_property_handle(r, kQuadRatioProperty)) m.property(r).set_persistent(true);
   OpenMesh::MPropHandleT<int> d;
@@ -88,7 +90,7 @@ void read_older_om(const std::string& path, Mesh& m) {
     OpenMesh::IO::Options opt;
     if (!OpenMesh::IO::read_mesh(older, path, opt)) _exit(1);
     make_knot_data_persistent(older);
-    make_quad_knot_data_persistent(older);
+    make_other_knot_data_persistent(older);
     std::FILE* f = fdopen(fd, "wb");
     try {
       if (!f) _exit(2);
@@ -126,6 +128,11 @@ Mesh read_om(const std::string& path) {
     m = Mesh();  // (an empty mesh: a cheap copy)
     read_older_om(path, m);
   }
+  try {
+    convert_legacy_knot_data(m);  // files written before the typed layout
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
   return m;
 }
 
@@ -161,10 +168,8 @@ Surface load_mesh_surface(const std::string& path, const MeshDefaults& defaults)
     MeshText text = parse_file(path, format);
     const Mesh mesh = build_plain_mesh(text, path);  // (takes the points)
     try {
-      if (is_quad_knot_comment(text.knot_json))
-        throw InputError("the knot comment holds quad-mesh knot data (per strip), not that of a grid surface");
       return text.knot_json.empty() ? mesh_to_surface(mesh, defaults)
-                                    : comment_to_surface(mesh, text.knot_json, LinkCheck::trusted);
+                                    : grid_comment_surface(mesh, text.knot_json, LinkCheck::trusted);
     } catch (const MeshElementError& e) {
       throw locate(e, path, text);
     } catch (const InputError& e) {

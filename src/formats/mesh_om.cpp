@@ -10,10 +10,12 @@
 #include <optional>
 #include <sstream>
 #include <streambuf>
+#include <string_view>
 #include <vector>
 
 #include <sys/stat.h>
 
+#include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/mesh/knot_properties.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
@@ -58,6 +60,21 @@ struct ChunkHeader {
     h.bits = (v >> 14) & 3;
     return h;
   }
+};
+
+// The mesh properties of grid knot data and their .om type names (OpenMesh's binary<T>).
+struct TypedProperty {
+  const char* name;
+  const char* type;
+};
+constexpr TypedProperty kGridHeaderProperties[] = {
+    {kUDegreeProperty, "int32_t"},           {kVDegreeProperty, "int32_t"},
+    {kUPeriodicProperty, "bool"},            {kVPeriodicProperty, "bool"},
+    {kUOriginProperty, "double"},            {kVOriginProperty, "double"},
+    {kUBeforeProperty, "std::vector<double>"}, {kUAfterProperty, "std::vector<double>"},
+    {kVBeforeProperty, "std::vector<double>"}, {kVAfterProperty, "std::vector<double>"},
+    {kUPointsProperty, "int32_t"},           {kVPointsProperty, "int32_t"},
+    {kCorner00Property, "int32_t"},          {kCorner10Property, "int32_t"},
 };
 
 // The integer size OpenMesh's writer uses for topology: enough for 4 * edges.
@@ -453,10 +470,10 @@ class OmReader {
     }
   }
 
-  // A named property: ours (doubles on vertices, edges and halfedges, the knot string and the
-  // quad degree on the mesh) go straight into persistent properties; others are created the
-  // way OpenMesh's reader does, for the types it knows, and restored by their own code; the
-  // rest is skipped.
+  // A named property: ours (doubles on vertices, edges and halfedges, the grid knot data's
+  // typed mesh properties, the legacy knot string and the quad degree on the mesh) go straight
+  // into persistent properties; others are created the way OpenMesh's reader does, for the
+  // types it knows, and restored by their own code; the rest is skipped.
   void custom(const ChunkHeader& h, const std::string& prop) {
     if (h.entity != kVertex && h.entity != kFace && h.entity != kEdge && h.entity != kHalfedge &&
         h.entity != kMesh)
@@ -486,16 +503,15 @@ class OmReader {
       bytes(data->data(), block, "a property");
       return;
     }
-    if (h.entity == kMesh && prop == kKnotsProperty && type == "std::string") {
+    if (h.entity == kMesh)
+      for (const TypedProperty& t : kGridHeaderProperties)
+        if (prop == t.name) return grid_header(prop, type, t.type, block);
+    if (h.entity == kMesh && prop == kLegacyKnotsProperty && type == "std::string") {
       const std::uint16_t len = block >= 2 ? u16("the knot data") : 0;
       if (block < 2 || block != 2u + len)
         fail("property '" + prop + "' holds " + std::to_string(block) +
              " bytes, which is not a string's length and characters");
-      OpenMesh::MPropHandleT<std::string> ph;
-      if (m_.get_property_handle(ph, prop)) fail("it has property '" + prop + "' twice");
-      m_.add_property(ph, prop);
-      m_.mproperty(ph).set_persistent(true);
-      std::string& s = m_.property(ph);
+      std::string& s = new_mesh_property<std::string>(prop);
       s.resize(len);
       bytes(s.data(), len, "the knot data");
       return;
@@ -504,14 +520,55 @@ class OmReader {
       if (block != sizeof(int))
         fail("property '" + prop + "' holds " + std::to_string(block) + " bytes, not the " +
              std::to_string(sizeof(int)) + " of one int");
-      OpenMesh::MPropHandleT<int> ph;
-      if (m_.get_property_handle(ph, prop)) fail("it has property '" + prop + "' twice");
-      m_.add_property(ph, prop);
-      m_.mproperty(ph).set_persistent(true);
-      bytes(&m_.property(ph), sizeof(int), "the degree");
+      bytes(&new_mesh_property<int>(prop), sizeof(int), "the degree");
       return;
     }
     foreign(h.entity, prop, type, block, n);
+  }
+
+  // A mesh property of grid knot data, of the type `want`: a 32-bit int, a bool (one byte, the
+  // value in bit 0), a double, or a vector of doubles (a 32-bit count, then the values).
+  void grid_header(const std::string& prop, const std::string& type, const char* want,
+                   std::uint32_t block) {
+    if (type != want)
+      fail("property '" + prop + "' has type " + type + ", not the " + want + " it needs");
+    const std::string_view t = want;
+    const std::uint32_t fixed = t == "int32_t" ? 4 : t == "bool" ? 1 : t == "double" ? 8 : 0;
+    auto wrong_size = [&](std::uint64_t expected) {
+      fail("property '" + prop + "' holds " + std::to_string(block) + " bytes, not the " +
+           std::to_string(expected) + " of its " + want);
+    };
+    if (fixed != 0 && block != fixed) wrong_size(fixed);
+    if (t == "int32_t") {
+      new_mesh_property<int>(prop) = little<std::int32_t>("a property");
+    } else if (t == "bool") {
+      const bool value = little<std::uint8_t>("a property") & 1;
+      OpenMesh::MPropHandleT<bool> ph;
+      add_mesh_property(ph, prop);
+      m_.property(ph) = value;
+    } else if (t == "double") {
+      new_mesh_property<double>(prop) = little<double>("a property");
+    } else {
+      if (block < 4) wrong_size(4);
+      const std::uint32_t n = u32("a property");
+      if (block != 4 + 8ull * n) wrong_size(4 + 8ull * n);
+      std::vector<double>& v = new_mesh_property<std::vector<double>>(prop);
+      v.resize(n);
+      bytes(v.data(), 8 * std::size_t(n), "a property");
+    }
+  }
+
+  template <class Handle>
+  void add_mesh_property(Handle& ph, const std::string& prop) {
+    if (m_.get_property_handle(ph, prop)) fail("it has property '" + prop + "' twice");
+    m_.add_property(ph, prop);
+    m_.mproperty(ph).set_persistent(true);
+  }
+  template <class T>
+  T& new_mesh_property(const std::string& prop) {
+    OpenMesh::MPropHandleT<T> ph;
+    add_mesh_property(ph, prop);
+    return m_.property(ph);
   }
 
   template <class Handle>

@@ -2,11 +2,10 @@
 
 #include "nurbsub/kernel/numbers.hpp"
 
+#include <OpenMesh/Core/Utils/PropertyManager.hh>
 #include <bit>
-#include <charconv>
 #include <cstdint>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "nurbsub/mesh/sample.hpp"
@@ -16,7 +15,6 @@ namespace nurbsub {
 namespace {
 
 using VH = Mesh::VertexHandle;
-using json = nlohmann::ordered_json;
 
 template <class... T>
 std::string cat(const T&... parts) {
@@ -84,106 +82,61 @@ std::string grid_words(Index nu, Index nv, bool pu, bool pv) {
   return cat(nu, " x ", nv, " (", pu ? "periodic" : "open", " x ", pv ? "periodic" : "open", ")");
 }
 
-// Knot data as read from JSON: a direction's header and the intervals the JSON holds.
-struct DirectionJson {
-  Direction dir;                // degree, periodic, origin; intervals empty
-  std::vector<double> before, after, intervals;
+// The mesh properties of GridKnotHeader, one direction's and the grid's.
+struct DirectionNames {
+  const char *degree, *periodic, *origin, *before, *after;
 };
-struct KnotJson {
-  Index nu = 0, nv = 0;
-  GridOrientation corner;
-  DirectionJson u, v;
-  std::vector<double> weights;
-  bool has_weights = false;
-};
+constexpr DirectionNames kU{kUDegreeProperty, kUPeriodicProperty, kUOriginProperty,
+                            kUBeforeProperty, kUAfterProperty};
+constexpr DirectionNames kV{kVDegreeProperty, kVPeriodicProperty, kVOriginProperty,
+                            kVBeforeProperty, kVAfterProperty};
 
-const json& member(const json& obj, const char* key, const std::string& where) {
-  auto it = obj.find(key);
-  if (it == obj.end()) throw InputError(cat(where, ": no \"", key, "\""));
-  return *it;
-}
-
-Index get_count(const json& obj, const char* key, const std::string& where) {
-  const json& x = member(obj, key, where);
-  if (!x.is_number_integer()) throw InputError(cat(where, ": \"", key, "\" is not an integer"));
-  return x.get<Index>();
-}
-
-std::vector<double> get_numbers(const json& obj, const char* key, const std::string& where) {
-  const json& x = member(obj, key, where);
-  if (!x.is_array()) throw InputError(cat(where, ": \"", key, "\" is not an array"));
-  std::vector<double> out;
-  out.reserve(x.size());
-  for (const json& e : x) {
-    if (!e.is_number())
-      throw InputError(cat(where, ": \"", key, "\" entry ", out.size(), " is not a number"));
-    out.push_back(e.get<double>());
+// Calls f.operator()<T>(name) for every mesh property of GridKnotHeader, T its type.
+template <class F>
+void for_each_header_property(F&& f) {
+  for (const DirectionNames& d : {kU, kV}) {
+    f.template operator()<int>(d.degree);
+    f.template operator()<bool>(d.periodic);
+    f.template operator()<double>(d.origin);
+    f.template operator()<std::vector<double>>(d.before);
+    f.template operator()<std::vector<double>>(d.after);
   }
-  return out;
+  for (const char* name : {kUPointsProperty, kVPointsProperty, kCorner00Property, kCorner10Property})
+    f.template operator()<int>(name);
 }
 
-DirectionJson parse_direction(const json& obj, const char* key, bool full,
-                              const std::string& where) {
-  const std::string here = cat(where, ": \"", key, "\"");
-  const json& d = member(obj, key, where);
-  if (!d.is_object()) throw InputError(cat(here, " is not an object"));
-  DirectionJson r;
-  const json& degree = member(d, "degree", here);
-  if (!degree.is_number_integer() || degree.get<Index>() < 1 || degree.get<Index>() > kMaxDegree)
-    throw InputError(cat(here, ": \"degree\" is not an integer in 1..", kMaxDegree));
-  r.dir.degree = degree.get<int>();
-  const json& periodic = member(d, "periodic", here);
-  if (!periodic.is_boolean()) throw InputError(cat(here, ": \"periodic\" is not true or false"));
-  r.dir.periodic = periodic.get<bool>();
-  const json& origin = member(d, "origin", here);
-  if (!origin.is_number()) throw InputError(cat(here, ": \"origin\" is not a number"));
-  r.dir.origin = origin.get<double>();
-  if (full) {
-    r.intervals = get_numbers(d, "intervals", here);
-  } else {
-    r.before = get_numbers(d, "before", here);
-    r.after = get_numbers(d, "after", here);
-  }
-  return r;
+const char* header_where = "knot data (mesh properties)";
+
+// The value of a mesh property of GridKnotHeader, which must exist with type T.
+template <class T>
+T header_value(const Mesh& mesh, const char* name) {
+  OpenMesh::MPropHandleT<T> h;
+  if (!mesh.get_property_handle(h, name))
+    throw InputError(cat("the mesh has grid knot data (", kUDegreeProperty,
+                         ") but no mesh property ", name, " of the type it needs"));
+  return mesh.property(h);
 }
 
-KnotJson parse_knot_json(const std::string& text, bool full, const std::string& where) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw InputError(cat(where, ": not valid JSON (", e.what(), ")"));
-  }
-  if (!j.is_object()) throw InputError(cat(where, ": not a JSON object"));
-  if (get_count(j, "version", where) != 1)
-    throw InputError(cat(where, ": unsupported version (this reader knows version 1)"));
-  KnotJson k;
-  const json& points = member(j, "points", where);
-  if (!points.is_array() || points.size() != 2 || !points[0].is_number_integer() ||
-      !points[1].is_number_integer())
-    throw InputError(cat(where, ": \"points\" is not a pair of integers"));
-  k.nu = points[0].get<Index>();
-  k.nv = points[1].get<Index>();
-  const json& corner = member(j, "corner", where);
-  if (!corner.is_array() || corner.size() != 2 || !corner[0].is_number_integer() ||
-      !corner[1].is_number_integer())
-    throw InputError(cat(where, ": \"corner\" is not a pair of vertex indices"));
-  k.corner = {corner[0].get<int>(), corner[1].get<int>()};
-  k.u = parse_direction(j, "u", full, where);
-  k.v = parse_direction(j, "v", full, where);
-  if (full && j.contains("weights")) {
-    k.weights = get_numbers(j, "weights", where);
-    k.has_weights = true;
-  }
-  return k;
+// Sets a mesh property of GridKnotHeader, made persistent if new.
+template <class T>
+void set_header_value(Mesh& mesh, const char* name, const T& value) {
+  auto p = OpenMesh::getOrMakeProperty<void, T>(mesh, name);
+  // (PropertyManager's own set_persistent and operator* do not compile for mesh properties.)
+  mesh.mproperty(p.getRawProperty()).set_persistent(true);
+  mesh.property(p.getRawProperty()) = value;
 }
 
-json direction_header(const Direction& d) {
-  json j;
-  j["degree"] = d.degree;
-  j["periodic"] = d.periodic;
-  j["origin"] = d.origin;
-  return j;
+DirectionHeader read_direction_header(const Mesh& mesh, const DirectionNames& n) {
+  DirectionHeader d;
+  d.degree = header_value<int>(mesh, n.degree);
+  if (d.degree < 1 || d.degree > kMaxDegree)
+    throw InputError(cat(header_where, ": ", n.degree, " is ", d.degree, ", not a degree in 1..",
+                         kMaxDegree));
+  d.periodic = header_value<bool>(mesh, n.periodic);
+  d.origin = header_value<double>(mesh, n.origin);
+  d.before = header_value<std::vector<double>>(mesh, n.before);
+  d.after = header_value<std::vector<double>>(mesh, n.after);
+  return d;
 }
 
 template <class Handle>
@@ -191,18 +144,11 @@ bool find_property(const Mesh& mesh, Handle& h, const char* name) {
   return mesh.get_property_handle(h, name);
 }
 
-std::optional<std::string> knot_text(const Mesh& mesh) {
-  OpenMesh::MPropHandleT<std::string> h;
-  if (!find_property(mesh, h, kKnotsProperty)) return std::nullopt;
-  return mesh.property(h);
-}
-
-void check_grid_matches(const GridTopology& g, const KnotJson& k, const std::string& where) {
-  if (g.nu != k.nu || g.nv != k.nv || g.periodic_u != k.u.dir.periodic ||
-      g.periodic_v != k.v.dir.periodic)
+void check_grid_matches(const GridTopology& g, const GridKnotHeader& k) {
+  if (g.nu != k.nu || g.nv != k.nv || g.periodic_u != k.u.periodic || g.periodic_v != k.v.periodic)
     throw InputError(cat("the mesh is a ", grid_words(g.nu, g.nv, g.periodic_u, g.periodic_v),
-                         " grid but its ", where, " describes ",
-                         grid_words(k.nu, k.nv, k.u.dir.periodic, k.v.dir.periodic)));
+                         " grid but its ", header_where, " describe ",
+                         grid_words(k.nu, k.nv, k.u.periodic, k.v.periodic)));
 }
 
 // The intervals carried by one direction's edges or vertices, each strip checked to be constant.
@@ -211,7 +157,7 @@ std::vector<double> strip_intervals(const Mesh& mesh, const Axis& ax, int degree
   if (degree % 2 == 1) {
     OpenMesh::EPropHandleT<double> h;
     if (!find_property(mesh, h, kEdgeIntervalProperty))
-      throw InputError(cat("the mesh has knot data (", kKnotsProperty, ") but no edge property ",
+      throw InputError(cat("the mesh has knot data (", kUDegreeProperty, ") but no edge property ",
                            kEdgeIntervalProperty, " for the odd degree along ", ax.name()));
     auto value = [&](Index e, Index k) { return mesh.property(h, ax.edge(e, k)); };
     return constant_strips(ax, ax.cells(), value, [&] {
@@ -231,7 +177,7 @@ std::vector<double> strip_intervals(const Mesh& mesh, const Axis& ax, int degree
   const char* name = ax.along_u ? kUIntervalProperty : kVIntervalProperty;
   OpenMesh::VPropHandleT<double> h;
   if (!find_property(mesh, h, name))
-    throw InputError(cat("the mesh has knot data (", kKnotsProperty, ") but no vertex property ",
+    throw InputError(cat("the mesh has knot data (", kUDegreeProperty, ") but no vertex property ",
                          name, " for the even degree along ", ax.name()));
   auto value = [&](Index e, Index k) { return mesh.property(h, ax.node(e, k)); };
   return constant_strips(ax, n, value, [&] {
@@ -250,20 +196,22 @@ std::vector<double> strip_intervals(const Mesh& mesh, const Axis& ax, int degree
   });
 }
 
-Direction direction_from_mesh(const Mesh& mesh, const Axis& ax, const DirectionJson& dj) {
+Direction direction_from_mesh(const Mesh& mesh, const Axis& ax, const DirectionHeader& dh) {
   const Index n = ax.points();
-  const Layout lay = layout(dj.dir.degree, dj.dir.periodic, n);
-  const Index total = dj.dir.periodic ? n : n + dj.dir.degree;
-  const std::string where = cat("knot data (mesh property ", kKnotsProperty, ")");
-  if (Index(dj.before.size()) != lay.lo || Index(dj.after.size()) != total - lay.hi)
-    throw InputError(cat(where, ": ", ax.name(), " has ", dj.before.size(), " + ", dj.after.size(),
-                         " intervals beyond the boundaries, degree ", dj.dir.degree, " ",
-                         dj.dir.periodic ? "periodic" : "open", " needs ", lay.lo, " + ",
+  const Layout lay = layout(dh.degree, dh.periodic, n);
+  const Index total = dh.periodic ? n : n + dh.degree;
+  if (Index(dh.before.size()) != lay.lo || Index(dh.after.size()) != total - lay.hi)
+    throw InputError(cat(header_where, ": ", ax.name(), " has ", dh.before.size(), " + ",
+                         dh.after.size(), " intervals beyond the boundaries, degree ", dh.degree,
+                         " ", dh.periodic ? "periodic" : "open", " needs ", lay.lo, " + ",
                          total - lay.hi));
-  Direction d = dj.dir;
-  d.intervals = dj.before;
+  Direction d;
+  d.degree = dh.degree;
+  d.periodic = dh.periodic;
+  d.origin = dh.origin;
+  d.intervals = dh.before;
   for (double h : strip_intervals(mesh, ax, d.degree)) d.intervals.push_back(h);
-  d.intervals.insert(d.intervals.end(), dj.after.begin(), dj.after.end());
+  d.intervals.insert(d.intervals.end(), dh.after.begin(), dh.after.end());
   return d;
 }
 
@@ -298,58 +246,50 @@ Grid grid_points(const Mesh& mesh, const GridTopology& g) {
   return points;
 }
 
-// The knot data of a comment laid out on the mesh's grid (recovered with the stored corner).
-struct CommentData {
-  GridTopology grid;
-  Direction u, v;
-  std::vector<double> weights;  // by grid node, empty if none
-};
-
-CommentData read_comment(const Mesh& mesh, const std::string& text, LinkCheck links) {
-  const std::string where = "knot comment";
-  const KnotJson k = parse_knot_json(text, true, where);
-  CommentData c;
-  c.grid = recover_grid(mesh, k.corner, links);
-  const GridTopology& g = c.grid;
-  check_grid_matches(g, k, where);
-  c.u = k.u.dir;
-  c.v = k.v.dir;
-  for (const Axis& ax : {Axis{g, true}, Axis{g, false}}) {
-    const DirectionJson& dj = ax.along_u ? k.u : k.v;
-    const Index expected = dj.dir.periodic ? ax.points() : ax.points() + dj.dir.degree;
-    if (Index(dj.intervals.size()) != expected)
-      throw InputError(cat(where, ": ", dj.intervals.size(), " ", ax.name(), " intervals, degree ",
-                           dj.dir.degree, " ", dj.dir.periodic ? "periodic" : "open", " with ",
-                           ax.points(), " points needs ", expected));
-    (ax.along_u ? c.u : c.v).intervals = dj.intervals;
-  }
-  if (k.has_weights) {
-    if (k.weights.size() != mesh.n_vertices())
-      throw InputError(cat(where, ": ", k.weights.size(), " weights for ", mesh.n_vertices(),
-                           " vertices"));
-    c.weights.resize(std::size_t(g.nu * g.nv));
-    for (Index p = 0; p < g.nu * g.nv; ++p)
-      c.weights[std::size_t(p)] = k.weights[std::size_t(g.node(p / g.nv, p % g.nv).idx())];
-  }
-  return c;
-}
-
 // With `in_place`, points are left in the mesh when its vertices are the grid's nodes in
 // order and there are no weights (GridSurface::in_place tells); they are checked there.
+void check_knots_fit(const GridTopology& g, const Direction& u, const Direction& v,
+                     const std::vector<double>& weights) {
+  for (const Axis& ax : {Axis{g, true}, Axis{g, false}}) {
+    const Direction& d = ax.along_u ? u : v;
+    if (d.point_count() != ax.points() || d.periodic != ax.periodic())
+      throw InputError(cat(ax.name(), " knots describe ", d.point_count(), " ",
+                           d.periodic ? "periodic" : "open", " points, the mesh grid has ",
+                           ax.points(), " ", ax.periodic() ? "periodic" : "open"));
+  }
+  if (!weights.empty() && Index(weights.size()) != g.nu * g.nv)
+    throw InputError(cat(weights.size(), " weights for a grid of ", g.nu * g.nv, " points"));
+}
+
+// The directions of knot data `k` on the mesh's grid `g`.
+void read_knots(const Mesh& mesh, const GridTopology& g, const GridKnotHeader& k, Direction& u,
+                Direction& v) {
+  check_grid_matches(g, k);
+  u = direction_from_mesh(mesh, Axis{g, true}, k.u);
+  v = direction_from_mesh(mesh, Axis{g, false}, k.v);
+}
+
+// The weights by grid node, row-major; empty for a polynomial surface.
+std::vector<double> grid_weights(const Mesh& mesh, const GridTopology& g) {
+  std::vector<double> weights;
+  OpenMesh::VPropHandleT<double> w;
+  if (!find_property(mesh, w, kWeightProperty)) return weights;
+  weights.resize(std::size_t(g.nu * g.nv));
+  for (Index i = 0; i < g.nu; ++i)
+    for (Index j = 0; j < g.nv; ++j)
+      weights[std::size_t(i * g.nv + j)] = mesh.property(w, g.node(i, j));
+  return weights;
+}
+
 GridSurface read_grid_surface(const Mesh& mesh, const MeshDefaults& defaults,
                               bool in_place = false) {
-  const std::optional<std::string> text = knot_text(mesh);
-  const std::string where = cat("knot data (mesh property ", kKnotsProperty, ")");
-  std::optional<KnotJson> k;
-  if (text) k = parse_knot_json(*text, false, where);
+  const std::optional<GridKnotHeader> k = grid_knot_header(mesh);
   GridSurface r;
   r.grid = recover_grid(mesh, k ? std::optional<GridOrientation>(k->corner) : std::nullopt);
   const GridTopology& g = r.grid;
   Surface& s = r.surface;
   if (k) {
-    check_grid_matches(g, *k, where);
-    s.u = direction_from_mesh(mesh, Axis{g, true}, k->u);
-    s.v = direction_from_mesh(mesh, Axis{g, false}, k->v);
+    read_knots(mesh, g, *k, s.u, s.v);
   } else {
     for (const Axis& ax : {Axis{g, true}, Axis{g, false}}) {
       const int d = ax.along_u ? defaults.degree_u : defaults.degree_v;
@@ -367,12 +307,7 @@ GridSurface read_grid_surface(const Mesh& mesh, const MeshDefaults& defaults,
     return r;
   }
   s.points = grid_points(mesh, g);
-  if (find_property(mesh, w, kWeightProperty)) {
-    s.weights.resize(std::size_t(g.nu * g.nv));
-    for (Index i = 0; i < g.nu; ++i)
-      for (Index j = 0; j < g.nv; ++j)
-        s.weights[std::size_t(i * g.nv + j)] = mesh.property(w, g.node(i, j));
-  }
+  s.weights = grid_weights(mesh, g);
   // Multiplicities above the degree are legal output of the `grow` policy; subdivision checks
   // them against its own policy.
   validate(s, "mesh", false);
@@ -381,7 +316,66 @@ GridSurface read_grid_surface(const Mesh& mesh, const MeshDefaults& defaults,
 
 }  // namespace
 
-bool has_knot_data(const Mesh& mesh) { return knot_text(mesh).has_value(); }
+bool has_knot_data(const Mesh& mesh) {
+  return OpenMesh::hasProperty<void, int>(mesh, kUDegreeProperty);
+}
+
+std::optional<GridKnotHeader> grid_knot_header(const Mesh& mesh) {
+  if (!has_knot_data(mesh)) return std::nullopt;
+  GridKnotHeader k;
+  k.u = read_direction_header(mesh, kU);
+  k.v = read_direction_header(mesh, kV);
+  k.nu = header_value<int>(mesh, kUPointsProperty);
+  k.nv = header_value<int>(mesh, kVPointsProperty);
+  if (k.nu < 0 || k.nv < 0)
+    throw InputError(cat(header_where, ": a negative grid size (", k.nu, " x ", k.nv, ")"));
+  k.corner = {header_value<int>(mesh, kCorner00Property), header_value<int>(mesh, kCorner10Property)};
+  return k;
+}
+
+void set_grid_knot_header(Mesh& mesh, const GridKnotHeader& k) {
+  constexpr Index most = std::numeric_limits<int>::max();
+  if (k.nu > most || k.nv > most)
+    throw InputError(cat("a grid of ", k.nu, " x ", k.nv, " points is larger than a mesh can hold"));
+  for (const bool along_u : {true, false}) {
+    const DirectionNames& n = along_u ? kU : kV;
+    const DirectionHeader& d = along_u ? k.u : k.v;
+    set_header_value(mesh, n.degree, d.degree);
+    set_header_value(mesh, n.periodic, d.periodic);
+    set_header_value(mesh, n.origin, d.origin);
+    set_header_value(mesh, n.before, d.before);
+    set_header_value(mesh, n.after, d.after);
+  }
+  set_header_value(mesh, kUPointsProperty, int(k.nu));
+  set_header_value(mesh, kVPointsProperty, int(k.nv));
+  set_header_value(mesh, kCorner00Property, k.corner.origin);
+  set_header_value(mesh, kCorner10Property, k.corner.u_next);
+}
+
+std::optional<GridKnots> grid_knots(const Mesh& mesh) {
+  const std::optional<GridKnotHeader> k = grid_knot_header(mesh);
+  if (!k) return std::nullopt;
+  GridKnots r;
+  r.grid = recover_grid(mesh, k->corner);
+  read_knots(mesh, r.grid, *k, r.u, r.v);
+  // The checks of the surface that do not look at points (multiplicities are any policy's).
+  validate(r.u, "mesh (u)", false);
+  validate(r.v, "mesh (v)", false);
+  r.weights = grid_weights(mesh, r.grid);
+  return r;
+}
+
+Surface grid_surface(const Mesh& mesh, const GridTopology& grid, Direction u, Direction v,
+                     std::vector<double> weights) {
+  check_knots_fit(grid, u, v, weights);
+  Surface s;
+  s.u = std::move(u);
+  s.v = std::move(v);
+  s.points = grid_points(mesh, grid);
+  s.weights = std::move(weights);
+  validate(s, "mesh", false);
+  return s;
+}
 
 KnotAreas knot_areas(const Mesh& mesh) {
   KnotAreas a;
@@ -427,9 +421,9 @@ KnotAreas knot_areas(const Mesh& mesh) {
 }
 
 std::optional<GridOrientation> stored_orientation(const Mesh& mesh) {
-  const std::optional<std::string> text = knot_text(mesh);
-  if (!text) return std::nullopt;
-  return parse_knot_json(*text, false, cat("knot data (mesh property ", kKnotsProperty, ")")).corner;
+  if (!has_knot_data(mesh)) return std::nullopt;
+  return GridOrientation{header_value<int>(mesh, kCorner00Property),
+                         header_value<int>(mesh, kCorner10Property)};
 }
 
 void remove_knot_data(Mesh& mesh) {
@@ -439,8 +433,10 @@ void remove_knot_data(Mesh& mesh) {
     OpenMesh::VPropHandleT<double> v;
     if (mesh.get_property_handle(v, name)) mesh.remove_property(v);
   }
-  OpenMesh::MPropHandleT<std::string> m;
-  if (mesh.get_property_handle(m, kKnotsProperty)) mesh.remove_property(m);
+  for_each_header_property([&]<class T>(const char* name) {
+    OpenMesh::MPropHandleT<T> m;
+    if (mesh.get_property_handle(m, name)) mesh.remove_property(m);
+  });
 }
 
 void make_knot_data_persistent(Mesh& mesh) {
@@ -450,8 +446,10 @@ void make_knot_data_persistent(Mesh& mesh) {
     OpenMesh::VPropHandleT<double> v;
     if (mesh.get_property_handle(v, name)) mesh.property(v).set_persistent(true);
   }
-  OpenMesh::MPropHandleT<std::string> m;
-  if (mesh.get_property_handle(m, kKnotsProperty)) mesh.mproperty(m).set_persistent(true);
+  for_each_header_property([&]<class T>(const char* name) {
+    OpenMesh::MPropHandleT<T> m;
+    if (mesh.get_property_handle(m, name)) mesh.mproperty(m).set_persistent(true);
+  });
 }
 
 namespace {
@@ -471,9 +469,6 @@ void add_knot_properties(Mesh& mesh, int degree_u, int degree_v, bool rational) 
   if (degree_u % 2 == 0) add_persistent<OpenMesh::VPropHandleT<double>>(mesh, kUIntervalProperty);
   if (degree_v % 2 == 0) add_persistent<OpenMesh::VPropHandleT<double>>(mesh, kVIntervalProperty);
   if (rational) add_persistent<OpenMesh::VPropHandleT<double>>(mesh, kWeightProperty);
-  OpenMesh::MPropHandleT<std::string> m;
-  mesh.add_property(m, kKnotsProperty);
-  mesh.mproperty(m).set_persistent(true);
 }
 
 // Writes the knot data into the properties add_knot_properties made, in memory order.
@@ -517,34 +512,21 @@ void fill_knot_properties(Mesh& mesh, const GridTopology& g, const Direction& u,
         mesh.property(w, g.node(i, j)) = weights[std::size_t(i * g.nv + j)];
   }
 
-  json j;
-  j["version"] = 1;
-  j["points"] = {g.nu, g.nv};
-  j["corner"] = {g.orientation().origin, g.orientation().u_next};
+  GridKnotHeader k;
+  k.nu = g.nu;
+  k.nv = g.nv;
+  k.corner = g.orientation();
   for (const Axis& ax : {Axis{g, true}, Axis{g, false}}) {
     const Direction& d = ax.along_u ? u : v;
+    DirectionHeader& dh = ax.along_u ? k.u : k.v;
     const Layout lay = layout(d.degree, d.periodic, ax.points());
-    json dj = direction_header(d);
-    dj["before"] = std::vector<double>(d.intervals.begin(), d.intervals.begin() + lay.lo);
-    dj["after"] = std::vector<double>(d.intervals.begin() + lay.hi, d.intervals.end());
-    j[ax.name()] = dj;
+    dh.degree = d.degree;
+    dh.periodic = d.periodic;
+    dh.origin = d.origin;
+    dh.before.assign(d.intervals.begin(), d.intervals.begin() + lay.lo);
+    dh.after.assign(d.intervals.begin() + lay.hi, d.intervals.end());
   }
-  OpenMesh::MPropHandleT<std::string> m;
-  find_property(mesh, m, kKnotsProperty);
-  mesh.property(m) = j.dump();
-}
-
-void check_knots_fit(const GridTopology& g, const Direction& u, const Direction& v,
-                     const std::vector<double>& weights) {
-  for (const Axis& ax : {Axis{g, true}, Axis{g, false}}) {
-    const Direction& d = ax.along_u ? u : v;
-    if (d.point_count() != ax.points() || d.periodic != ax.periodic())
-      throw InputError(cat(ax.name(), " knots describe ", d.point_count(), " ",
-                           d.periodic ? "periodic" : "open", " points, the mesh grid has ",
-                           ax.points(), " ", ax.periodic() ? "periodic" : "open"));
-  }
-  if (!weights.empty() && Index(weights.size()) != g.nu * g.nv)
-    throw InputError(cat(weights.size(), " weights for a grid of ", g.nu * g.nv, " points"));
+  set_grid_knot_header(mesh, k);
 }
 
 }  // namespace
@@ -606,46 +588,6 @@ Mesh subdivide_mesh(const Mesh& mesh, const SubdivideOptions& opt, const MeshDef
   const GridSurface gs = read_grid_surface(mesh, defaults, opt.levels == 1);
   if (!gs.in_place) return surface_to_mesh(subdivide(gs.surface, opt));
   return subdivide_in_place(mesh, gs, opt);
-}
-
-std::optional<std::string> knot_comment_json(const Mesh& mesh) {
-  if (!has_knot_data(mesh)) return std::nullopt;
-  // Knot data only: the points stay in the mesh where they can (checked there, not copied).
-  const GridSurface gs = read_grid_surface(mesh, {}, true);
-  const GridTopology& g = gs.grid;
-  const Surface& s = gs.surface;
-  json j;
-  j["version"] = 1;
-  j["points"] = {g.nu, g.nv};
-  j["corner"] = {g.orientation().origin, g.orientation().u_next};
-  for (const Direction* d : {&s.u, &s.v}) {
-    json dj = direction_header(*d);
-    dj["intervals"] = d->intervals;
-    j[d == &s.u ? "u" : "v"] = dj;
-  }
-  if (s.rational()) {
-    std::vector<double> by_vertex(mesh.n_vertices());
-    for (Index p = 0; p < g.nu * g.nv; ++p)
-      by_vertex[std::size_t(g.node(p / g.nv, p % g.nv).idx())] = s.weights[std::size_t(p)];
-    j["weights"] = by_vertex;
-  }
-  return j.dump();
-}
-
-void set_knot_data_from_comment(Mesh& mesh, const std::string& text, LinkCheck links) {
-  const CommentData c = read_comment(mesh, text, links);
-  set_knot_data(mesh, c.grid, c.u, c.v, c.weights);
-}
-
-Surface comment_to_surface(const Mesh& mesh, const std::string& text, LinkCheck links) {
-  CommentData c = read_comment(mesh, text, links);
-  Surface s;
-  s.u = std::move(c.u);
-  s.v = std::move(c.v);
-  s.points = grid_points(mesh, c.grid);
-  s.weights = std::move(c.weights);
-  validate(s, "mesh", false);
-  return s;
 }
 
 }  // namespace nurbsub

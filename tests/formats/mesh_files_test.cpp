@@ -194,18 +194,27 @@ TEST(MeshFiles, OmFile_KeepsPersistentKnotProperties) {
   ASSERT_TRUE(OpenMesh::IO::read_mesh(m, dir.file("k.om"), opt));  // OpenMesh alone
   OpenMesh::EPropHandleT<double> e;
   OpenMesh::VPropHandleT<double> v, w;
-  OpenMesh::MPropHandleT<std::string> k;
+  OpenMesh::MPropHandleT<int> degree;
+  OpenMesh::MPropHandleT<bool> periodic;
+  OpenMesh::MPropHandleT<std::vector<double>> before;
   EXPECT_TRUE(m.get_property_handle(e, kEdgeIntervalProperty));
   EXPECT_TRUE(m.get_property_handle(v, kVIntervalProperty));
   EXPECT_TRUE(m.get_property_handle(w, kWeightProperty));
-  EXPECT_TRUE(m.get_property_handle(k, kKnotsProperty));
+  EXPECT_TRUE(m.get_property_handle(degree, kUDegreeProperty));
+  EXPECT_TRUE(m.get_property_handle(periodic, kVPeriodicProperty));
+  EXPECT_TRUE(m.get_property_handle(before, kUBeforeProperty));
   EXPECT_TRUE(same_surface(mesh_to_surface(m), s));
   // Through read_mesh they are persistent again, so writing keeps them.
   const Mesh r = read_mesh(dir.file("k.om"));
   ASSERT_TRUE(r.get_property_handle(e, kEdgeIntervalProperty));
   EXPECT_TRUE(r.property(e).persistent());
-  ASSERT_TRUE(r.get_property_handle(k, kKnotsProperty));
-  EXPECT_TRUE(r.mproperty(k).persistent());
+  ASSERT_TRUE(r.get_property_handle(degree, kUDegreeProperty));
+  EXPECT_TRUE(r.mproperty(degree).persistent());
+  ASSERT_TRUE(r.get_property_handle(periodic, kVPeriodicProperty));
+  EXPECT_TRUE(r.mproperty(periodic).persistent());
+  EXPECT_TRUE(r.property(periodic));
+  ASSERT_TRUE(r.get_property_handle(before, kUBeforeProperty));
+  EXPECT_TRUE(r.mproperty(before).persistent());
 }
 
 TEST(MeshFiles, FormatConversion_ObjToOmToOff) {

@@ -64,6 +64,19 @@ template <class Prop, class Handle>
   return ::testing::AssertionSuccess();
 }
 
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+bool same_header(const DirectionHeader& a, const DirectionHeader& b) {
+  return a.degree == b.degree && a.periodic == b.periodic &&
+         std::memcmp(&a.origin, &b.origin, sizeof(double)) == 0 && same_bits(a.before, b.before) &&
+         same_bits(a.after, b.after);
+}
+bool same_header(const GridKnotHeader& a, const GridKnotHeader& b) {
+  return a.nu == b.nu && a.nv == b.nv && a.corner == b.corner && same_header(a.u, b.u) &&
+         same_header(a.v, b.v);
+}
+
 // Element for element: counts, every link, points bit for bit, the nurbsub properties.
 ::testing::AssertionResult same_mesh(const Mesh& a, const Mesh& b) {
   if (a.n_vertices() != b.n_vertices() || a.n_edges() != b.n_edges() ||
@@ -93,12 +106,10 @@ template <class Prop, class Handle>
                  same_property<VP, VH>(a, b, kVIntervalProperty, a.n_vertices()),
                  same_property<VP, VH>(a, b, kWeightProperty, a.n_vertices())})
     if (!r) return r;
-  OpenMesh::MPropHandleT<std::string> ka, kb;
-  const bool ha = a.get_property_handle(ka, kKnotsProperty);
-  if (ha != b.get_property_handle(kb, kKnotsProperty))
+  const std::optional<GridKnotHeader> ka = grid_knot_header(a), kb = grid_knot_header(b);
+  if (ka.has_value() != kb.has_value())
     return ::testing::AssertionFailure() << "knot data on one side only";
-  if (ha && a.property(ka) != b.property(kb))
-    return ::testing::AssertionFailure() << "knot data differ";
+  if (ka && !same_header(*ka, *kb)) return ::testing::AssertionFailure() << "knot data differ";
   return ::testing::AssertionSuccess();
 }
 
@@ -260,12 +271,7 @@ TEST_F(OmReader, AttributesPassedOverAsOpenMeshDoes) {
 TEST_F(OmReader, OlderVersionsGoToOpenMesh) {
   // Version 2.1 (no type names in property chunks): a mesh without properties reads the same.
   Mesh plain = surface_to_mesh(random_surface(3, 3, 5, 5, false, false, false, 314));
-  for (const char* p : {kEdgeIntervalProperty}) {
-    OpenMesh::EPropHandleT<double> e;
-    if (plain.get_property_handle(e, p)) plain.remove_property(e);
-  }
-  OpenMesh::MPropHandleT<std::string> k;
-  if (plain.get_property_handle(k, kKnotsProperty)) plain.remove_property(k);
+  remove_knot_data(plain);
   std::string bytes = openmesh_bytes(plain);
   bytes[3] = char((2 << 5) | 1);
   write_text(path_, bytes);

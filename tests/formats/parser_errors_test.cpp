@@ -287,7 +287,7 @@ TEST_F(ParserErrors, KnotComment_DoesNotFitTheMesh) {
   j = nlohmann::json::parse(text.substr(at_comment));
   j["u"]["degree"] = 0;
   EXPECT_CONTAINS(load_error("c.obj", text.substr(0, at_comment) + j.dump() + "\n"),
-                  "\"degree\" is not an integer in 1..");
+                  "knot comment: u.degree: 0 is outside 1..");
 }
 
 TEST_F(ParserErrors, KnotComment_Twice) {

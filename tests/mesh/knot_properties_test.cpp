@@ -3,7 +3,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <nlohmann/json.hpp>
 #include <numeric>
 
 #include "nurbsub/mesh/knot_properties.hpp"
@@ -28,11 +27,25 @@ double vertex_value(const Mesh& m, const char* name, int v) {
   return m.property(h, m.vertex_handle(unsigned(v)));
 }
 
-nlohmann::json knot_property(const Mesh& m) {
-  OpenMesh::MPropHandleT<std::string> h;
-  EXPECT_TRUE(m.get_property_handle(h, kKnotsProperty));
-  EXPECT_TRUE(m.mproperty(h).persistent());
-  return nlohmann::json::parse(m.property(h));
+// The typed mesh properties of grid knot data, each checked to be there and persistent.
+GridKnotHeader knot_property(const Mesh& m) {
+  std::size_t persistent = 0;
+  for (auto it = m.mprops_begin(); it != m.mprops_end(); ++it)
+    if (*it && (*it)->name().rfind("nurbsub:", 0) == 0) {
+      EXPECT_TRUE((*it)->persistent()) << (*it)->name();
+      ++persistent;
+    }
+  EXPECT_EQ(persistent, 14u);  // 5 per direction, the grid size and the corner
+  const std::optional<GridKnotHeader> k = grid_knot_header(m);
+  EXPECT_TRUE(k);
+  return k.value_or(GridKnotHeader{});
+}
+
+template <class T>
+void set_mesh_value(Mesh& m, const char* name, const T& value) {
+  OpenMesh::MPropHandleT<T> h;
+  ASSERT_TRUE(m.get_property_handle(h, name)) << name;
+  m.property(h) = value;
 }
 
 TEST(KnotProperties, OddDegrees_IntervalsOnEdges) {
@@ -49,14 +62,20 @@ TEST(KnotProperties, OddDegrees_IntervalsOnEdges) {
     for (Index j = 0; j + 1 < nv; ++j)
       EXPECT_EQ(edge_interval(m, int(i * nv + j), int(i * nv + j + 1)),
                 s.v.intervals[std::size_t(j + 3)]);
-  const nlohmann::json k = knot_property(m);
-  EXPECT_EQ(k["u"]["before"].size(), 2u);
-  EXPECT_EQ(k["u"]["after"].size(), 2u);  // 6 + 3 intervals, 5 on edges
-  EXPECT_EQ(k["v"]["before"].size(), 3u);
-  EXPECT_EQ(k["v"]["after"].size(), 3u);
-  EXPECT_EQ(k["u"]["before"][1].get<double>(), s.u.intervals[1]);
-  EXPECT_EQ(k["v"]["after"][0].get<double>(), s.v.intervals[std::size_t(8 + 2)]);
-  EXPECT_EQ(k["corner"], nlohmann::json::array({0, 8}));
+  const GridKnotHeader k = knot_property(m);
+  EXPECT_EQ(k.u.before.size(), 2u);
+  EXPECT_EQ(k.u.after.size(), 2u);  // 6 + 3 intervals, 5 on edges
+  EXPECT_EQ(k.v.before.size(), 3u);
+  EXPECT_EQ(k.v.after.size(), 3u);
+  EXPECT_EQ(k.u.before[1], s.u.intervals[1]);
+  EXPECT_EQ(k.v.after[0], s.v.intervals[std::size_t(8 + 2)]);
+  EXPECT_EQ(k.corner, (GridOrientation{0, 8}));
+  EXPECT_EQ(k.nu, 6);
+  EXPECT_EQ(k.nv, 8);
+  EXPECT_EQ(k.u.degree, 3);
+  EXPECT_EQ(k.v.degree, 5);
+  EXPECT_FALSE(k.u.periodic);
+  EXPECT_EQ(k.v.origin, s.v.origin);
   OpenMesh::VPropHandleT<double> none;
   EXPECT_FALSE(m.get_property_handle(none, kUIntervalProperty));
   EXPECT_FALSE(m.get_property_handle(none, kWeightProperty));
@@ -71,11 +90,11 @@ TEST(KnotProperties, EvenDegrees_IntervalsOnVertices) {
       EXPECT_EQ(vertex_value(m, kUIntervalProperty, int(i * 7 + j)), s.u.intervals[std::size_t(i + 1)]);
       EXPECT_EQ(vertex_value(m, kVIntervalProperty, int(i * 7 + j)), s.v.intervals[std::size_t(j + 2)]);
     }
-  const nlohmann::json k = knot_property(m);
-  EXPECT_EQ(k["u"]["before"].size(), 1u);
-  EXPECT_EQ(k["u"]["after"].size(), 1u);
-  EXPECT_EQ(k["v"]["before"].size(), 2u);
-  EXPECT_EQ(k["v"]["after"].size(), 2u);
+  const GridKnotHeader k = knot_property(m);
+  EXPECT_EQ(k.u.before.size(), 1u);
+  EXPECT_EQ(k.u.after.size(), 1u);
+  EXPECT_EQ(k.v.before.size(), 2u);
+  EXPECT_EQ(k.v.after.size(), 2u);
   OpenMesh::EPropHandleT<double> none;
   EXPECT_FALSE(m.get_property_handle(none, kEdgeIntervalProperty));
 }
@@ -99,10 +118,10 @@ TEST(KnotProperties, Periodic_OneIntervalPerEdgeOrPoint) {
   const Mesh me = surface_to_mesh(even);
   for (Index i = 0; i < 5; ++i)
     EXPECT_EQ(vertex_value(me, kUIntervalProperty, int(i * 4 + 2)), even.u.intervals[std::size_t(i)]);
-  const nlohmann::json k = knot_property(me);
-  EXPECT_TRUE(k["u"]["before"].empty());
-  EXPECT_TRUE(k["v"]["after"].empty());
-  EXPECT_EQ(k["u"]["periodic"], true);
+  const GridKnotHeader k = knot_property(me);
+  EXPECT_TRUE(k.u.before.empty());
+  EXPECT_TRUE(k.v.after.empty());
+  EXPECT_TRUE(k.u.periodic);
 }
 
 TEST(KnotProperties, AllPropertiesPersistent) {
@@ -190,12 +209,9 @@ Mesh renumbered_copy(const Mesh& m, unsigned seed) {
     for (auto vh : m.vertices())
       r.property(rv, r.vertex_handle(unsigned(perm[std::size_t(vh.idx())]))) = m.property(v, vh);
   }
-  OpenMesh::MPropHandleT<std::string> k, rk;
-  m.get_property_handle(k, kKnotsProperty);
-  nlohmann::json j = nlohmann::json::parse(m.property(k));
-  j["corner"] = {perm[std::size_t(j["corner"][0].get<int>())], perm[std::size_t(j["corner"][1].get<int>())]};
-  r.add_property(rk, kKnotsProperty);
-  r.property(rk) = j.dump();
+  GridKnotHeader k = *grid_knot_header(m);
+  k.corner = {perm[std::size_t(k.corner.origin)], perm[std::size_t(k.corner.u_next)]};
+  set_grid_knot_header(r, k);
   return r;
 }
 
@@ -278,20 +294,29 @@ TEST(KnotProperties, MissingOrMalformedProperties_AreReported) {
   m.get_property_handle(v, kVIntervalProperty);
   m.remove_property(v);
   EXPECT_CONTAINS(input_error([&] { mesh_to_surface(m); }), "no vertex property nurbsub:v_interval");
-  Mesh bad = surface_to_mesh(s);
-  OpenMesh::MPropHandleT<std::string> k;
-  bad.get_property_handle(k, kKnotsProperty);
-  bad.property(k) = "{\"version\":1,";
-  EXPECT_CONTAINS(input_error([&] { mesh_to_surface(bad); }), "not valid JSON");
-  nlohmann::json j = nlohmann::json::parse(surface_to_mesh(s).property(k));
-  j["points"] = {5, 5};
-  bad.property(k) = j.dump();
-  EXPECT_CONTAINS(input_error([&] { mesh_to_surface(bad); }),
-                  "the mesh is a 5 x 4 (open x open) grid but its knot data");
-  j["points"] = {5, 4};
-  j["u"]["after"] = {0.0};
-  bad.property(k) = j.dump();
-  EXPECT_CONTAINS(input_error([&] { mesh_to_surface(bad); }), "u has 2 + 1 intervals beyond");
+  {
+    Mesh bad = surface_to_mesh(s);
+    OpenMesh::MPropHandleT<double> origin;
+    ASSERT_TRUE(bad.get_property_handle(origin, kUOriginProperty));
+    bad.remove_property(origin);
+    EXPECT_CONTAINS(input_error([&] { mesh_to_surface(bad); }), "no mesh property nurbsub:u_origin");
+  }
+  {
+    Mesh bad = surface_to_mesh(s);
+    set_mesh_value(bad, kUDegreeProperty, 0);
+    EXPECT_CONTAINS(input_error([&] { mesh_to_surface(bad); }), "nurbsub:u_degree is 0, not a degree in 1..");
+  }
+  {
+    Mesh bad = surface_to_mesh(s);
+    set_mesh_value(bad, kVPointsProperty, 5);
+    EXPECT_CONTAINS(input_error([&] { mesh_to_surface(bad); }),
+                    "the mesh is a 5 x 4 (open x open) grid but its knot data");
+  }
+  {
+    Mesh bad = surface_to_mesh(s);
+    set_mesh_value(bad, kUAfterProperty, std::vector<double>{0.0});
+    EXPECT_CONTAINS(input_error([&] { mesh_to_surface(bad); }), "u has 2 + 1 intervals beyond");
+  }
 }
 
 TEST(KnotProperties, SurfaceToMesh_RejectsWhatAMeshCannotHold) {
@@ -310,21 +335,29 @@ TEST(KnotProperties, SurfaceToMesh_RejectsWhatAMeshCannotHold) {
   EXPECT_EQ(back.points.point(1, 2)[2], 0.0);
 }
 
-TEST(KnotProperties, CommentJson_RoundTripsThroughAPlainMesh) {
+TEST(KnotProperties, KnotData_MovesToAPlainMeshAndIsRemoved) {
   const Surface s = random_surface(2, 3, 6, 5, false, true, true, 26);
   const Mesh m = surface_to_mesh(s);
-  const std::optional<std::string> text = knot_comment_json(m);
-  ASSERT_TRUE(text);
-  EXPECT_EQ(text->find('\n'), std::string::npos);
+  const std::optional<GridKnots> k = grid_knots(m);
+  ASSERT_TRUE(k);
+  EXPECT_TRUE(same_direction(k->u, s.u, "u"));
+  EXPECT_TRUE(same_direction(k->v, s.v, "v"));
+  EXPECT_EQ(k->weights, s.weights);
   Mesh plain = grid_to_plain_mesh(s.points, false, true);
   EXPECT_FALSE(has_knot_data(plain));
-  EXPECT_FALSE(knot_comment_json(plain));
-  set_knot_data_from_comment(plain, *text);
+  EXPECT_FALSE(grid_knots(plain));
+  EXPECT_FALSE(stored_orientation(plain));
+  const GridTopology g = recover_grid(plain, k->grid.orientation());
+  EXPECT_TRUE(same_surface(grid_surface(plain, g, k->u, k->v, k->weights), s));
+  set_knot_data(plain, g, k->u, k->v, k->weights);
   EXPECT_TRUE(has_knot_data(plain));
   EXPECT_TRUE(same_surface(mesh_to_surface(plain), s));
   EXPECT_EQ(stored_orientation(plain), (GridOrientation{0, 5}));
+  EXPECT_EQ(knot_property(plain), knot_property(m));
   remove_knot_data(plain);
   EXPECT_FALSE(has_knot_data(plain));
+  for (auto it = plain.mprops_begin(); it != plain.mprops_end(); ++it)
+    EXPECT_FALSE(*it && (*it)->name().rfind("nurbsub:", 0) == 0) << (*it)->name();
 }
 
 }  // namespace

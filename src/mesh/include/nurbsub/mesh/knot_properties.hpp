@@ -7,11 +7,14 @@
 // - even degree: every vertex carries its interval in the VERTEX property "nurbsub:u_interval"
 //   or "nurbsub:v_interval" (double): point i carries c = i + m (open) or c = i (periodic).
 // - rational weights: VERTEX property "nurbsub:weight" (double).
-// - the rest, in the MESH property "nurbsub:knots" (std::string, compact JSON): degrees,
-//   open/periodic flags, origins (absolute first knots), the intervals beyond each open
-//   boundary that have no edge or point to sit on, the grid size and its orientation (vertex
-//   indices of grid nodes (0,0) and (1,0)). docs/formats-mesh.md gives the exact layout.
-// All of them are persistent, so OpenMesh's .om format stores them.
+// - the rest in typed MESH properties (GridKnotHeader below): per direction its degree (int),
+//   open/periodic flag (bool), origin (the absolute first knot, double) and the intervals beyond
+//   each open boundary that have no edge or point to sit on (std::vector<double>); the grid size
+//   (int) and its orientation (the vertex indices of grid nodes (0,0) and (1,0), int).
+//   "nurbsub:u_degree" marks a mesh as carrying grid knot data. docs/formats-mesh.md gives the
+//   exact layout.
+// All of them are persistent, so OpenMesh's .om format stores them (and its own reader reads
+// them back: every type is one OpenMesh registers).
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,7 +28,38 @@ inline constexpr const char* kEdgeIntervalProperty = "nurbsub:interval";
 inline constexpr const char* kUIntervalProperty = "nurbsub:u_interval";
 inline constexpr const char* kVIntervalProperty = "nurbsub:v_interval";
 inline constexpr const char* kWeightProperty = "nurbsub:weight";
-inline constexpr const char* kKnotsProperty = "nurbsub:knots";
+// The mesh properties of GridKnotHeader.
+inline constexpr const char* kUDegreeProperty = "nurbsub:u_degree";      // int
+inline constexpr const char* kVDegreeProperty = "nurbsub:v_degree";      // int
+inline constexpr const char* kUPeriodicProperty = "nurbsub:u_periodic";  // bool
+inline constexpr const char* kVPeriodicProperty = "nurbsub:v_periodic";  // bool
+inline constexpr const char* kUOriginProperty = "nurbsub:u_origin";      // double
+inline constexpr const char* kVOriginProperty = "nurbsub:v_origin";      // double
+inline constexpr const char* kUBeforeProperty = "nurbsub:u_before";      // std::vector<double>
+inline constexpr const char* kUAfterProperty = "nurbsub:u_after";        // std::vector<double>
+inline constexpr const char* kVBeforeProperty = "nurbsub:v_before";      // std::vector<double>
+inline constexpr const char* kVAfterProperty = "nurbsub:v_after";        // std::vector<double>
+inline constexpr const char* kUPointsProperty = "nurbsub:u_points";      // int
+inline constexpr const char* kVPointsProperty = "nurbsub:v_points";      // int
+inline constexpr const char* kCorner00Property = "nurbsub:corner_00";    // int
+inline constexpr const char* kCorner10Property = "nurbsub:corner_10";    // int
+
+// What the mesh properties of grid knot data hold.
+struct DirectionHeader {
+  int degree = 3;
+  bool periodic = false;
+  double origin = 0.0;
+  // Open: the full vector's intervals before the first and after the last one carried by an
+  // edge or a point (odd degree 2m + 1: m + 1 each, even 2m: m each). Periodic: none.
+  std::vector<double> before, after;
+  bool operator==(const DirectionHeader&) const = default;
+};
+struct GridKnotHeader {
+  Index nu = 0, nv = 0;    // grid size
+  GridOrientation corner;  // vertices of nodes (0,0) and (1,0)
+  DirectionHeader u, v;
+  bool operator==(const GridKnotHeader&) const = default;
+};
 
 // Used for meshes without knot data: uniform intervals, these degrees, clamped open sides.
 struct MeshDefaults {
@@ -64,11 +98,37 @@ struct KnotAreas {
 };
 KnotAreas knot_areas(const Mesh& mesh);
 
-// Whether the mesh carries the "nurbsub:knots" mesh property.
+// Whether the mesh carries grid knot data (the mesh property "nurbsub:u_degree").
 bool has_knot_data(const Mesh& mesh);
 
-// The grid orientation stored in "nurbsub:knots", if any.
+// The mesh properties of grid knot data, or nothing when the mesh has none. Throws InputError
+// naming the property when one is missing, has another type or holds an impossible value (a
+// degree out of 1..kMaxDegree, a negative size, a corner that is no vertex).
+std::optional<GridKnotHeader> grid_knot_header(const Mesh& mesh);
+
+// Sets the mesh properties of grid knot data (persistent), leaving the edge and vertex
+// properties as they are. Throws InputError for a size that does not fit an int.
+void set_grid_knot_header(Mesh& mesh, const GridKnotHeader& header);
+
+// The grid orientation stored with the knot data, if any.
 std::optional<GridOrientation> stored_orientation(const Mesh& mesh);
+
+// A mesh's grid knot data as full interval vectors: the grid recovered with the stored
+// orientation, every strip checked as mesh_to_surface checks it, the weights row-major by grid
+// node (empty for a polynomial surface). The points are not looked at. Nothing when the mesh
+// has no grid knot data.
+struct GridKnots {
+  GridTopology grid;
+  Direction u, v;
+  std::vector<double> weights;
+};
+std::optional<GridKnots> grid_knots(const Mesh& mesh);
+
+// The surface on the mesh's points laid out on `grid` (the mesh's own) with these knots and
+// weights (row-major by grid node, empty for a polynomial surface), checked as mesh_to_surface
+// checks it.
+Surface grid_surface(const Mesh& mesh, const GridTopology& grid, Direction u, Direction v,
+                     std::vector<double> weights);
 
 // Replaces the mesh's knot properties by `u`, `v` and `weights` (row-major by grid node, empty
 // for a polynomial surface) laid out on `grid`, which must be the mesh's own grid.
@@ -80,21 +140,5 @@ void remove_knot_data(Mesh& mesh);
 
 // Marks the nurbsub properties persistent (OpenMesh's .om reader recreates them without it).
 void make_knot_data_persistent(Mesh& mesh);
-
-// The knot data as one line of compact JSON for an OBJ/OFF comment: the full interval vector of
-// each direction and the weights by vertex index instead of per-element properties. Empty when
-// the mesh has no knot data.
-std::optional<std::string> knot_comment_json(const Mesh& mesh);
-
-// Sets the knot properties from such a comment (the mesh's grid is recovered with the stored
-// orientation). Throws InputError for malformed JSON or data that does not fit the mesh.
-// `links`: as for recover_grid.
-void set_knot_data_from_comment(Mesh& mesh, const std::string& json,
-                                LinkCheck links = LinkCheck::full);
-
-// The surface such a comment describes on the mesh, without setting any property (the mesh's
-// own knot properties, if any, are not looked at). Same checks as mesh_to_surface.
-Surface comment_to_surface(const Mesh& mesh, const std::string& json,
-                           LinkCheck links = LinkCheck::full);
 
 }  // namespace nurbsub
