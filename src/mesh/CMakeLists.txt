@@ -3,5 +3,4 @@
 # OpenMesh. No file formats here: they are the formats layer's.
 nurbsub_layer(mesh
   SOURCES grid_mesh.cpp knot_properties.cpp sample.cpp mesh_build.cpp
-  PUBLIC_DEPS nurbsub_surface OpenMeshCore
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PUBLIC_DEPS nurbsub_surface OpenMeshCore)

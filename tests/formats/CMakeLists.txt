@@ -7,7 +7,8 @@ add_executable(formats_tests json_model_test.cpp obj_freeform_test.cpp atomic_fi
 target_include_directories(formats_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(formats_tests PRIVATE nurbsub_formats nurbsub_sample_meshes OpenMeshCore
                       nlohmann_json::nlohmann_json GTest::gtest_main nurbsub_warnings)
-target_compile_definitions(formats_tests PRIVATE NURBSUB_DATA_DIR="${NURBSUB_DATA_DIR}")
+target_compile_definitions(formats_tests PRIVATE NURBSUB_DATA_DIR="${NURBSUB_DATA_DIR}"
+                           NURBSUB_LEGACY_DIR="${CMAKE_CURRENT_SOURCE_DIR}/legacy")
 gtest_discover_tests(formats_tests DISCOVERY_TIMEOUT 60)
 
 # STEP and IGES, with OCCT's own readers as the oracle (so the test links OCCT itself).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
 #include "formats/mesh_text.hpp"
 #include "nurbsub/mesh/sample.hpp"
@@ -331,6 +332,49 @@ TEST(MeshFiles, PlainGridWithoutKnots_WritesNoComment) {
   EXPECT_EQ(read_text(dir.file("p.obj")).find('#'), std::string::npos);
   const Surface s = load_mesh_surface(dir.file("p.obj"), MeshDefaults{2, 2});
   EXPECT_EQ(s.points.coords, g.coords);
+}
+
+TEST(KnotCodec, GridComment_RoundTripsThroughAPlainMesh) {
+  const Surface s = random_surface(2, 3, 6, 5, false, true, true, 26);
+  const Mesh m = surface_to_mesh(s);
+  const std::optional<std::string> text = encode_knot_comment(m);
+  ASSERT_TRUE(text);
+  EXPECT_EQ(text->find('\n'), std::string::npos);
+  EXPECT_EQ(text->find(' '), std::string::npos);
+  Mesh plain = grid_to_plain_mesh(s.points, false, true);
+  EXPECT_EQ(knot_kind(plain), KnotKind::none);
+  EXPECT_FALSE(encode_knot_comment(plain));
+  EXPECT_TRUE(same_surface(grid_comment_surface(plain, *text), s));
+  EXPECT_FALSE(has_knot_data(plain));  // grid_comment_surface sets nothing
+  decode_knot_comment(plain, *text);
+  EXPECT_EQ(knot_kind(plain), KnotKind::grid);
+  EXPECT_TRUE(same_surface(mesh_to_surface(plain), s));
+  EXPECT_EQ(stored_orientation(plain), (GridOrientation{0, 5}));
+  EXPECT_EQ(encode_knot_comment(plain), text);
+}
+
+TEST(KnotCodec, GridComment_DirectionsReadAsTheJsonModelReadsThem) {
+  const Surface s = random_surface(3, 3, 5, 4, false, false, false, 27);
+  const std::string text = *encode_knot_comment(surface_to_mesh(s));
+  Mesh plain = grid_to_plain_mesh(s.points, false, false);
+  auto error = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const std::size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    try {
+      decode_knot_comment(plain, t);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("\"degree\":3", "\"degree\":2.5"), "knot comment: u.degree: expected an integer, got 2.5");
+  EXPECT_EQ(error("\"periodic\":false", "\"periodic\":0"),
+            "knot comment: u.periodic: expected true or false, got the number 0");
+  EXPECT_EQ(error("\"intervals\":[", "\"intervals\":[-1,"),
+            "knot comment: u.intervals[0]: interval -1 is negative");
+  EXPECT_EQ(error("\"version\":1", "\"version\":2"), "knot comment: version: 2 is not a version this reader knows (1)");
 }
 
 }  // namespace

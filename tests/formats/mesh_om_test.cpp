@@ -6,10 +6,12 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <cstring>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <random>
 #include <sstream>
 
+#include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
 #include "../mesh/support.hpp"
 
@@ -323,6 +325,95 @@ TEST_F(OmReader, RandomDamage_ErrorsOrMeshesNeverCrashes) {
   }
   EXPECT_GT(errors, 100);
   EXPECT_GT(meshes, 10);  // damaged coordinates or intervals still make a mesh
+}
+
+// A file of the legacy layout: the mesh-level knot data in one JSON string, which the test
+// reads itself (OpenMesh's reader gives the string as it is).
+GridKnotHeader legacy_header(const Mesh& openmesh_read) {
+  OpenMesh::MPropHandleT<std::string> h;
+  EXPECT_TRUE(openmesh_read.get_property_handle(h, kLegacyKnotsProperty));
+  const nlohmann::json j = nlohmann::json::parse(openmesh_read.property(h));
+  GridKnotHeader k;
+  k.nu = j["points"][0].get<Index>();
+  k.nv = j["points"][1].get<Index>();
+  k.corner = {j["corner"][0].get<int>(), j["corner"][1].get<int>()};
+  for (const char* key : {"u", "v"}) {
+    DirectionHeader& d = key[0] == 'u' ? k.u : k.v;
+    const nlohmann::json& jd = j[key];
+    d.degree = jd["degree"].get<int>();
+    d.periodic = jd["periodic"].get<bool>();
+    d.origin = jd["origin"].get<double>();
+    d.before = jd["before"].get<std::vector<double>>();
+    d.after = jd["after"].get<std::vector<double>>();
+  }
+  return k;
+}
+
+TEST(OmLegacy, KnotString_ReadIntoTheTypedLayout_WrittenInIt) {
+  TempDir dir;
+  for (const char* name : {"nurbs-cylinder", "grid-crease", "tube"}) {
+    SCOPED_TRACE(name);
+    const std::string old_file = std::string(NURBSUB_LEGACY_DIR) + "/" + name + ".om";
+    const Mesh theirs = openmesh_read(old_file);
+    EXPECT_FALSE(has_knot_data(theirs));
+    const GridKnotHeader expected = legacy_header(theirs);
+    const Mesh ours = read_mesh(old_file);
+    OpenMesh::MPropHandleT<std::string> legacy;
+    EXPECT_FALSE(ours.get_property_handle(legacy, kLegacyKnotsProperty));
+    const std::optional<GridKnotHeader> got = grid_knot_header(ours);
+    ASSERT_TRUE(got);
+    EXPECT_TRUE(same_header(*got, expected));
+    // The surface is the one the same sample carries in its OBJ knot comment.
+    const Surface s = mesh_to_surface(ours);
+    EXPECT_TRUE(same_surface(s, load_mesh_surface(std::string(NURBSUB_DATA_DIR) + "/" + name + ".obj")));
+    // Written again: the typed layout, which OpenMesh's reader reads as well.
+    const std::string new_file = dir.file(std::string(name) + ".om");
+    write_mesh(new_file, ours);
+    const Mesh again = read_mesh(new_file);
+    EXPECT_TRUE(same_mesh(again, ours));
+    EXPECT_TRUE(same_surface(mesh_to_surface(again), s));
+    const Mesh openmesh_again = openmesh_read(new_file);
+    EXPECT_FALSE(openmesh_again.get_property_handle(legacy, kLegacyKnotsProperty));
+    const std::optional<GridKnotHeader> seen = grid_knot_header(openmesh_again);
+    ASSERT_TRUE(seen);
+    EXPECT_TRUE(same_header(*seen, expected));
+    EXPECT_TRUE(same_surface(mesh_to_surface(openmesh_again), s));
+  }
+}
+
+TEST(OmLegacy, MalformedKnotString_NamesTheFileAndTheProperty) {
+  Mesh m = surface_to_mesh(random_surface(3, 3, 5, 4, false, false, false, 331));
+  OpenMesh::MPropHandleT<int> degree;
+  ASSERT_TRUE(m.get_property_handle(degree, kUDegreeProperty));
+  m.remove_property(degree);  // no typed knot data: the string alone says the mesh has some
+  OpenMesh::MPropHandleT<std::string> legacy;
+  m.add_property(legacy, kLegacyKnotsProperty);
+  m.mproperty(legacy).set_persistent(true);
+  m.property(legacy) = R"({"version":1,"points":[5,4],"corner":[0,4],"u":{"degree":3,"periodic":false,"origin":0,"before":[0,0],"after":[0]},"v":{"degree":"three"}})";
+  TempDir dir;
+  const std::string path = dir.file("bad.om");
+  write_text(path, openmesh_bytes(m));
+  std::string msg;
+  try {
+    read_mesh(path);
+  } catch (const InputError& e) {
+    msg = e.what();
+  }
+  EXPECT_EQ(msg, path + ": knot data (mesh property nurbsub:knots): v.degree: expected an integer, "
+                        "got the string \"three\"");
+}
+
+TEST_F(OmReader, TypedKnotProperty_OfAnotherType_IsAnInputError) {
+  Mesh m = surface_to_mesh(random_surface(3, 3, 5, 4, false, false, false, 332));
+  OpenMesh::MPropHandleT<double> origin;
+  ASSERT_TRUE(m.get_property_handle(origin, kVOriginProperty));
+  m.remove_property(origin);
+  OpenMesh::MPropHandleT<float> wrong;
+  m.add_property(wrong, kVOriginProperty);
+  m.mproperty(wrong).set_persistent(true);
+  m.property(wrong) = 2.5f;
+  EXPECT_EQ(error_of(openmesh_bytes(m)),
+            path_ + ": property 'nurbsub:v_origin' has type float, not the double it needs");
 }
 
 }  // namespace
