@@ -192,7 +192,9 @@ Document read_document(const std::string& path, const ReadOptions& opt) {
   auto text = std::make_shared<MeshText>(f->format == Format::obj_mesh ? parse_obj(bytes, name)
                                           : f->format == Format::off    ? parse_off(bytes, name)
                                                                         : parse_ply(bytes, name));
-  Document d{f->format, MeshPtr(new Mesh(build_mesh(*text, name))), name};
+  auto grid = std::make_shared<GridTopology>();
+  Document d{f->format, MeshPtr(new Mesh(build_mesh(*text, name, grid.get()))), name};
+  if (grid->nu > 0) d.grid = std::move(grid);
   d.element_line = [text](MeshElementError::Element e, int index) {
     const LineTable& lines = e == MeshElementError::Element::vertex ? text->vertex_lines : text->face_lines;
     return index >= 0 && std::size_t(index) < lines.size() ? lines[std::size_t(index)] : 0;
@@ -283,7 +285,7 @@ void write_document(const std::string& path, const Document& doc, const WriteOpt
     case Format::om:
     case Format::ply:
       if (doc.is_mesh()) {
-        write_output(path, [&](std::FILE* f) { write_mesh(f, mesh_format_of(format), doc.mesh()); });
+        write_output(path, [&](std::FILE* f) { write_mesh(f, mesh_format_of(format), doc.mesh(), doc.grid.get()); });
       } else {
         const Mesh mesh = surface_to_mesh(std::get<Surface>(doc.content));
         write_output(path, [&](std::FILE* f) { write_mesh(f, mesh_format_of(format), mesh); });

@@ -173,8 +173,8 @@ GridKnots comment_on_mesh(const Mesh& mesh, const std::string& text, LinkCheck l
   return k;
 }
 
-std::string encode_grid_comment(const Mesh& mesh) {
-  const std::optional<GridKnots> k = grid_knots(mesh);
+std::string encode_grid_comment(const Mesh& mesh, const GridTopology* grid) {
+  const std::optional<GridKnots> k = grid_knots(mesh, grid);
   const GridTopology& g = k->grid;
   ordered_json j;
   write_grid_frame(j, g);
@@ -195,9 +195,10 @@ std::string encode_grid_comment(const Mesh& mesh) {
   return j.dump();
 }
 
-void decode_grid_comment(Mesh& mesh, const std::string& text, LinkCheck links) {
-  const GridKnots k = comment_on_mesh(mesh, text, links);
+void decode_grid_comment(Mesh& mesh, const std::string& text, LinkCheck links, GridTopology* grid) {
+  GridKnots k = comment_on_mesh(mesh, text, links);
   set_knot_data(mesh, k.grid, k.u, k.v, k.weights);
+  if (grid) *grid = std::move(k.grid);
 }
 
 // The legacy string: the fields of GridKnotHeader, each direction's header keys beside
@@ -452,12 +453,12 @@ bool is_quad_knot_comment(const std::string& text) {
   return it != j.end() && it->is_string() && it->get<std::string>() == "quad";
 }
 
-std::optional<std::string> encode_knot_comment(const Mesh& mesh) {
+std::optional<std::string> encode_knot_comment(const Mesh& mesh, const GridTopology* grid) {
   switch (knot_kind(mesh)) {
     case KnotKind::none:
       return std::nullopt;
     case KnotKind::grid:
-      return encode_grid_comment(mesh);
+      return encode_grid_comment(mesh, grid);
     case KnotKind::quad:
       break;
   }
@@ -470,9 +471,9 @@ std::optional<std::string> encode_knot_comment(const Mesh& mesh) {
   return out;
 }
 
-void decode_knot_comment(Mesh& mesh, const std::string& text, LinkCheck links) {
+void decode_knot_comment(Mesh& mesh, const std::string& text, LinkCheck links, GridTopology* grid) {
   if (!is_quad_knot_comment(text)) {
-    decode_grid_comment(mesh, text, links);
+    decode_grid_comment(mesh, text, links, grid);
     return;
   }
   const json j = json::parse(text);

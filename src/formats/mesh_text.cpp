@@ -391,11 +391,11 @@ Mesh build_plain_mesh(MeshText& t, const std::string& name) {
   return m;
 }
 
-Mesh build_mesh(MeshText& t, const std::string& name) {
+Mesh build_mesh(MeshText& t, const std::string& name, GridTopology* grid) {
   Mesh m = build_plain_mesh(t, name);
   if (!t.knot_json.empty()) {
     try {
-      decode_knot_comment(m, t.knot_json, LinkCheck::trusted);  // just built
+      decode_knot_comment(m, t.knot_json, LinkCheck::trusted, grid);  // just built
     } catch (const MeshElementError& e) {
       throw locate(e, name, t);
     } catch (const InputError& e) {

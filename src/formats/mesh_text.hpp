@@ -76,8 +76,9 @@ MeshText parse_ply(std::string_view bytes, const std::string& name);
 // (for messages that name lines). Throws InputError ("name:line: ...") for a face that repeats
 // a vertex, duplicates another face, or cannot be added because it would make an edge or vertex
 // non-manifold or its orientation disagrees with a neighbour's; errors from the knot comment
-// name the comment's line or the element's.
-Mesh build_mesh(MeshText& text, const std::string& name);
+// name the comment's line or the element's. `grid`, if given, receives the grid recovered for
+// a grid knot comment (as decode_knot_comment's).
+Mesh build_mesh(MeshText& text, const std::string& name, GridTopology* grid = nullptr);
 
 // The same without looking at the knot comment: no knot properties.
 Mesh build_plain_mesh(MeshText& text, const std::string& name);

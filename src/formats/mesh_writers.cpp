@@ -52,10 +52,10 @@ void knot_comment(OutBuffer& out, const std::optional<std::string>& knots) {
 
 }  // namespace
 
-void write_mesh_obj(std::FILE* f, const Mesh& m) {
+void write_mesh_obj(std::FILE* f, const Mesh& m, const GridTopology* grid) {
   require_compact(m);
   // The knot comment is computed first: a mesh whose knot data is inconsistent writes nothing.
-  std::optional<std::string> knots = encode_knot_comment(m);
+  std::optional<std::string> knots = encode_knot_comment(m, grid);
   OutBuffer out(f);
   points_as_text(out, m, "v ");
   for (auto face : m.faces()) {
@@ -82,9 +82,9 @@ static void faces_counted_as_text(OutBuffer& out, const Mesh& m) {
   }
 }
 
-void write_mesh_off(std::FILE* f, const Mesh& m) {
+void write_mesh_off(std::FILE* f, const Mesh& m, const GridTopology* grid) {
   require_compact(m);
-  std::optional<std::string> knots = encode_knot_comment(m);
+  std::optional<std::string> knots = encode_knot_comment(m, grid);
   OutBuffer out(f);
   // Counts on their own line (OpenMesh misreads them on the OFF line) and no comment before
   // them (its reader then reads nothing).
@@ -118,12 +118,12 @@ std::array<unsigned char, 3> area_colour(double area, double largest) {
 
 }  // namespace
 
-void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary) {
+void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary, const GridTopology* grid) {
   require_compact(m);
   for (auto face : m.faces())
     if (m.valence(face) > 255)
       throw InputError("face " + std::to_string(face.idx()) + " has more than 255 vertices");
-  std::optional<std::string> knots = encode_knot_comment(m);
+  std::optional<std::string> knots = encode_knot_comment(m, grid);
   OutBuffer out(f);
   out.text("ply\nformat ");
   out.text(binary ? "binary_little_endian" : "ascii");
@@ -208,14 +208,14 @@ void write_mesh_om(std::FILE* f, const Mesh& m) {
   write_om_chunks(f, m);
 }
 
-void write_mesh(std::FILE* f, MeshFormat format, const Mesh& m) {
+void write_mesh(std::FILE* f, MeshFormat format, const Mesh& m, const GridTopology* grid) {
   switch (format) {
     case MeshFormat::obj:
-      return write_mesh_obj(f, m);
+      return write_mesh_obj(f, m, grid);
     case MeshFormat::off:
-      return write_mesh_off(f, m);
+      return write_mesh_off(f, m, grid);
     case MeshFormat::ply:
-      return write_mesh_ply(f, m, true);
+      return write_mesh_ply(f, m, true, grid);
     case MeshFormat::om:
       return write_mesh_om(f, m);
   }

@@ -281,11 +281,13 @@ std::vector<double> grid_weights(const Mesh& mesh, const GridTopology& g) {
   return weights;
 }
 
+// `known`, if given, is the mesh's grid (as recover_grid gives it with the stored orientation).
 GridSurface read_grid_surface(const Mesh& mesh, const MeshDefaults& defaults,
-                              bool in_place = false) {
+                              bool in_place = false, const GridTopology* known = nullptr) {
   const std::optional<GridKnotHeader> k = grid_knot_header(mesh);
   GridSurface r;
-  r.grid = recover_grid(mesh, k ? std::optional<GridOrientation>(k->corner) : std::nullopt);
+  r.grid = known ? *known
+                 : recover_grid(mesh, k ? std::optional<GridOrientation>(k->corner) : std::nullopt);
   const GridTopology& g = r.grid;
   Surface& s = r.surface;
   if (k) {
@@ -352,11 +354,11 @@ void set_grid_knot_header(Mesh& mesh, const GridKnotHeader& k) {
   set_header_value(mesh, kCorner10Property, k.corner.u_next);
 }
 
-std::optional<GridKnots> grid_knots(const Mesh& mesh) {
+std::optional<GridKnots> grid_knots(const Mesh& mesh, const GridTopology* grid) {
   const std::optional<GridKnotHeader> k = grid_knot_header(mesh);
   if (!k) return std::nullopt;
   GridKnots r;
-  r.grid = recover_grid(mesh, k->corner);
+  r.grid = grid ? *grid : recover_grid(mesh, k->corner);
   read_knots(mesh, r.grid, *k, r.u, r.v);
   // The checks of the surface that do not look at points (multiplicities are any policy's).
   validate(r.u, "mesh (u)", false);
@@ -539,7 +541,10 @@ void set_knot_data(Mesh& mesh, const GridTopology& g, const Direction& u, const 
   fill_knot_properties(mesh, g, u, v, weights);
 }
 
-Mesh surface_to_mesh(const Surface& s) {
+namespace {
+
+// surface_to_mesh, and the new mesh's grid into `grid` if given.
+Mesh surface_to_grid_mesh(const Surface& s, GridTopology* grid) {
   validate(s, "surface", false);
   if (s.points.dim > 3)
     throw InputError(cat("a mesh holds 3D points, the surface has ", s.points.dim, " coordinates"));
@@ -549,8 +554,13 @@ Mesh surface_to_mesh(const Surface& s) {
     add_knot_properties(m, s.u.degree, s.v.degree, s.rational());
   });
   fill_knot_properties(mesh, g, s.u, s.v, s.weights);
+  if (grid) *grid = g;
   return mesh;
 }
+
+}  // namespace
+
+Mesh surface_to_mesh(const Surface& s) { return surface_to_grid_mesh(s, nullptr); }
 
 Surface mesh_to_surface(const Mesh& mesh, const MeshDefaults& defaults) {
   return read_grid_surface(mesh, defaults).surface;
@@ -561,7 +571,8 @@ namespace {
 // One level straight from the mesh's points into the new mesh's: the same steps and checks as
 // subdivide() and surface_to_mesh(), without the two grids in between. (One named result, so
 // that it is constructed in place: OpenMesh meshes have no move constructor.)
-Mesh subdivide_in_place(const Mesh& mesh, const GridSurface& gs, const SubdivideOptions& opt) {
+Mesh subdivide_in_place(const Mesh& mesh, const GridSurface& gs, const SubdivideOptions& opt,
+                        GridTopology* out_grid) {
   const Surface& s = gs.surface;
   const ConstGridView in = points_view(mesh, gs.grid);
   // The points were checked as they were read; what subdivide() adds is its policy's check of
@@ -579,15 +590,17 @@ Mesh subdivide_in_place(const Mesh& mesh, const GridSurface& gs, const Subdivide
       [&](GridView points) { apply_tensor_into(su, sv, in, points); }, &g,
       [&](Mesh& m) { add_knot_properties(m, u.degree, v.degree, false); });
   fill_knot_properties(out, g, u, v, {});  // the stencils' sizes are the plans' point counts
+  if (out_grid) *out_grid = g;
   return out;
 }
 
 }  // namespace
 
-Mesh subdivide_mesh(const Mesh& mesh, const SubdivideOptions& opt, const MeshDefaults& defaults) {
-  const GridSurface gs = read_grid_surface(mesh, defaults, opt.levels == 1);
-  if (!gs.in_place) return surface_to_mesh(subdivide(gs.surface, opt));
-  return subdivide_in_place(mesh, gs, opt);
+Mesh subdivide_mesh(const Mesh& mesh, const SubdivideOptions& opt, const MeshDefaults& defaults,
+                    const GridTopology* grid, GridTopology* out_grid) {
+  const GridSurface gs = read_grid_surface(mesh, defaults, opt.levels == 1, grid);
+  if (!gs.in_place) return surface_to_grid_mesh(subdivide(gs.surface, opt), out_grid);
+  return subdivide_in_place(mesh, gs, opt, out_grid);
 }
 
 }  // namespace nurbsub

@@ -132,10 +132,14 @@ JobResult mesh_job(Document in, const JobOptions& opt, MeshPath path) {
   const ValidationOptions expect = topology_expectations(in.mesh());
   MeshPtr cur = std::get<MeshPtr>(in.content);
   if (opt.keep_surface_levels) r.surface_levels.push_back(document_surface(in, opt.defaults));
+  // The grid as reading found it, then as each level made it: recovered at most once.
+  std::shared_ptr<const GridTopology> grid = in.grid;
   for (int l = 0; l < opt.levels; ++l) {
     if (opt.progress) opt.progress("subdivide", l, opt.levels);
     try {
-      cur.reset(new Mesh(subdivide_mesh(*cur, level_options(opt, l), opt.defaults)));
+      auto next = std::make_shared<GridTopology>();
+      cur.reset(new Mesh(subdivide_mesh(*cur, level_options(opt, l), opt.defaults, grid.get(), next.get())));
+      grid = std::move(next);
     } catch (const InputError& e) {
       if (l == 0) throw located(in, e);  // the input's own elements: name the file and line
       throw;
@@ -148,6 +152,7 @@ JobResult mesh_job(Document in, const JobOptions& opt, MeshPath path) {
   }
   if (opt.validate) r.report = checked(*cur, expect, opt, in.source);
   r.result = Document{in.format, std::move(cur), in.source};
+  r.result.grid = std::move(grid);
   return r;
 }
 

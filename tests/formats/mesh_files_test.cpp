@@ -353,6 +353,35 @@ TEST(KnotCodec, GridComment_RoundTripsThroughAPlainMesh) {
   EXPECT_EQ(encode_knot_comment(plain), text);
 }
 
+TEST(KnotCodec, GridComment_TheGridRecoveredOnceIsPassedOn) {
+  const Surface s = random_surface(3, 2, 6, 5, true, false, true, 28);
+  const std::string text = *encode_knot_comment(surface_to_mesh(s));
+  Mesh plain = grid_to_plain_mesh(s.points, true, false);
+  GridTopology g;
+  decode_knot_comment(plain, text, LinkCheck::full, &g);
+  const GridTopology again = recover_grid(plain, stored_orientation(plain));
+  EXPECT_EQ(g.nu, again.nu);
+  EXPECT_EQ(g.nv, again.nv);
+  for (Index i = 0; i < g.nu; ++i)
+    for (Index j = 0; j < g.nv; ++j) EXPECT_EQ(g.node(i, j), again.node(i, j));
+  EXPECT_EQ(encode_knot_comment(plain, &g), text);
+  // The writers take it too, and write what they write without it.
+  TempDir dir;
+  for (const MeshFormat f : {MeshFormat::obj, MeshFormat::off, MeshFormat::ply}) {
+    std::string bytes[2];
+    for (int k = 0; k < 2; ++k) {
+      const std::string path = dir.file("w" + std::to_string(k));
+      std::FILE* out = std::fopen(path.c_str(), "wb");
+      ASSERT_TRUE(out);
+      write_mesh(out, f, plain, k ? &g : nullptr);
+      std::fclose(out);
+      bytes[k] = read_text(path);
+    }
+    EXPECT_EQ(bytes[0], bytes[1]);
+    EXPECT_NE(bytes[0].find("nurbsub-knots"), std::string::npos);
+  }
+}
+
 TEST(KnotCodec, GridComment_DirectionsReadAsTheJsonModelReadsThem) {
   const Surface s = random_surface(3, 3, 5, 4, false, false, false, 27);
   const std::string text = *encode_knot_comment(surface_to_mesh(s));

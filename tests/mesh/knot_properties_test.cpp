@@ -444,6 +444,48 @@ TEST(SubdivideMesh, PoliciesRatiosAndRenumberedVertices) {
   expect_same_mesh(subdivide_mesh(plain), surface_to_mesh(subdivide(mesh_to_surface(plain))));
 }
 
+// Two grids of one mesh are the same when every node, edge and flag is.
+::testing::AssertionResult same_grid(const GridTopology& a, const GridTopology& b) {
+  if (a.nu != b.nu || a.nv != b.nv || a.periodic_u != b.periodic_u || a.periodic_v != b.periodic_v ||
+      a.faces_follow_uv != b.faces_follow_uv)
+    return ::testing::AssertionFailure() << "sizes or flags differ";
+  for (Index i = 0; i < a.nu; ++i)
+    for (Index j = 0; j < a.nv; ++j) {
+      if (a.node(i, j) != b.node(i, j)) return ::testing::AssertionFailure() << "node " << i << "," << j;
+      if (i < a.cells_u() && a.u_edge(i, j) != b.u_edge(i, j))
+        return ::testing::AssertionFailure() << "u edge " << i << "," << j;
+      if (j < a.cells_v() && a.v_edge(i, j) != b.v_edge(i, j))
+        return ::testing::AssertionFailure() << "v edge " << i << "," << j;
+    }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(SubdivideMesh, GridPassedAlong_SameMeshAndTheGridRecoveryFinds) {
+  int seed = 500;
+  for (int du : {2, 3})
+    for (bool pu : {false, true})
+      for (bool pv : {false, true})
+        for (bool rational : {false, true})
+          for (int levels : {1, 2}) {
+            SCOPED_TRACE(testing::Message() << "d " << du << " periodic " << pu << pv << " rational "
+                                            << rational << " levels " << levels);
+            ++seed;
+            const Mesh m = renumbered_copy(surface_to_mesh(random_surface(du, 3, 6, 7, pu, pv, rational, seed)),
+                                           unsigned(seed));
+            const GridTopology g = recover_grid(m, stored_orientation(m));
+            SubdivideOptions opt;
+            opt.levels = levels;
+            GridTopology out_grid;
+            const Mesh out = subdivide_mesh(m, opt, {}, &g, &out_grid);
+            expect_same_mesh(out, subdivide_mesh(m, opt));
+            EXPECT_TRUE(same_grid(out_grid, recover_grid(out, stored_orientation(out))));
+            const std::optional<GridKnots> with = grid_knots(out, &out_grid), without = grid_knots(out);
+            ASSERT_TRUE(with && without);
+            EXPECT_TRUE(same_direction(with->u, without->u, "u"));
+            EXPECT_TRUE(same_direction(with->v, without->v, "v"));
+          }
+}
+
 TEST(SubdivideMesh, BadInputIsReportedAsBySubdivide) {
   Surface s = random_surface(3, 3, 5, 5, false, false, false, 401);
   Mesh m = surface_to_mesh(s);

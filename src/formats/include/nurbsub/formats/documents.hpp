@@ -48,6 +48,10 @@ struct Document {
   std::string source;                         // the file's name, for messages ("<stdin>" for -)
   // For a mesh read from text: the line defining vertex or face `index` (0 when unknown).
   std::function<int(MeshElementError::Element, int index)> element_line = {};
+  // For a grid mesh, its grid when it is known (as subdivide_mesh's `grid`): recovered once
+  // while reading the knot comment, or made by the subdivision that made the mesh. Passed on
+  // so that it is not recovered again; null when unknown.
+  std::shared_ptr<const GridTopology> grid = {};
   bool is_curve() const { return std::holds_alternative<Curve>(content); }
   bool is_surface() const { return std::holds_alternative<Surface>(content); }
   bool is_mesh() const { return std::holds_alternative<MeshPtr>(content); }

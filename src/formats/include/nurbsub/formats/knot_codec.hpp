@@ -31,12 +31,18 @@ KnotKind knot_kind(const Mesh& mesh);
 // The mesh's knot data as one line of compact JSON for a comment, or nothing when it has none.
 // Throws InputError when the data cannot be written as it is (a strip whose edges carry
 // different intervals: the message names the face and both edges), so that nothing is written.
-std::optional<std::string> encode_knot_comment(const Mesh& mesh);
+// `grid`, if given, is the mesh's grid (as subdivide_mesh's `grid`; grid knot data only), used
+// instead of recovering it.
+std::optional<std::string> encode_knot_comment(const Mesh& mesh,
+                                               const GridTopology* grid = nullptr);
 
 // Sets the knot properties a comment describes (grid or quad, by its "type"); for a grid, the
 // mesh's grid is recovered with the stored orientation. Throws InputError (without the file's
 // name) for malformed JSON or data that does not fit the mesh. `links`: as for recover_grid.
-void decode_knot_comment(Mesh& mesh, const std::string& json, LinkCheck links = LinkCheck::full);
+// `grid`, if given, receives the grid recovered for grid knot data (untouched for quad data), to
+// be passed on to subdivide_mesh and the writers instead of recovering it again.
+void decode_knot_comment(Mesh& mesh, const std::string& json, LinkCheck links = LinkCheck::full,
+                         GridTopology* grid = nullptr);
 
 // The grid surface a grid knot comment describes on the mesh, without setting any property
 // (the mesh's own knot properties, if any, are not looked at): the checks of decode_knot_comment

@@ -31,12 +31,15 @@ Mesh read_mesh(const std::string& path);
 void write_mesh(const std::string& path, const Mesh& mesh);
 
 // Writers to an open stream (for atomic writes by the caller). The mesh must have no deleted
-// elements. IoError if writing fails.
-void write_mesh_obj(std::FILE* out, const Mesh& mesh);
-void write_mesh_off(std::FILE* out, const Mesh& mesh);
-void write_mesh_ply(std::FILE* out, const Mesh& mesh, bool binary = true);
+// elements. IoError if writing fails. `grid`, if given, is the mesh's grid (as for
+// encode_knot_comment), so that the knot comment is encoded without recovering it.
+void write_mesh_obj(std::FILE* out, const Mesh& mesh, const GridTopology* grid = nullptr);
+void write_mesh_off(std::FILE* out, const Mesh& mesh, const GridTopology* grid = nullptr);
+void write_mesh_ply(std::FILE* out, const Mesh& mesh, bool binary = true,
+                    const GridTopology* grid = nullptr);
 void write_mesh_om(std::FILE* out, const Mesh& mesh);
-void write_mesh(std::FILE* out, MeshFormat format, const Mesh& mesh);
+void write_mesh(std::FILE* out, MeshFormat format, const Mesh& mesh,
+                const GridTopology* grid = nullptr);
 
 // A grid surface from a mesh file: read_mesh then mesh_to_surface, errors naming the file and
 // the line (OBJ, OFF, ASCII PLY) or the element (.om, binary PLY) at fault.

@@ -83,8 +83,13 @@ Surface mesh_to_surface(const Mesh& mesh, const MeshDefaults& defaults = {});
 // faster for one level of a polynomial grid whose vertices are its nodes in order (as
 // surface_to_mesh and most grid exporters number them): the input points are read in place and
 // the new points computed straight into the new mesh, with no grid in between.
+// `grid`, if given, is the input's grid as recover_grid(mesh, stored_orientation(mesh)) gives
+// it (known from reading the file, e.g. decode_knot_comment's): it is used instead of
+// recovering the grid again. `out_grid`, if given, receives the new mesh's grid (for
+// grid_knots, so that writing the result need not recover it either).
 Mesh subdivide_mesh(const Mesh& mesh, const SubdivideOptions& opt = {},
-                    const MeshDefaults& defaults = {});
+                    const MeshDefaults& defaults = {}, const GridTopology* grid = nullptr,
+                    GridTopology* out_grid = nullptr);
 
 // The parameter area of each face and vertex, for viewers (PLY quality and colour). An odd-degree
 // direction's interval belongs to edges, an even one's to points:
@@ -116,13 +121,14 @@ std::optional<GridOrientation> stored_orientation(const Mesh& mesh);
 // A mesh's grid knot data as full interval vectors: the grid recovered with the stored
 // orientation, every strip checked as mesh_to_surface checks it, the weights row-major by grid
 // node (empty for a polynomial surface). The points are not looked at. Nothing when the mesh
-// has no grid knot data.
+// has no grid knot data. `grid`, if given, is the mesh's grid (as subdivide_mesh's `grid`),
+// used instead of recovering it.
 struct GridKnots {
   GridTopology grid;
   Direction u, v;
   std::vector<double> weights;
 };
-std::optional<GridKnots> grid_knots(const Mesh& mesh);
+std::optional<GridKnots> grid_knots(const Mesh& mesh, const GridTopology* grid = nullptr);
 
 // The surface on the mesh's points laid out on `grid` (the mesh's own) with these knots and
 // weights (row-major by grid node, empty for a polynomial surface), checked as mesh_to_surface
