@@ -50,7 +50,8 @@ struct Document {
   std::function<int(MeshElementError::Element, int index)> element_line = {};
   // For a grid mesh, its grid when it is known (as subdivide_mesh's `grid`): recovered once
   // while reading the knot comment, or made by the subdivision that made the mesh. Passed on
-  // so that it is not recovered again; null when unknown.
+  // so that it is not recovered again; null when unknown. Whoever changes the mesh's
+  // connectivity or its stored orientation resets it.
   std::shared_ptr<const GridTopology> grid = {};
   bool is_curve() const { return std::holds_alternative<Curve>(content); }
   bool is_surface() const { return std::holds_alternative<Surface>(content); }
