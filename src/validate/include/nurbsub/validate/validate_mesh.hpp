@@ -31,6 +31,9 @@ struct ValidationOptions {
   std::optional<bool> expect_closed = std::nullopt;  // closed exactly where the input is closed
   std::optional<int> expect_euler = std::nullopt;    // Euler characteristic unchanged
   std::optional<int> expect_boundary_loops = std::nullopt;
+  // Threads of the scan on large meshes: 0 for two where the machine has them, 1 for one (a
+  // validation that runs beside other work).
+  int threads = 0;
 };
 
 struct ValidationIssue {
@@ -68,6 +71,12 @@ inline constexpr const char* kCheckSelfIntersections = "self-intersections";
 inline constexpr double kZeroAreaRelTol = 1e-14;
 
 ValidationReport validate_mesh(const Mesh& mesh, const ValidationOptions& opt = {});
+
+// validate_mesh for a mesh that other threads may be reading meanwhile (a writer, say): the same
+// report when the plain scan finds the mesh a valid polygon mesh, and then the mesh is only read;
+// nullopt when it does not, because the element-by-element path that names the defects may
+// attach a temporary property: call validate_mesh once nothing else reads the mesh.
+std::optional<ValidationReport> validate_mesh_read_only(const Mesh& mesh, const ValidationOptions& opt = {});
 
 int euler_characteristic(const Mesh& mesh);  // V - E + F (isolated vertices count)
 int boundary_loop_count(const Mesh& mesh);   // cycles of border halfedges
