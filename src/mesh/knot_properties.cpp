@@ -105,7 +105,8 @@ void for_each_header_property(F&& f) {
     f.template operator()<int>(name);
 }
 
-const char* header_where = "knot data (mesh properties)";
+// What messages about the mesh properties of GridKnotHeader call them.
+constexpr const char* kHeaderWhere = "knot data (mesh properties)";
 
 // The value of a mesh property of GridKnotHeader, which must exist with type T.
 template <class T>
@@ -130,7 +131,7 @@ DirectionHeader read_direction_header(const Mesh& mesh, const DirectionNames& n)
   DirectionHeader d;
   d.degree = header_value<int>(mesh, n.degree);
   if (d.degree < 1 || d.degree > kMaxDegree)
-    throw InputError(cat(header_where, ": ", n.degree, " is ", d.degree, ", not a degree in 1..",
+    throw InputError(cat(kHeaderWhere, ": ", n.degree, " is ", d.degree, ", not a degree in 1..",
                          kMaxDegree));
   d.periodic = header_value<bool>(mesh, n.periodic);
   d.origin = header_value<double>(mesh, n.origin);
@@ -147,7 +148,7 @@ bool find_property(const Mesh& mesh, Handle& h, const char* name) {
 void check_grid_matches(const GridTopology& g, const GridKnotHeader& k) {
   if (g.nu != k.nu || g.nv != k.nv || g.periodic_u != k.u.periodic || g.periodic_v != k.v.periodic)
     throw InputError(cat("the mesh is a ", grid_words(g.nu, g.nv, g.periodic_u, g.periodic_v),
-                         " grid but its ", header_where, " describe ",
+                         " grid but its ", kHeaderWhere, " describe ",
                          grid_words(k.nu, k.nv, k.u.periodic, k.v.periodic)));
 }
 
@@ -201,7 +202,7 @@ Direction direction_from_mesh(const Mesh& mesh, const Axis& ax, const DirectionH
   const Layout lay = layout(dh.degree, dh.periodic, n);
   const Index total = dh.periodic ? n : n + dh.degree;
   if (Index(dh.before.size()) != lay.lo || Index(dh.after.size()) != total - lay.hi)
-    throw InputError(cat(header_where, ": ", ax.name(), " has ", dh.before.size(), " + ",
+    throw InputError(cat(kHeaderWhere, ": ", ax.name(), " has ", dh.before.size(), " + ",
                          dh.after.size(), " intervals beyond the boundaries, degree ", dh.degree,
                          " ", dh.periodic ? "periodic" : "open", " needs ", lay.lo, " + ",
                          total - lay.hi));
@@ -330,7 +331,7 @@ std::optional<GridKnotHeader> grid_knot_header(const Mesh& mesh) {
   k.nu = header_value<int>(mesh, kUPointsProperty);
   k.nv = header_value<int>(mesh, kVPointsProperty);
   if (k.nu < 0 || k.nv < 0)
-    throw InputError(cat(header_where, ": a negative grid size (", k.nu, " x ", k.nv, ")"));
+    throw InputError(cat(kHeaderWhere, ": a negative grid size (", k.nu, " x ", k.nv, ")"));
   k.corner = {header_value<int>(mesh, kCorner00Property), header_value<int>(mesh, kCorner10Property)};
   return k;
 }
