@@ -125,7 +125,7 @@ void job_cli(Runner& r, Index n) {
                       lib_out = dir + "/lib-out." + ext;
     save_mesh_surface(in, clamped_nonuniform(3, n, 77));
     std::map<std::string, std::vector<double>> ph;
-    std::vector<double> wall, lib_read, lib_write;
+    std::vector<double> wall, wall_unvalidated, lib_read, lib_write;
     std::int64_t rss = 0;
     bool ok = true;
     // The library's own reading of the input and writing of the output (write_mesh to a path:
@@ -144,6 +144,17 @@ void job_cli(Runner& r, Index n) {
       for (auto& [name, t] : c.phases) ph[name].push_back(t);
       wall.push_back(c.wall);
       rss = std::max(rss, c.maxrss);
+      // The same run without validation: the validation runs beside the writing, so what it
+      // costs is the difference of the two wall times, not its own time.
+      ::sync();
+      CliRun u = run_cli({r.settings().cli, "subdivide", in, "-o", out, "--force", "--no-validate"});
+      if (u.status != 0) {
+        r.fail(std::string("CLI subdivide --no-validate .") + ext + " failed (exit " + std::to_string(u.status) +
+               "): " + u.err);
+        ok = false;
+        break;
+      }
+      wall_unvalidated.push_back(u.wall);
       ::sync();
       CliRun f = run_cli({r.settings().self, "--io-floor", in, lib_out});
       if (f.status != 0 || !f.phases.count("libread") || !f.phases.count("libwrite")) {
@@ -168,6 +179,9 @@ void job_cli(Runner& r, Index n) {
     proc.peak_bytes = rss;
     proc.note = "wall time of the process; peak = its VmHWM";
     const double process = push_times(r, proc, wall).median_s;
+    Record unval = cli_record(n, "nurbsub", "process, no validation" + x);
+    unval.note = "nurbsub subdivide IN -o OUT --no-validate";
+    push_times(r, unval, wall_unvalidated);
     Record lr = cli_record(n, "nurbsub", "library read" + x);
     lr.io_bytes = file_bytes(in);
     lr.note = "read_mesh(IN), in a process of its own";

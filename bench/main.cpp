@@ -523,10 +523,15 @@ void report(std::ostream& o, const std::vector<Record>& rs, const Plan& p, const
                          fmt(ratio) + "x (" + fmt_time(proc) + " vs " + fmt_time(rd) + " + " + fmt_time(wr) + ")",
                          ratio <= 1.3 ? 1 : 0});
     }
-    if (val && tot && tot->median_s > 0) {
-      const double share = val->median_s / tot->median_s;
+    const Record* unval = find(rs, "cli", "nurbsub", "process, no validation" + x, 3, n);
+    if (val && tot && proc && unval && proc->median_s > 0) {
+      // Validation runs on a second thread while the output is written: its share of the total
+      // is what the process takes longer with it than without (--no-validate).
+      const double share = (proc->median_s - unval->median_s) / proc->median_s;
       targets.push_back({std::string("validation at most 10% of the CLI's total (.") + ext + ")",
-                         fmt(100 * share, "%.1f") + "% (" + fmt_time(val) + " of " + fmt_time(tot) + ")",
+                         fmt(100 * share, "%.1f") + "% (process " + fmt_time(proc) + ", " + fmt_time(unval) +
+                             " with --no-validate; the validation's own time " + fmt_time(val) +
+                             ", beside the writing)",
                          share <= 0.10 ? 1 : 0});
     }
     if (proc && proc->peak_bytes > 0 && std::string(ext) == "obj")

@@ -331,7 +331,7 @@ int run_subdivide(const SubdivideArgs& a) {
   job.levels = a.levels;
   job.level = a.level;
   job.threads = a.threads;
-  const bool quad_path = doc.is_mesh() && mesh_path(doc.mesh()) == MeshPath::quad;
+  const bool quad_path = doc.is_mesh() && mesh_path(doc) == MeshPath::quad;
   if (quad_path && !is_mesh_format(out_format) && out_format != Format::json)
     refuse_non_grid(doc, std::string(to_string(out_format)) + " output");
   job.defaults = mesh_defaults(doc, a.degree, true, quad_path ? MeshPath::quad : MeshPath::grid);

@@ -303,7 +303,10 @@ const ValidationReport& PendingValidation::wait() {
   return *report_;
 }
 
-MeshPath mesh_path(const Mesh& m) {
+namespace {
+
+// mesh_path; `grid`, when given, receives the grid of a mesh without knot data that is one.
+MeshPath path_of(const Mesh& m, std::shared_ptr<const GridTopology>* grid) {
   switch (knot_kind(m)) {
     case KnotKind::grid:
       return MeshPath::grid;
@@ -333,11 +336,21 @@ MeshPath mesh_path(const Mesh& m) {
   for (std::size_t v = 0; v < edges.size(); ++v)
     if (open[v] ? edges[v] > 3 : edges[v] != 4) return MeshPath::quad;
   try {
-    (void)recover_grid(m);
+    GridTopology g = recover_grid(m);
+    if (grid) *grid = std::make_shared<const GridTopology>(std::move(g));
   } catch (const InputError&) {
     return MeshPath::quad;
   }
   return MeshPath::grid;
+}
+
+}  // namespace
+
+MeshPath mesh_path(const Mesh& m) { return path_of(m, nullptr); }
+
+MeshPath mesh_path(Document& doc) {
+  if (doc.grid) return MeshPath::grid;
+  return path_of(doc.mesh(), &doc.grid);
 }
 
 void check_quad_input(const Document& input) {
@@ -382,7 +395,7 @@ void check_resources(const Document& input, const JobOptions& opt) {
 
 JobResult run_job(Document input, const JobOptions& opt) {
   const std::optional<MeshPath> path =
-      input.is_mesh() ? std::optional<MeshPath>(mesh_path(input.mesh())) : std::nullopt;
+      input.is_mesh() ? std::optional<MeshPath>(mesh_path(input)) : std::nullopt;
   check(input, opt, path);
   if (input.is_curve()) return curve_job(std::move(input), opt);
   if (input.is_surface()) return surface_job(std::move(input), opt);

@@ -37,6 +37,28 @@ TEST(Job, MeshPath_GridsKeepTheGridPath) {
   EXPECT_EQ(mesh_path(read_document(data("cube-strip.obj")).mesh()), MeshPath::quad);
 }
 
+// A mesh without knot data found to be a grid keeps the grid it was recovered as, for the job.
+TEST(Job, MeshPath_KeepsTheGridItRecovers) {
+  Document doc = read_document(data("plain-grid.obj"));
+  ASSERT_FALSE(doc.grid);
+  EXPECT_EQ(mesh_path(doc), MeshPath::grid);
+  ASSERT_TRUE(doc.grid);
+  const GridTopology g = recover_grid(doc.mesh());
+  EXPECT_EQ(doc.grid->nodes, g.nodes);
+  EXPECT_EQ(doc.grid->u_edges, g.u_edges);
+  EXPECT_EQ(doc.grid->v_edges, g.v_edges);
+  JobOptions opt;
+  const JobResult with = run_job(doc, opt);
+  doc.grid.reset();
+  const JobResult without = run_job(doc, opt);
+  ASSERT_EQ(with.result.mesh().n_vertices(), without.result.mesh().n_vertices());
+  for (auto v : with.result.mesh().vertices())
+    EXPECT_EQ(with.result.mesh().point(v), without.result.mesh().point(v));
+  Document cube = read_document(data("cube.obj"));
+  EXPECT_EQ(mesh_path(cube), MeshPath::quad);
+  EXPECT_FALSE(cube.grid);
+}
+
 TEST(Job, QuadPath_CountsValidationAndKnotData) {
   for (int levels : {0, 1, 3}) {
     JobOptions opt;

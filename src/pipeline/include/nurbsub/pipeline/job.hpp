@@ -107,6 +107,9 @@ ValidationOptions topology_expectations(const Mesh& input);
 // not quads), through subdivide_quad_mesh.
 enum class MeshPath { grid, quad };
 MeshPath mesh_path(const Mesh& mesh);
+// The same for a document, using its grid when it has one (Document::grid) and keeping the grid
+// it recovers for a mesh without knot data, so that the job does not recover it again.
+MeshPath mesh_path(Document& doc);
 
 // Refuses, before any work, a mesh the quad-mesh path cannot take for a reason the pipeline
 // knows better than the quad layer: a boundary (the message names the edge and, for a mesh
