@@ -23,6 +23,19 @@ std::string edge_name(const PolyTopology& t, Index e) {
   return m.str();
 }
 
+// Sorts a row's terms by source and adds the terms of one source into one.
+void merge_terms(Row& row) {
+  std::sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::size_t n = 0;
+  for (std::size_t r = 0; r < row.size(); ++r) {
+    if (n > 0 && row[n - 1].first == row[r].first)
+      row[n - 1].second += row[r].second;
+    else
+      row[n++] = row[r];
+  }
+  row.resize(n);
+}
+
 std::vector<char> boundary_vertices(const PolyTopology& t) {
   std::vector<char> b(std::size_t(t.vertex_count), 0);
   for (Index h = 0; h < t.halfedge_count(); ++h)
@@ -80,17 +93,8 @@ class Charter {
     out.clear();
     for (const auto& [pu, wu] : *tu)
       for (const auto& [pv, wv] : *tv) out.push_back({c.node(t_, c.i0 + pu, c.j0 + pv), wu * wv});
-    std::sort(out.begin(), out.end(),
-              [](const auto& a, const auto& b) { return a.first < b.first; });
     // A patch that wraps around a closed strip meets a vertex twice: one term per vertex.
-    std::size_t w = 0;
-    for (std::size_t r = 0; r < out.size(); ++r) {
-      if (w > 0 && out[w - 1].first == out[r].first)
-        out[w - 1].second += out[r].second;
-      else
-        out[w++] = out[r];
-    }
-    out.resize(w);
+    merge_terms(out);
     return true;
   }
 
@@ -119,51 +123,29 @@ class Charter {
   bool build(Index hb0, Chart& c, std::string& why) const {
     const Index r = d_;  // cells -d .. d: the d knots each side of the point that its row reads
     if (!quad(hb0, why)) return false;
-    // Extent along u (row 0) and v (column 0), stopped by the boundary or by r.
-    std::vector<Index> row{hb0}, col{hb0};
-    Index h = hb0;
-    for (c.i1 = 0; c.i1 < r; ++c.i1) {
-      const Index n = up_u(h);
-      if (n < 0) {
-        c.clamp_u1 = true;
-        break;
+    // Extent along u (row 0) and v (column 0), stopped by the boundary or by r: from hb0 one
+    // cell at a time by `step`, `extent` counting the cells passed (up by `sign`), `clamp` set
+    // where the boundary stops it, `cells` (if given) receiving them.
+    auto walk = [&](auto step, Index sign, Index& extent, bool& clamp, std::vector<Index>* cells) {
+      Index h = hb0;
+      for (extent = 0; extent * sign < r; extent += sign) {
+        const Index n = step(h);
+        if (n < 0) {
+          clamp = true;
+          return true;
+        }
+        if (!quad(n, why)) return false;
+        if (cells) cells->push_back(n);
+        h = n;
       }
-      if (!quad(n, why)) return false;
-      h = n;
-    }
-    h = hb0;
-    for (c.i0 = 0; c.i0 > -r; --c.i0) {
-      const Index n = down_u(h);
-      if (n < 0) {
-        c.clamp_u0 = true;
-        break;
-      }
-      if (!quad(n, why)) return false;
-      h = n;
-    }
-    h = hb0;
-    for (c.j1 = 0; c.j1 < r; ++c.j1) {
-      const Index n = up_v(h);
-      if (n < 0) {
-        c.clamp_v1 = true;
-        break;
-      }
-      if (!quad(n, why)) return false;
-      col.push_back(n);
-      h = n;
-    }
-    std::vector<Index> below;
-    h = hb0;
-    for (c.j0 = 0; c.j0 > -r; --c.j0) {
-      const Index n = down_v(h);
-      if (n < 0) {
-        c.clamp_v0 = true;
-        break;
-      }
-      if (!quad(n, why)) return false;
-      below.push_back(n);
-      h = n;
-    }
+      return true;
+    };
+    std::vector<Index> col{hb0}, below;
+    if (!walk([this](Index h) { return up_u(h); }, 1, c.i1, c.clamp_u1, nullptr) ||
+        !walk([this](Index h) { return down_u(h); }, -1, c.i0, c.clamp_u0, nullptr) ||
+        !walk([this](Index h) { return up_v(h); }, 1, c.j1, c.clamp_v1, &col) ||
+        !walk([this](Index h) { return down_v(h); }, -1, c.j0, c.clamp_v0, &below))
+      return false;
     const Index nj = c.j1 - c.j0 + 1, ni = c.i1 - c.i0 + 1;
     c.hb.assign(std::size_t(ni * nj), -1);
     auto at = [&](Index i, Index j) -> Index& { return c.hb[std::size_t((i - c.i0) * nj + (j - c.j0))]; };
@@ -357,15 +339,7 @@ class Planner {
         if (!composed(q, s - 1, sub, why)) return false;
         for (const auto& [src, ws] : *sub) acc.push_back({src, w * ws});
       }
-      std::sort(acc.begin(), acc.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      std::size_t n = 0;
-      for (std::size_t r = 0; r < acc.size(); ++r) {
-        if (n > 0 && acc[n - 1].first == acc[r].first)
-          acc[n - 1].second += acc[r].second;
-        else
-          acc[n++] = acc[r];
-      }
-      acc.resize(n);
+      merge_terms(acc);
     }
     out = &memo.emplace(p, std::move(acc)).first->second;
     return true;

@@ -15,6 +15,7 @@ namespace nurbsub {
 namespace {
 
 using test::bbox_diagonal;
+using test::grid_points;
 using test::match_points;
 using test::MatchResult;
 using test::P3;
@@ -98,14 +99,6 @@ Mesh quad_mesh_of(const Poly& p, int nu, int nv, const std::vector<double>& eu,
   set_edge_intervals(m, iv);
   set_degree(m, d);
   return m;
-}
-
-std::vector<P3> grid_points(const Surface& s) {
-  std::vector<P3> g;
-  for (Index i = 0; i < s.points.nu; ++i)
-    for (Index j = 0; j < s.points.nv; ++j)
-      g.push_back({s.points.point(i, j)[0], s.points.point(i, j)[1], s.points.point(i, j)[2]});
-  return g;
 }
 
 Surface surface_of(const Poly& p, int nu, int nv, Direction u, Direction v) {

@@ -7,14 +7,6 @@
 namespace nurbsub::test {
 namespace {
 
-std::vector<P3> grid_points(const Surface& s) {
-  std::vector<P3> out;
-  for (Index i = 0; i < s.points.nu; ++i)
-    for (Index j = 0; j < s.points.nv; ++j)
-      out.push_back({s.points.point(i, j)[0], s.points.point(i, j)[1], s.points.point(i, j)[2]});
-  return out;
-}
-
 TEST(QuadEvenDegree, UniformTorus_EqualsGridPath) {
   for (int d : {2, 4, 6})
     for (int levels : {1, 2}) {

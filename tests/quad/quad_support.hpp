@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "nurbsub/quad/quad_level.hpp"
+#include "nurbsub/surface/surface.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 
 namespace nurbsub::test {
@@ -125,6 +126,15 @@ inline Mesh to_mesh(const Poly& p) { return mesh_from_polygons(p.points, p.faces
 inline std::vector<P3> points_of(const Mesh& m) {
   std::vector<P3> out;
   for (auto v : m.vertices()) out.push_back({m.point(v)[0], m.point(v)[1], m.point(v)[2]});
+  return out;
+}
+
+// A grid surface's control points, row by row (i, then j).
+inline std::vector<P3> grid_points(const Surface& s) {
+  std::vector<P3> out;
+  for (Index i = 0; i < s.points.nu; ++i)
+    for (Index j = 0; j < s.points.nv; ++j)
+      out.push_back({s.points.point(i, j)[0], s.points.point(i, j)[1], s.points.point(i, j)[2]});
   return out;
 }
 
