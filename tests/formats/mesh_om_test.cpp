@@ -67,7 +67,8 @@ template <class Prop, class Handle>
 }
 
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  // (memcmp must not see the null data() of an empty vector)
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 bool same_header(const DirectionHeader& a, const DirectionHeader& b) {
   return a.degree == b.degree && a.periodic == b.periodic &&
