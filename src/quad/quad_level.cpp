@@ -743,23 +743,8 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
   if (opt.levels == 0) return mesh;
   const bool had_intervals = OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(
       const_cast<Mesh&>(mesh), kQuadIntervalProperty);
-  if (charted::needed(pr.topology, pr.knots)) {
-    if (weights.empty()) {
-      std::vector<std::array<double, 3>> pts(mesh.n_vertices());
-      for (auto v : mesh.vertices()) {
-        const auto& q = mesh.point(v);
-        pts[std::size_t(v.idx())] = {q[0], q[1], q[2]};
-      }
-      return subdivide_charted(pr, std::move(pts), opt);
-    }
-    std::vector<std::array<double, 4>> pts(mesh.n_vertices());
-    for (auto v : mesh.vertices()) {
-      const auto& q = mesh.point(v);
-      const double w = weights[std::size_t(v.idx())];
-      pts[std::size_t(v.idx())] = {w * q[0], w * q[1], w * q[2], w};
-    }
-    return subdivide_charted(pr, std::move(pts), opt);
-  }
+  // A boundary or a zero interval: charted levels; else the planned stages.
+  const bool charted_levels = charted::needed(pr.topology, pr.knots);
   // Prvalues, so that the result is built in place: OpenMesh's kernels have no move
   // constructor, and a named mesh returned beside another return statement is copied.
   if (weights.empty()) {
@@ -768,6 +753,7 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
       const auto& q = mesh.point(v);
       pts[std::size_t(v.idx())] = {q[0], q[1], q[2]};
     }
+    if (charted_levels) return subdivide_charted(pr, std::move(pts), opt);
     return subdivide_points(pr, std::move(pts), opt, had_intervals);
   }
   std::vector<std::array<double, 4>> pts(mesh.n_vertices());
@@ -776,6 +762,7 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
     const double w = weights[std::size_t(v.idx())];
     pts[std::size_t(v.idx())] = {w * q[0], w * q[1], w * q[2], w};
   }
+  if (charted_levels) return subdivide_charted(pr, std::move(pts), opt);
   return subdivide_points(pr, std::move(pts), opt, had_intervals);
 }
 
