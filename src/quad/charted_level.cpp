@@ -5,12 +5,18 @@
 #include "charted_level.hpp"
 
 #include <algorithm>
+#include <exception>
+#include <limits>
+#include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <unordered_map>
 
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/level.hpp"
+#include "nurbsub/mesh/grid_mesh.hpp"
+#include "nurbsub/mesh/mesh_build.hpp"
 #include "point_rules.hpp"
 
 namespace nurbsub::charted {
@@ -46,82 +52,162 @@ std::vector<char> boundary_vertices(const PolyTopology& t) {
   return b;
 }
 
+// Steps from a grid cell (a quad, held as one of its halfedges) to its neighbours: along u
+// (across the quad's next / previous side) and along v (across its opposite / own side); -1
+// across the boundary.
+Index up_u(const PolyTopology& t, Index h) {
+  const Index x = t.twin[t.next(h)];
+  return x < 0 ? -1 : t.next(x);
+}
+Index down_u(const PolyTopology& t, Index h) {
+  const Index x = t.twin[t.prev(h)];
+  return x < 0 ? -1 : t.prev(x);
+}
+Index up_v(const PolyTopology& t, Index h) { return t.twin[t.next(t.next(h))]; }
+Index down_v(const PolyTopology& t, Index h) {
+  const Index x = t.twin[h];
+  return x < 0 ? -1 : t.next(t.next(x));
+}
+
 // A regular patch of quads around a base quad, read as grid cells (i, j): cell (0, 0) is the
 // base quad, node (0, 0) the first vertex of its halfedge hb, u runs along hb and v along the
 // quad's other edge at that vertex. Each cell is held as its halfedge from node (i, j) to node
-// (i + 1, j).
+// (i + 1, j): all of them in `hb` (a patch built and checked cell by cell), or only row j = 0 in
+// `row0`, the others found by stepping along v from there (a patch known to be regular).
 struct Chart {
   Index i0 = 0, i1 = 0, j0 = 0, j1 = 0;  // cells i0 .. i1, j0 .. j1
   bool clamp_u0 = false, clamp_u1 = false, clamp_v0 = false, clamp_v1 = false;
-  std::vector<Index> hb;
-  Index cell(Index i, Index j) const { return hb[std::size_t((i - i0) * (j1 - j0 + 1) + (j - j0))]; }
-  Index node(const PolyTopology& t, Index i, Index j) const {
+  std::vector<Index> hb, row0;
+  const PolyTopology* t = nullptr;
+  Index cell(Index i, Index j) const {
+    if (!hb.empty()) return hb[std::size_t((i - i0) * (j1 - j0 + 1) + (j - j0))];
+    Index h = row0[std::size_t(i - i0)];
+    for (; j > 0; --j) h = up_v(*t, h);
+    for (; j < 0; ++j) h = down_v(*t, h);
+    return h;
+  }
+  Index node(Index i, Index j) const {
     const Index ci = std::min(i, i1), cj = std::min(j, j1);
     Index h = cell(ci, cj);
-    if (i > ci && j > cj) return t.from[t.next(t.next(h))];
-    if (i > ci) return t.to(h);
-    if (j > cj) return t.from[t.prev(h)];
-    return t.from[h];
+    if (i > ci && j > cj) return t->from[t->next(t->next(h))];
+    if (i > ci) return t->to(h);
+    if (j > cj) return t->from[t->prev(h)];
+    return t->from[h];
   }
+};
+
+// What a level reads of the input, shared by the parts that plan its rows.
+struct Input {
+  Input(const PolyTopology& topology, const EdgeKnots& k, int d)
+      : t(topology), knots(k), degree(d), bnd(boundary_vertices(topology)) {
+    // clear[v]: every vertex within d + 1 rings of faces around v is inside the mesh, of
+    // valence 4, with quads only around it. Then the patch of any base quad at v (nodes -d ..
+    // d + 1 each way from v) is a regular grid with no boundary: nothing in it needs checking.
+    // Distances to the nearest vertex that is not so, relaxed face by face d + 1 times (each
+    // pass makes one more ring exact; they only ever fall to the true distance).
+    const Index nV = t.vertex_count, nF = t.face_count();
+    const int far = d + 2;
+    std::vector<int> dist(std::size_t(nV), far);
+    for (Index v = 0; v < nV; ++v)
+      if (bnd[std::size_t(v)] || t.valence[v] != 4 || t.vertex_halfedge[v] < 0) dist[std::size_t(v)] = 0;
+    for (Index f = 0; f < nF; ++f)
+      if (t.face_size(f) != 4)
+        for (Index k2 = 0; k2 < t.face_size(f); ++k2) dist[std::size_t(t.from[t.first_halfedge(f) + k2])] = 0;
+    for (int pass = 0; pass <= d; ++pass)
+      for (Index f = 0; f < nF; ++f) {
+        const Index h0 = t.first_halfedge(f), n = t.face_size(f);
+        int low = far;
+        for (Index k2 = 0; k2 < n; ++k2) low = std::min(low, dist[std::size_t(t.from[h0 + k2])]);
+        for (Index k2 = 0; k2 < n; ++k2) {
+          int& x = dist[std::size_t(t.from[h0 + k2])];
+          x = std::min(x, low + 1);
+        }
+      }
+    clear.resize(std::size_t(nV));
+    for (Index v = 0; v < nV; ++v) clear[std::size_t(v)] = dist[std::size_t(v)] >= far ? 1 : 0;
+  }
+  const PolyTopology& t;
+  const EdgeKnots& knots;
+  int degree;
+  std::vector<char> bnd;
+  std::vector<char> clear;
+};
+
+// Why a point's patch is not regular: the element at fault, and words for it.
+struct Irregular {
+  MeshElementError::Element element = MeshElementError::Element::vertex;
+  Index index = -1;
+  std::string text;
 };
 
 class Charter {
  public:
-  Charter(const PolyTopology& t, const EdgeKnots& k, int d) : t_(t), k_(k), d_(d), m_((d - 1) / 2) {
-    bnd_ = boundary_vertices(t);
+  explicit Charter(const Input& in) : in_(in), t_(in.t), k_(in.knots), d_(in.degree), m_((in.degree - 1) / 2) {
+    chart_.t = &t_;
   }
 
   // The row of the refined point on the base quad of hb: old (0) or new (1) along u and v.
   // False when the patch is not regular; `why` then names the irregular element.
-  bool row(Index hb, int new_u, int new_v, Row& out, std::string& why) {
-    Chart c;
-    if (!build(hb, c, why)) return false;
-    std::vector<double> iu, ru, iv, rv;
-    directions(c, iu, ru, iv, rv);
-    clamped(c, iu, true);
-    clamped(c, iv, false);
+  bool row(Index hb, int new_u, int new_v, Row& out, Irregular& why) {
+    Chart& c = chart_;
+    if (in_.clear[std::size_t(t_.from[hb])])
+      cross(hb, c);
+    else if (!build(hb, c, why))
+      return false;
+    directions(c);
+    clamped(c, iu_, true);
+    clamped(c, iv_, false);
     const std::vector<std::pair<Index, double>>* tu = nullptr;
     const std::vector<std::pair<Index, double>>* tv = nullptr;
     try {
-      tu = &row_1d(iu, ru, -c.i0, new_u);
-      tv = &row_1d(iv, rv, -c.j0, new_v);
+      tu = &row_1d(iu_, ru_, -c.i0, new_u);
+      tv = &row_1d(iv_, rv_, -c.j0, new_v);
     } catch (const InputError& e) {
       // Knots the curve kernel refuses (too few points between two boundaries, too many equal
       // knots): named by the patch's vertex.
-      throw InputError("the quads around vertex " + std::to_string(t_.from[hb]) + ": " + e.what());
+      throw MeshElementError(MeshElementError::Element::vertex, int(t_.from[hb]),
+                             "the quads around vertex " + std::to_string(t_.from[hb]) + ": " + e.what());
     }
     out.clear();
     for (const auto& [pu, wu] : *tu)
-      for (const auto& [pv, wv] : *tv) out.push_back({c.node(t_, c.i0 + pu, c.j0 + pv), wu * wv});
+      for (const auto& [pv, wv] : *tv) out.push_back({c.node(c.i0 + pu, c.j0 + pv), wu * wv});
     // A patch that wraps around a closed strip meets a vertex twice: one term per vertex.
     merge_terms(out);
     return true;
   }
 
  private:
-  bool quad(Index h, std::string& why) const {
+  bool quad(Index h, Irregular& why) const {
     const Index f = t_.face(h);
     if (t_.face_size(f) == 4) return true;
-    why = "face " + std::to_string(f) + " (" + std::to_string(t_.face_size(f)) + " sides)";
+    why = {MeshElementError::Element::face, f,
+           "face " + std::to_string(f) + " (" + std::to_string(t_.face_size(f)) + " sides)"};
     return false;
   }
-  // The neighbouring cells' halfedges (-1 across the boundary).
-  Index up_u(Index h) const {
-    const Index x = t_.twin[t_.next(h)];
-    return x < 0 ? -1 : t_.next(x);
-  }
-  Index down_u(Index h) const {
-    const Index x = t_.twin[t_.prev(h)];
-    return x < 0 ? -1 : t_.prev(x);
-  }
-  Index up_v(Index h) const { return t_.twin[t_.next(t_.next(h))]; }
-  Index down_v(Index h) const {
-    const Index x = t_.twin[h];
-    return x < 0 ? -1 : t_.next(t_.next(x));
+  Irregular at_vertex(Index v, const std::string& text) const {
+    return {MeshElementError::Element::vertex, v, text};
   }
 
-  bool build(Index hb0, Chart& c, std::string& why) const {
+  // A patch whose every node is regular and inside (Input::clear at its base): cells -d .. d
+  // each way, row 0 walked, the rest found on demand. The same cells build() finds.
+  void cross(Index hb0, Chart& c) const {
+    const Index r = d_;
+    c.i0 = c.j0 = -r;
+    c.i1 = c.j1 = r;
+    c.clamp_u0 = c.clamp_u1 = c.clamp_v0 = c.clamp_v1 = false;
+    c.hb.clear();
+    c.row0.assign(std::size_t(2 * r + 1), -1);
+    c.row0[std::size_t(r)] = hb0;
+    for (Index i = 1; i <= r; ++i) {
+      c.row0[std::size_t(r + i)] = up_u(t_, c.row0[std::size_t(r + i - 1)]);
+      c.row0[std::size_t(r - i)] = down_u(t_, c.row0[std::size_t(r - i + 1)]);
+    }
+  }
+
+  bool build(Index hb0, Chart& c, Irregular& why) const {
     const Index r = d_;  // cells -d .. d: the d knots each side of the point that its row reads
+    c.row0.clear();
+    c.clamp_u0 = c.clamp_u1 = c.clamp_v0 = c.clamp_v1 = false;
     if (!quad(hb0, why)) return false;
     // Extent along u (row 0) and v (column 0), stopped by the boundary or by r: from hb0 one
     // cell at a time by `step`, `extent` counting the cells passed (up by `sign`), `clamp` set
@@ -140,11 +226,14 @@ class Charter {
       }
       return true;
     };
-    std::vector<Index> col{hb0}, below;
-    if (!walk([this](Index h) { return up_u(h); }, 1, c.i1, c.clamp_u1, nullptr) ||
-        !walk([this](Index h) { return down_u(h); }, -1, c.i0, c.clamp_u0, nullptr) ||
-        !walk([this](Index h) { return up_v(h); }, 1, c.j1, c.clamp_v1, &col) ||
-        !walk([this](Index h) { return down_v(h); }, -1, c.j0, c.clamp_v0, &below))
+    std::vector<Index>& col = col_;
+    std::vector<Index>& below = below_;
+    col.assign(1, hb0);
+    below.clear();
+    if (!walk([this](Index h) { return up_u(t_, h); }, 1, c.i1, c.clamp_u1, nullptr) ||
+        !walk([this](Index h) { return down_u(t_, h); }, -1, c.i0, c.clamp_u0, nullptr) ||
+        !walk([this](Index h) { return up_v(t_, h); }, 1, c.j1, c.clamp_v1, &col) ||
+        !walk([this](Index h) { return down_v(t_, h); }, -1, c.j0, c.clamp_v0, &below))
       return false;
     const Index nj = c.j1 - c.j0 + 1, ni = c.i1 - c.i0 + 1;
     c.hb.assign(std::size_t(ni * nj), -1);
@@ -152,18 +241,18 @@ class Charter {
     for (Index j = 0; j <= c.j1; ++j) at(0, j) = col[std::size_t(j)];
     for (Index j = -1; j >= c.j0; --j) at(0, j) = below[std::size_t(-j - 1)];
     auto boundary_inside = [&](Index x) {
-      why = "the boundary at " + edge_name(t_, t_.edge[x]) + " inside its patch";
+      why = at_vertex(t_.from[x], "the boundary at " + edge_name(t_, t_.edge[x]) + " inside its patch");
       return false;
     };
     for (Index j = c.j0; j <= c.j1; ++j) {
       for (Index i = 1; i <= c.i1; ++i) {
-        const Index n = up_u(at(i - 1, j));
+        const Index n = up_u(t_, at(i - 1, j));
         if (n < 0) return boundary_inside(t_.next(at(i - 1, j)));
         if (!quad(n, why)) return false;
         at(i, j) = n;
       }
       for (Index i = -1; i >= c.i0; --i) {
-        const Index n = down_u(at(i + 1, j));
+        const Index n = down_u(t_, at(i + 1, j));
         if (n < 0) return boundary_inside(t_.prev(at(i + 1, j)));
         if (!quad(n, why)) return false;
         at(i, j) = n;
@@ -172,26 +261,27 @@ class Charter {
     // The cells fit together along v too.
     for (Index i = c.i0; i <= c.i1; ++i)
       for (Index j = c.j0; j < c.j1; ++j)
-        if (up_v(at(i, j)) != at(i, j + 1)) {
-          why = "the quads around vertex " + std::to_string(t_.to(t_.next(at(i, j)))) +
-                ", which do not form a grid";
+        if (up_v(t_, at(i, j)) != at(i, j + 1)) {
+          const Index v = t_.to(t_.next(at(i, j)));
+          why = at_vertex(v, "the quads around vertex " + std::to_string(v) + ", which do not form a grid");
           return false;
         }
     // Nodes inside the patch are regular (valence 4, not on the boundary); nodes on a clamped
     // side are on the boundary.
+    const std::vector<char>& bnd = in_.bnd;
     for (Index i = c.i0; i <= c.i1 + 1; ++i)
       for (Index j = c.j0; j <= c.j1 + 1; ++j) {
-        const Index v = c.node(t_, i, j);
+        const Index v = c.node(i, j);
         const bool on_u = (i == c.i0 && c.clamp_u0) || (i == c.i1 + 1 && c.clamp_u1);
         const bool on_v = (j == c.j0 && c.clamp_v0) || (j == c.j1 + 1 && c.clamp_v1);
         const bool inner = i > c.i0 && i <= c.i1 && j > c.j0 && j <= c.j1;
-        if (inner && (t_.valence[v] != 4 || bnd_[std::size_t(v)])) {
-          why = "extraordinary vertex " + std::to_string(v) + " (valence " +
-                std::to_string(t_.valence[v]) + ")";
+        if (inner && (t_.valence[v] != 4 || bnd[std::size_t(v)])) {
+          why = at_vertex(v, "extraordinary vertex " + std::to_string(v) + " (valence " +
+                                 std::to_string(t_.valence[v]) + ")");
           return false;
         }
-        if ((on_u || on_v) && !bnd_[std::size_t(v)]) {
-          why = "the boundary near vertex " + std::to_string(v) + ", which does not run straight";
+        if ((on_u || on_v) && !bnd[std::size_t(v)]) {
+          why = at_vertex(v, "the boundary near vertex " + std::to_string(v) + ", which does not run straight");
           return false;
         }
       }
@@ -216,45 +306,46 @@ class Charter {
         msg << edge_name(t_, t_.edge[h]) << " has interval " << iv[std::size_t(q)] << " but is one of the "
             << m_ << " strips along the boundary, which the quad-mesh path clamps at degree " << d_
             << ": their intervals must be 0 (the grid path's clamped ends; see docs/quad-meshes.md)";
-        throw InputError(msg.str());
+        throw MeshElementError(MeshElementError::Element::vertex, int(t_.from[h]), msg.str());
       }
   }
 
-  // The patch's knot vectors (full, as Direction holds them) and ratios: beyond a clamped side
-  // m + 1 zero intervals; beyond a cut side, copies of the patch's largest interval (far enough
-  // from the point not to change its row).
-  void directions(const Chart& c, std::vector<double>& iu, std::vector<double>& ru,
-                  std::vector<double>& iv, std::vector<double>& rv) const {
-    auto fill = [&](bool clamp0, bool clamp1, const std::vector<double>& edges,
-                    const std::vector<double>& ratios, std::vector<double>& iv_, std::vector<double>& r_) {
+  // The patch's knot vectors (full, as Direction holds them) and ratios, into iu_, ru_, iv_,
+  // rv_: beyond a clamped side m + 1 zero intervals; beyond a cut side, copies of the patch's
+  // largest interval (far enough from the point not to change its row).
+  void directions(const Chart& c) {
+    auto fill = [&](bool clamp0, bool clamp1, std::vector<double>& knots_out, std::vector<double>& r_) {
       double big = 0;
-      for (double h : edges) big = std::max(big, h);
+      for (double h : edges_) big = std::max(big, h);
       if (big == 0) big = 1;
-      iv_.assign(std::size_t(m_ + 1), clamp0 ? 0.0 : big);
+      knots_out.assign(std::size_t(m_ + 1), clamp0 ? 0.0 : big);
       r_.assign(std::size_t(m_ + 1), 0.5);
-      iv_.insert(iv_.end(), edges.begin(), edges.end());
-      r_.insert(r_.end(), ratios.begin(), ratios.end());
-      iv_.insert(iv_.end(), std::size_t(m_ + 1), clamp1 ? 0.0 : big);
+      knots_out.insert(knots_out.end(), edges_.begin(), edges_.end());
+      r_.insert(r_.end(), ratios_.begin(), ratios_.end());
+      knots_out.insert(knots_out.end(), std::size_t(m_ + 1), clamp1 ? 0.0 : big);
       r_.insert(r_.end(), std::size_t(m_ + 1), 0.5);
     };
-    std::vector<double> e, r;
+    edges_.clear();
+    ratios_.clear();
     for (Index i = c.i0; i <= c.i1; ++i) {
       const Index h = c.cell(i, 0);
       const double len = k_.interval[std::size_t(t_.edge[h])];
-      e.push_back(len);
-      r.push_back(len > 0 ? k_.near(t_, h) / len : 0.5);
+      edges_.push_back(len);
+      ratios_.push_back(len > 0 ? k_.near(t_, h) / len : 0.5);
     }
-    fill(c.clamp_u0, c.clamp_u1, e, r, iu, ru);
-    e.clear();
-    r.clear();
+    fill(c.clamp_u0, c.clamp_u1, iu_, ru_);
+    edges_.clear();
+    ratios_.clear();
+    Index hv = c.cell(0, c.j0);
     for (Index j = c.j0; j <= c.j1; ++j) {
       // From node (0, j) to (0, j + 1): the cell's previous halfedge, the other way.
-      const Index h = t_.prev(c.cell(0, j));
+      if (j > c.j0) hv = c.hb.empty() ? up_v(t_, hv) : c.cell(0, j);
+      const Index h = t_.prev(hv);
       const double len = k_.interval[std::size_t(t_.edge[h])];
-      e.push_back(len);
-      r.push_back(len > 0 ? k_.far(t_, h) / len : 0.5);
+      edges_.push_back(len);
+      ratios_.push_back(len > 0 ? k_.far(t_, h) / len : 0.5);
     }
-    fill(c.clamp_v0, c.clamp_v1, e, r, iv, rv);
+    fill(c.clamp_v0, c.clamp_v1, iv_, rv_);
   }
 
   // The kernel's row of the refined point at old knot (new = 0) or in the interval after point
@@ -262,7 +353,8 @@ class Charter {
   const std::vector<std::pair<Index, double>>& row_1d(const std::vector<double>& iv,
                                                       const std::vector<double>& ratios, Index a,
                                                       int is_new) {
-    std::vector<double> key = iv;
+    std::vector<double>& key = key_;
+    key.assign(iv.begin(), iv.end());
     key.insert(key.end(), ratios.begin(), ratios.end());
     key.push_back(double(a));
     key.push_back(double(is_new));
@@ -295,13 +387,16 @@ class Charter {
     const Index k = j - (m_ + 1) - i_lo;
     if (k < 0 || k >= Index(terms.size()))
       throw std::logic_error("charted level: the point is outside its patch's domain");
-    return memo_.emplace(std::move(key), terms[std::size_t(k)]).first->second;
+    return memo_.emplace(key, terms[std::size_t(k)]).first->second;
   }
 
+  const Input& in_;
   const PolyTopology& t_;
   const EdgeKnots& k_;
   int d_, m_;
-  std::vector<char> bnd_;
+  Chart chart_;
+  mutable std::vector<Index> col_, below_;  // build()'s scratch
+  std::vector<double> edges_, ratios_, iu_, ru_, iv_, rv_, key_;
   std::map<std::vector<double>, std::vector<std::pair<Index, double>>> memo_;
 };
 
@@ -446,8 +541,8 @@ class Planner {
 };
 
 // The extraordinary vertex (not on the boundary) or face that is not a quad nearest to vertex v,
-// by rings of faces; empty if there is none within `rings`.
-std::string nearest_irregular(const PolyTopology& t, Index v, int rings) {
+// by rings of faces; index -1 if there is none within `rings`.
+Irregular nearest_irregular(const PolyTopology& t, Index v, int rings) {
   const std::vector<char> bnd = boundary_vertices(t);
   std::vector<std::vector<Index>> faces_at(std::size_t(t.vertex_count));
   for (Index h = 0; h < t.halfedge_count(); ++h) faces_at[std::size_t(t.from[h])].push_back(t.face(h));
@@ -458,11 +553,12 @@ std::string nearest_irregular(const PolyTopology& t, Index v, int rings) {
     std::vector<Index> next;
     for (Index x : ring) {
       if (!bnd[std::size_t(x)] && t.valence[x] != 4)
-        return "extraordinary vertex " + std::to_string(x) + " (valence " +
-               std::to_string(t.valence[x]) + ")";
+        return {MeshElementError::Element::vertex, x,
+                "extraordinary vertex " + std::to_string(x) + " (valence " + std::to_string(t.valence[x]) + ")"};
       for (const Index f : faces_at[std::size_t(x)]) {
         if (t.face_size(f) != 4)
-          return "face " + std::to_string(f) + " (" + std::to_string(t.face_size(f)) + " sides)";
+          return {MeshElementError::Element::face, f,
+                  "face " + std::to_string(f) + " (" + std::to_string(t.face_size(f)) + " sides)"};
         for (Index k = 0; k < 4; ++k) {
           const Index y = t.from[t.first_halfedge(f) + k];
           if (!seen[std::size_t(y)]) {
@@ -548,7 +644,110 @@ std::vector<double> clamped_intervals(const PolyTopology& t, int degree) {
   return iv;
 }
 
-Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& rule) {
+namespace {
+
+using TopologyIndex = decltype(PolyTopology::from)::value_type;
+
+// The output topology of a level from its quads (4 corners each, in face order) and the
+// interval of each quad's sides, numbered as topology_from_mesh numbers the mesh that add_face
+// makes of them face by face: an edge per pair of opposite sides, in order of first use, its
+// canonical halfedge the side that first uses it; each vertex's halfedge its first side.
+void output_topology(Index nv, const std::vector<Index>& corners, const std::vector<double>& side, Level& L) {
+  PolyTopology& o = L.output;
+  const Index nq = Index(corners.size());
+  o = PolyTopology{};
+  o.vertex_count = nv;
+  o.from.resize(std::size_t(nq));
+  for (Index q = 0; q < nq; ++q) o.from[std::size_t(q)] = TopologyIndex(corners[std::size_t(q)]);
+  // The sides out of each vertex, in order.
+  std::vector<Index> start(static_cast<std::size_t>(nv + 1), 0), out(static_cast<std::size_t>(nq));
+  for (Index q = 0; q < nq; ++q) ++start[std::size_t(corners[std::size_t(q)] + 1)];
+  for (Index v = 0; v < nv; ++v) start[std::size_t(v + 1)] += start[std::size_t(v)];
+  {
+    std::vector<Index> fill(start.begin(), start.end() - 1);
+    for (Index q = 0; q < nq; ++q) out[std::size_t(fill[std::size_t(corners[std::size_t(q)])]++)] = q;
+  }
+  auto next = [](Index q) { return (q & ~Index(3)) | ((q + 1) & 3); };
+  o.twin.assign(std::size_t(nq), TopologyIndex(-1));
+  for (Index q = 0; q < nq; ++q) {
+    const Index a = corners[std::size_t(q)], b = corners[std::size_t(next(q))];
+    Index found = -1;
+    for (Index k = start[std::size_t(b)]; k < start[std::size_t(b + 1)]; ++k) {
+      const Index x = out[std::size_t(k)];
+      if (corners[std::size_t(next(x))] != a) continue;
+      if (found >= 0) throw std::logic_error("charted level: an output edge with three sides");
+      found = x;
+    }
+    o.twin[std::size_t(q)] = TopologyIndex(found);
+  }
+  o.edge.resize(std::size_t(nq));
+  L.output_intervals.clear();
+  Index edges = 0;
+  for (Index q = 0; q < nq; ++q) {
+    const Index tw = o.twin[std::size_t(q)];
+    if (tw >= 0 && tw < q) {
+      o.edge[std::size_t(q)] = o.edge[std::size_t(tw)];
+      if (side[std::size_t(q)] != side[std::size_t(tw)])
+        throw std::logic_error("charted level: an output edge with two intervals");
+      continue;
+    }
+    o.edge[std::size_t(q)] = TopologyIndex(edges++);
+    o.edge_halfedge.push_back(TopologyIndex(q));
+    L.output_intervals.push_back(side[std::size_t(q)]);
+  }
+  o.edge_count = edges;
+  o.valence.assign(std::size_t(nv), 0);
+  for (Index e = 0; e < edges; ++e) {
+    const Index c = o.edge_halfedge[std::size_t(e)];
+    ++o.valence[std::size_t(o.from[std::size_t(c)])];
+    ++o.valence[std::size_t(o.from[std::size_t(next(c))])];
+  }
+  o.vertex_halfedge.resize(std::size_t(nv));
+  for (Index v = 0; v < nv; ++v)
+    o.vertex_halfedge[std::size_t(v)] =
+        TopologyIndex(start[std::size_t(v)] < start[std::size_t(v + 1)] ? out[std::size_t(start[std::size_t(v)])] : -1);
+}
+
+// Which refined point p is, in the input's words.
+std::string point_name(const PolyTopology& t, Index p) {
+  const Index nV = t.vertex_count, nE = t.edge_count;
+  switch (per_face::point_type(t, p)) {
+    case 0: return "the point of vertex " + std::to_string(p);
+    case 1: return "the new point on " + edge_name(t, p - nV);
+    default: return "the new point in face " + std::to_string(p - nV - nE);
+  }
+}
+
+// The base quad of refined point p (its chart's cell (0, 0)), and whether p is new along u, v.
+void base_of(const PolyTopology& t, Index p, Index& hb, int& nu, int& nv) {
+  const Index nV = t.vertex_count, nE = t.edge_count;
+  const int tp = per_face::point_type(t, p);
+  nu = nv = 0;
+  if (tp == 0) {
+    hb = t.vertex_halfedge[p];
+  } else if (tp == 1) {
+    hb = t.edge_halfedge[p - nV];
+    nu = 1;
+  } else {
+    hb = t.first_halfedge(p - nV - nE);
+    nu = nv = 1;
+  }
+}
+
+// The rows of one part of the refined points, from regular patches; the others left to the
+// planner (on the calling thread, which alone calls the rule).
+struct Part {
+  std::vector<Index> terms;     // per point with an output row: its terms here, or -1 (planner)
+  std::vector<Index> deferred;  // the points left to the planner, in order
+  std::vector<Index> source;
+  std::vector<double> weight;
+  Index failed = -1;  // the point whose row threw `error` (the part stops there)
+  std::exception_ptr error;
+};
+
+}  // namespace
+
+Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& rule, int threads) {
   const bool open = has_boundary(t);
   if (d % 2 == 0)
     throw InputError("degree " + std::to_string(d) + (open ? " on a mesh with boundary" : " with zero intervals") +
@@ -558,19 +757,21 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
   if (d < 1 || d > kMaxDegree)
     throw InputError("degree " + std::to_string(d) + " is out of range (1 .. " +
                      std::to_string(kMaxDegree) + ")");
-  const std::vector<char> bnd = boundary_vertices(t);
+  const Input in(t, knots, d);
+  const std::vector<char>& bnd = in.bnd;
   for (Index v = 0; v < t.vertex_count; ++v)
     if (bnd[std::size_t(v)] && t.valence[v] > 3)
-      throw InputError("vertex " + std::to_string(v) + " is on the boundary with " +
-                       std::to_string(t.valence[v]) +
-                       " edges (extraordinary): extraordinary vertices on a boundary are not "
-                       "covered by the published rules (see docs/quad-meshes.md)");
+      throw MeshElementError(MeshElementError::Element::vertex, int(v),
+                             "vertex " + std::to_string(v) + " is on the boundary with " +
+                                 std::to_string(t.valence[v]) +
+                                 " edges (extraordinary): extraordinary vertices on a boundary are not "
+                                 "covered by the published rules (see docs/quad-meshes.md)");
   check_rule(t, d, rule, &bnd);
-  const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count();
+  const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), N = nV + nE + nF;
   const auto& iv = knots.interval;
   // Output vertices: old vertices, split edges, faces split both ways.
-  std::vector<int> out_of(std::size_t(nV + nE + nF), -1);
-  int count = 0;
+  std::vector<Index> out_of(std::size_t(N), -1);
+  Index count = 0;
   for (Index v = 0; v < nV; ++v) out_of[std::size_t(v)] = count++;
   for (Index e = 0; e < nE; ++e)
     if (iv[std::size_t(e)] > 0) out_of[std::size_t(nV + e)] = count++;
@@ -579,117 +780,222 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
     bool all = true;
     for (Index k = 0; k < n; ++k) all = all && iv[std::size_t(t.edge[h0 + k])] > 0;
     if (n != 4 && !all)
-      throw InputError("face " + std::to_string(f) + " has " + std::to_string(n) +
-                       " sides and a zero interval: a face that is not a quad needs uniform knots");
+      throw MeshElementError(MeshElementError::Element::face, int(f),
+                             "face " + std::to_string(f) + " has " + std::to_string(n) +
+                                 " sides and a zero interval: a face that is not a quad needs uniform knots");
     if (n != 4 || (iv[std::size_t(t.edge[h0])] > 0 && iv[std::size_t(t.edge[h0 + 1])] > 0))
       out_of[std::size_t(nV + nE + f)] = count++;
   }
-  Level L;
+  // The output quads, each with the intervals of its sides.
+  std::vector<Index> corners;
+  std::vector<double> side;
+  corners.reserve(std::size_t(4 * t.halfedge_count()));
+  side.reserve(std::size_t(4 * t.halfedge_count()));
   auto E = [&](Index h) { return out_of[std::size_t(nV + t.edge[h])]; };
-  auto side = [&](int a, int b, double h) {
-    auto [it, fresh] = L.interval.emplace(std::pair<int, int>(std::min(a, b), std::max(a, b)), h);
-    if (!fresh && it->second != h)
-      throw std::logic_error("charted level: an output edge with two intervals");
-  };
-  auto add_face = [&](std::vector<int> f, std::vector<double> h) {
-    for (std::size_t k = 0; k < f.size(); ++k) side(f[k], f[(k + 1) % f.size()], h[k]);
-    L.faces.push_back(std::move(f));
+  auto add_face = [&](std::array<Index, 4> c, std::array<double, 4> h) {
+    corners.insert(corners.end(), c.begin(), c.end());
+    side.insert(side.end(), h.begin(), h.end());
   };
   auto I = [&](Index h) { return iv[std::size_t(t.edge[h])]; };
   for (Index f = 0; f < nF; ++f) {
     const Index h0 = t.first_halfedge(f), n = t.face_size(f);
-    const int F = out_of[std::size_t(nV + nE + f)];
+    const Index F = out_of[std::size_t(nV + nE + f)];
     if (F >= 0) {
       for (Index k = 0; k < n; ++k) {
         const Index h = h0 + k, p = t.prev(h);
-        add_face({int(t.from[h]), E(h), F, E(p)},
+        add_face({t.from[h], E(h), F, E(p)},
                  {knots.near(t, h), knots.far(t, p), knots.far(t, t.prev(p)), knots.far(t, p)});
       }
       continue;
     }
     const bool split0 = I(h0) > 0, split1 = I(h0 + 1) > 0;
     if (!split0 && !split1) {
-      add_face({int(t.from[h0]), int(t.from[h0 + 1]), int(t.from[h0 + 2]), int(t.from[h0 + 3])},
-               {I(h0), I(h0 + 1), I(h0 + 2), I(h0 + 3)});
+      add_face({t.from[h0], t.from[h0 + 1], t.from[h0 + 2], t.from[h0 + 3]}, {I(h0), I(h0 + 1), I(h0 + 2), I(h0 + 3)});
       continue;
     }
     // Split across one direction only: halfedges a and c get points, b and e are zero.
     const Index a = split0 ? h0 : h0 + 1, b = t.next(a), c = t.next(b), e = t.next(c);
-    add_face({int(t.from[a]), E(a), E(c), int(t.from[e])}, {knots.near(t, a), 0.0, knots.far(t, c), I(e)});
-    add_face({E(a), int(t.from[b]), int(t.from[c]), E(c)}, {knots.far(t, a), I(b), knots.near(t, c), 0.0});
+    add_face({t.from[a], E(a), E(c), t.from[e]}, {knots.near(t, a), 0.0, knots.far(t, c), I(e)});
+    add_face({E(a), t.from[b], t.from[c], E(c)}, {knots.far(t, a), I(b), knots.near(t, c), 0.0});
   }
+  Level L;
+  output_topology(count, corners, side, L);
+  corners = {};
+  side = {};
 
-  // Rows: a regular patch where there is one, else the per-face planner.
-  Charter charter(t, knots, d);
-  Planner planner(t, knots, d, rule);
+  // Rows: a regular patch where there is one (split among the threads), else the per-face
+  // planner. Each row is a function of its point alone, so the parts give the same rows as one.
+  const int parts = N < 4096 ? 1 : std::max(1, threads);
+  std::vector<Part> part(static_cast<std::size_t>(parts));
+  for_parts(parts, N, [&](int k, Index begin, Index end) {
+    Part& P = part[std::size_t(k)];
+    Charter charter(in);
+    Row row;
+    Irregular irregular;
+    for (Index p = begin; p < end; ++p) {
+      if (out_of[std::size_t(p)] < 0) continue;
+      Index hb;
+      int nu, nv;
+      base_of(t, p, hb, nu, nv);
+      bool regular = false;
+      try {
+        regular = charter.row(hb, nu, nv, row, irregular);
+      } catch (...) {
+        P.failed = p;
+        P.error = std::current_exception();
+        return;
+      }
+      if (!regular) {
+        P.terms.push_back(-1);
+        P.deferred.push_back(p);
+        continue;
+      }
+      Index n = 0;
+      for (const auto& [src, w] : row) {
+        if (w == 0) continue;
+        P.source.push_back(src);
+        P.weight.push_back(w);
+        ++n;
+      }
+      P.terms.push_back(n);
+    }
+  });
+  // The first point whose row threw, and the planner's rows of the points before it, in order:
+  // the same refusal as one pass over the points in order.
+  Index stop = N;
+  std::exception_ptr first;
+  for (const Part& P : part)
+    if (P.error) {
+      stop = P.failed;
+      first = P.error;
+      break;
+    }
+  std::unique_ptr<Planner> planner;
+  std::vector<const Row*> late;
+  for (const Part& P : part)
+    for (const Index p : P.deferred) {
+      if (p >= stop) break;
+      if (!planner) planner = std::make_unique<Planner>(t, knots, d, rule);
+      const Row* r = nullptr;
+      std::string why;
+      if (planner->composed(p, planner->stages() - 1, r, why)) {
+        late.push_back(r);
+        continue;
+      }
+      // Refused: named by the irregular element nearest to the point's patch, else by what
+      // made the patch irregular.
+      Index hb;
+      int nu, nv;
+      base_of(t, p, hb, nu, nv);
+      Irregular irregular;
+      Row scratch;
+      Charter(in).row(hb, nu, nv, scratch, irregular);
+      const Irregular named = nearest_irregular(t, t.from[hb], 2 * d + 4);
+      if (named.index >= 0) irregular = named;
+      // A zero strip that reaches the boundary is one of its clamped strips.
+      bool zero = planner->zero_edge >= 0;
+      if (zero && open) {
+        const Strips strips = find_strips(t);
+        zero = !band_strips(t, strips, (d - 1) / 2)[std::size_t(strips.of_edge[std::size_t(planner->zero_edge)])];
+      }
+      throw MeshElementError(irregular.element, int(irregular.index),
+                             irregular.text + " is too close to " +
+                                 (zero ? "a zero interval (multiple knot)" : "the boundary") + " for degree " +
+                                 std::to_string(d) + " (" + point_name(t, p) +
+                                 " needs the per-face rules there, and " + why +
+                                 "): extraordinary vertices and faces that are not quads must lie farther "
+                                 "from the boundary and from zero intervals than the degree's stencils "
+                                 "reach, see docs/quad-meshes.md");
+    }
+  if (first) std::rethrow_exception(first);
+
   Stage& st = L.stage;
   st.name = "charted";
   st.input_size = nV;
-  st.row_start.assign(1, 0);
-  std::vector<std::pair<Index, int>> order;  // (refined point, output index)
-  for (Index p = 0; p < nV + nE + nF; ++p)
-    if (out_of[std::size_t(p)] >= 0) order.push_back({p, out_of[std::size_t(p)]});
-  std::sort(order.begin(), order.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
-  Row row;
-  for (const auto& [p, o] : order) {
-    (void)o;
-    const int tp = per_face::point_type(t, p);
-    Index hb;
-    int nu = 0, nv = 0;
-    if (tp == 0) {
-      hb = t.vertex_halfedge[p];
-    } else if (tp == 1) {
-      hb = t.edge_halfedge[p - nV];
-      nu = 1;
-    } else {
-      hb = t.first_halfedge(p - nV - nE);
-      nu = nv = 1;
-    }
-    std::string irregular;
-    const Row* r = &row;
-    if (!charter.row(hb, nu, nv, row, irregular)) {
-      std::string why;
-      if (!planner.composed(p, planner.stages() - 1, r, why)) {
-        const Index base = t.from[hb];
-        const std::string named = nearest_irregular(t, base, 2 * d + 4);
-        if (!named.empty()) irregular = named;
-        // A zero strip that reaches the boundary is one of its clamped strips.
-        bool zero = planner.zero_edge >= 0;
-        if (zero && open) {
-          const Strips strips = find_strips(t);
-          zero = !band_strips(t, strips, (d - 1) / 2)[std::size_t(strips.of_edge[std::size_t(planner.zero_edge)])];
+  std::size_t terms = 0;
+  for (const Part& P : part) terms += P.source.size();
+  for (const Row* r : late) terms += r->size();
+  st.row_start.reserve(std::size_t(count + 1));
+  st.source.reserve(terms);
+  st.weight.reserve(terms);
+  std::size_t next_late = 0;
+  for (Part& P : part) {
+    std::size_t at = 0;
+    for (const Index n : P.terms) {
+      if (n >= 0) {
+        st.source.insert(st.source.end(), P.source.begin() + std::ptrdiff_t(at), P.source.begin() + std::ptrdiff_t(at) + n);
+        st.weight.insert(st.weight.end(), P.weight.begin() + std::ptrdiff_t(at), P.weight.begin() + std::ptrdiff_t(at) + n);
+        at += std::size_t(n);
+      } else {
+        for (const auto& [src, w] : *late[next_late++]) {
+          if (w == 0) continue;
+          st.source.push_back(src);
+          st.weight.push_back(w);
         }
-        throw InputError(irregular + " is too close to " +
-                         (zero ? "a zero interval (multiple knot)" : "the boundary") + " for degree " +
-                         std::to_string(d) + " (refined point " + std::to_string(p) +
-                         " needs the per-face rules there, and " + why + "): extraordinary vertices and faces "
-                         "that are not quads must lie farther from the boundary and from zero "
-                         "intervals than the degree's stencils reach, see docs/quad-meshes.md");
       }
+      st.row_start.push_back(Index(st.source.size()));
     }
-    for (const auto& [src, w] : *r) {
-      if (w == 0) continue;
-      st.source.push_back(src);
-      st.weight.push_back(w);
-    }
-    st.row_start.push_back(Index(st.source.size()));
+    P = Part{};
   }
   return L;
 }
 
-std::vector<double> output_intervals(const Level& level, const PolyTopology& out) {
-  std::vector<double> iv(std::size_t(out.edge_count));
-  for (Index e = 0; e < out.edge_count; ++e) {
-    const Index h = out.edge_halfedge[e];
-    const int a = int(out.from[h]), b = int(out.to(h));
-    const std::pair<int, int> key(std::min(a, b), std::max(a, b));
-    auto it = level.interval.find(key);
-    if (it == level.interval.end())
-      throw std::logic_error("charted level: output edge " + std::to_string(key.first) + " - " +
-                             std::to_string(key.second) + " has no interval");
-    iv[std::size_t(e)] = it->second;
+Mesh mesh_of(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
+  const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
+  if (!t.all_quads()) throw std::logic_error("charted::mesh_of: quads only");
+  if (Index(points.size()) != nV) throw std::logic_error("charted::mesh_of: one point per vertex is needed");
+  if (2 * nE + nV + nF > Index(std::numeric_limits<int>::max()))
+    throw InputError("the refined mesh (" + std::to_string(nF) + " faces) is too large for OpenMesh's 32-bit handles");
+  using HH = Mesh::HalfedgeHandle;
+  using VH = Mesh::VertexHandle;
+  Mesh m;
+  size_fresh_mesh(m, std::size_t(nV), std::size_t(nE), std::size_t(nF));
+  // OpenMesh halfedge 2 e is edge e's canonical halfedge, 2 e + 1 the other (a boundary
+  // halfedge when the edge has one face).
+  auto om = [&](Index h) { return HH(int(2 * t.edge[h] + (t.edge_halfedge[t.edge[h]] == h ? 0 : 1))); };
+  for (Index e = 0; e < nE; ++e) {
+    const Index c = t.edge_halfedge[e];
+    m.set_vertex_handle(HH(int(2 * e)), VH(int(t.to(c))));
+    m.set_vertex_handle(HH(int(2 * e + 1)), VH(int(t.from[c])));
   }
-  return iv;
+  // The boundary halfedge out of each boundary vertex (one: the vertices are manifold).
+  std::vector<int> boundary_out(std::size_t(nV), -1);
+  for (Index h = 0; h < nH; ++h) {
+    if (t.twin[h] >= 0) continue;
+    int& b = boundary_out[std::size_t(t.to(h))];
+    if (b >= 0) throw std::logic_error("charted::mesh_of: a vertex with two boundary gaps");
+    b = om(h).idx() ^ 1;
+  }
+  for (Index f = 0; f < nF; ++f) {
+    const auto fh = Mesh::FaceHandle(int(f));
+    for (Index k = 0; k < 4; ++k) {
+      const Index h = 4 * f + k;
+      m.set_face_handle(om(h), fh);
+      m.set_next_halfedge_handle(om(h), om(t.next(h)));  // sets the prev link too
+    }
+    // As add_face does: the face's halfedge ends at its first corner, where fv_range starts.
+    m.set_halfedge_handle(fh, om(4 * f + 3));
+  }
+  for (Index h = 0; h < nH; ++h) {
+    if (t.twin[h] >= 0) continue;
+    // Along the boundary: from to(h) to from(h), then on out of from(h).
+    const int b = om(h).idx() ^ 1;
+    m.set_face_handle(HH(b), Mesh::FaceHandle());
+    m.set_next_halfedge_handle(HH(b), HH(boundary_out[std::size_t(t.from[h])]));
+  }
+  // A boundary vertex's halfedge is its boundary one, as OpenMesh keeps it.
+  for (Index v = 0; v < nV; ++v) {
+    const Index b = boundary_out[std::size_t(v)];
+    if (b >= 0)
+      m.set_halfedge_handle(VH(int(v)), HH(int(b)));
+    else if (t.vertex_halfedge[v] >= 0)
+      m.set_halfedge_handle(VH(int(v)), om(t.vertex_halfedge[v]));
+  }
+  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+  double* xyz = m.property(m.points_pph()).data_vector().data()->data();
+  for (std::size_t v = 0; v < points.size(); ++v)
+    for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = points[v][k];
+  return m;
 }
 
 }  // namespace nurbsub::charted

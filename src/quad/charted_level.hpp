@@ -6,11 +6,15 @@
 // the grid path computes them); the points near an extraordinary vertex or a face that is not
 // a quad get the per-face rows of the closed planner (point_rules.hpp), which must not reach
 // the boundary or a zero interval (else the level is refused, naming the vertex or face).
-#include <map>
+#include <algorithm>
+#include <array>
+#include <system_error>
+#include <thread>
 #include <utility>
 #include <vector>
 
 #include "nurbsub/kernel/stage.hpp"
+#include "nurbsub/mesh/mesh_types.hpp"
 #include "nurbsub/quad/ev_rule.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "nurbsub/quad/topology.hpp"
@@ -35,20 +39,46 @@ std::vector<double> clamped_intervals(const PolyTopology& t, int degree);
 struct Level {
   // One stage: the level's whole rows, from the input's vertices to the output's.
   Stage stage;
-  // The output polygons (quads) over output vertices 0 .. stage.output_size() - 1: the input's
-  // vertices first (same indices), then a point per edge of nonzero interval, then a point per
-  // face split both ways.
-  std::vector<std::vector<int>> faces;
-  // Interval of each output edge, by its two vertices (smaller first).
-  std::map<std::pair<int, int>, double> interval;
+  // The output (quads) over output vertices 0 .. stage.output_size() - 1: the input's vertices
+  // first (same indices), then a point per edge of nonzero interval, then a point per face split
+  // both ways. Numbered as topology_from_mesh numbers the mesh that adding its faces one by one
+  // with add_face makes (edges in order of first use, each face from its first corner).
+  PolyTopology output;
+  std::vector<double> output_intervals;  // per output edge
 };
 
 // Plans one level. Throws InputError for even degree with boundary, a boundary vertex of
 // valence above 3, an extraordinary vertex or non-quad face closer to the boundary (or to a
-// zero interval) than the degree's stencils reach, and what the rule refuses.
-Level plan(const PolyTopology& t, const EdgeKnots& knots, int degree, const EvRule& rule);
+// zero interval) than the degree's stencils reach, and what the rule refuses. The rows of the
+// regular patches are split among `threads` threads (the rule is only called from the calling
+// thread); the result does not depend on their number.
+Level plan(const PolyTopology& t, const EdgeKnots& knots, int degree, const EvRule& rule,
+           int threads = 1);
 
-// The output intervals in the edge order of `out` (the topology of the output polygons).
-std::vector<double> output_intervals(const Level& level, const PolyTopology& out);
+// An OpenMesh mesh on `t` (a level's output: all quads, with or without boundary) with the given
+// points: vertex v = vertex v, face f = face f listed from its first corner, edge e = edge e
+// with its canonical halfedge as halfedge 0, so topology_from_mesh gives `t` back.
+Mesh mesh_of(const PolyTopology& t, const std::vector<std::array<double, 3>>& points);
+
+// Runs body(part, begin, end) over [0, n) split into `parts` ranges, part 0 on the calling
+// thread, the others on threads of their own (or on the calling thread when one cannot be
+// started). The parts must write disjoint data and not throw.
+template <class F>
+void for_parts(int parts, Index n, const F& body) {
+  parts = std::max(1, parts);
+  std::vector<std::thread> pool;
+  int started = 1;
+  try {
+    for (; started < parts; ++started)
+      pool.emplace_back([&body, n, started, parts] {
+        body(started, n * started / parts, n * (started + 1) / parts);
+      });
+  } catch (const std::system_error&) {
+    // the parts left over run below
+  }
+  body(0, Index(0), n / parts);
+  for (int i = started; i < parts; ++i) body(i, n * i / parts, n * (i + 1) / parts);
+  for (auto& th : pool) th.join();
+}
 
 }  // namespace nurbsub::charted

@@ -413,10 +413,8 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
     charted::Level cl = charted::plan(t, knots, d, rule);
     QuadLevel L;
     L.degree = d;
-    const std::vector<std::array<double, 3>> origin(std::size_t(cl.stage.output_size()),
-                                                     std::array<double, 3>{0, 0, 0});
-    L.output = topology_from_mesh(mesh_from_polygons(origin, cl.faces));
-    L.output_intervals = charted::output_intervals(cl, L.output);
+    L.output = std::move(cl.output);
+    L.output_intervals = std::move(cl.output_intervals);
     L.stages.push_back(std::move(cl.stage));
     return L;
   }
@@ -479,47 +477,59 @@ std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels, double r
   return pts;
 }
 
-// `levels` (at least 1) charted levels (a boundary or zero intervals), each written to a mesh
-// whose topology and intervals the next level reads.
+// `levels` (at least 1) charted levels (a boundary or zero intervals), each planned from the
+// last one's output topology and intervals; the last written to a mesh.
 template <class P>
 Mesh subdivide_charted(Prepared& pr, std::vector<P> pts, const QuadOptions& opt) {
   for (int l = 0;; ++l) {
-    charted::Level cl = charted::plan(pr.topology, pr.knots, pr.degree, *pr.rule);
+    charted::Level cl;
+    try {
+      cl = charted::plan(pr.topology, pr.knots, pr.degree, *pr.rule, opt.threads);
+    } catch (const MeshElementError& e) {
+      if (l == 0) throw;
+      // Elements of a refined mesh: no line of the input names them.
+      throw InputError("level " + std::to_string(l + 1) + ", on the input refined " + std::to_string(l) +
+                       (l == 1 ? " time: " : " times: ") + e.what());
+    }
     const Stage& st = cl.stage;
-    // Sums in extended precision: a row here is a whole level (up to (d + 2)^2 terms).
+    // Sums in extended precision: a row here is a whole level (up to (d + 2)^2 terms). Rows
+    // split among the threads, each written once.
     constexpr std::size_t D = std::tuple_size_v<P>;
     std::vector<P> next(std::size_t(st.output_size()));
-    for (Index r = 0; r < st.output_size(); ++r) {
-      std::array<long double, D> acc{};
-      const auto src = st.sources(r);
-      const auto w = st.weights(r);
-      for (std::size_t j = 0; j < src.size(); ++j)
-        for (std::size_t c = 0; c < D; ++c)
-          acc[c] += static_cast<long double>(w[j]) * pts[std::size_t(src[j])][c];
-      for (std::size_t c = 0; c < D; ++c) next[std::size_t(r)][c] = double(acc[c]);
-    }
-    pts = std::move(next);
-    std::vector<std::array<double, 3>> xyz(pts.size());
-    std::vector<double> weights;
-    for (std::size_t v = 0; v < pts.size(); ++v) {
-      if constexpr (std::tuple_size_v<P> == 3) {
-        xyz[v] = pts[v];
-      } else {
-        for (std::size_t k = 0; k < 3; ++k) xyz[v][k] = pts[v][k] / pts[v][3];
-        weights.push_back(pts[v][3]);
+    const int parts = st.output_size() < 65536 ? 1 : std::max(1, opt.threads);
+    charted::for_parts(parts, st.output_size(), [&](int, Index begin, Index end) {
+      for (Index r = begin; r < end; ++r) {
+        std::array<long double, D> acc{};
+        const auto src = st.sources(r);
+        const auto w = st.weights(r);
+        for (std::size_t j = 0; j < src.size(); ++j)
+          for (std::size_t c = 0; c < D; ++c)
+            acc[c] += static_cast<long double>(w[j]) * pts[std::size_t(src[j])][c];
+        for (std::size_t c = 0; c < D; ++c) next[std::size_t(r)][c] = double(acc[c]);
       }
-    }
-    Mesh res = mesh_from_polygons(xyz, cl.faces);
-    PolyTopology t = topology_from_mesh(res);
-    std::vector<double> iv = charted::output_intervals(cl, t);
+    });
+    pts = std::move(next);
     if (l + 1 >= opt.levels) {
-      set_edge_intervals(res, iv);
+      cl.stage = Stage{};
+      std::vector<std::array<double, 3>> xyz(pts.size());
+      std::vector<double> weights;
+      for (std::size_t v = 0; v < pts.size(); ++v) {
+        if constexpr (std::tuple_size_v<P> == 3) {
+          xyz[v] = pts[v];
+        } else {
+          for (std::size_t k = 0; k < 3; ++k) xyz[v][k] = pts[v][k] / pts[v][3];
+          weights.push_back(pts[v][3]);
+        }
+      }
+      pts = {};
+      Mesh res = charted::mesh_of(cl.output, xyz);
+      set_edge_intervals(res, cl.output_intervals);  // mesh_of keeps the edge numbering
       set_degree(res, pr.degree);
       if (!weights.empty()) set_weights(res, weights);
       return res;
     }
-    pr.knots = next_knots(t, std::move(iv), opt.ratio);
-    pr.topology = std::move(t);
+    pr.knots = next_knots(cl.output, std::move(cl.output_intervals), opt.ratio);
+    pr.topology = std::move(cl.output);
   }
 }
 
