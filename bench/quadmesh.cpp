@@ -51,6 +51,32 @@ Mesh cube_mesh(int levels) {
   return m;
 }
 
+// The spinning top of data/make-quad-meshes.py: 2n vertices around, `rings` rings, a pole of
+// valence n at each end (the cap rings alternate valence 3 and 4); without its bottom cap and
+// pole (`open`), the cup: ring 0 is the boundary.
+Mesh top_mesh(int n, int rings, bool open) {
+  const int k = 2 * n;
+  std::vector<P3> p;
+  for (int r = 0; r < rings; ++r)
+    for (int i = 0; i < k; ++i) {
+      const double a = 2 * 3.141592653589793 * i / k;
+      p.push_back({std::cos(a), std::sin(a), r - 0.5 * (rings - 1)});
+    }
+  auto id = [k](int r, int i) { return r * k + i % k; };
+  std::vector<std::vector<int>> f;
+  for (int r = 0; r + 1 < rings; ++r)
+    for (int i = 0; i < k; ++i) f.push_back({id(r, i), id(r, i + 1), id(r + 1, i + 1), id(r + 1, i)});
+  const int bottom = int(p.size());
+  if (!open) p.push_back({0, 0, -0.5 * (rings - 1) - 0.8});
+  const int top = int(p.size());
+  p.push_back({0, 0, 0.5 * (rings - 1) + 0.8});
+  for (int i = 0; i < n; ++i) {
+    if (!open) f.push_back({bottom, id(0, 2 * i + 2), id(0, 2 * i + 1), id(0, 2 * i)});
+    f.push_back({top, id(rings - 1, 2 * i), id(rings - 1, 2 * i + 1), id(rings - 1, 2 * i + 2)});
+  }
+  return mesh_from_polygons(p, f);
+}
+
 std::vector<P3> points_of(const Mesh& m) {
   std::vector<P3> out;
   out.reserve(m.n_vertices());
@@ -234,6 +260,34 @@ void job_quadmesh(Runner& r, int cube_levels, Index torus_n, int threads) {
       check("opensubdiv", pts);
     }
   }
+  {  // A mesh with boundary (the charted level) against a closed one of the same size (the
+     // planned level), per output point: a cup and a spinning top.
+    const int n = cube_levels <= 2 ? 10 : 100, rings = cube_levels <= 2 ? 30 : 500;
+    const Mesh cup = top_mesh(n, rings, true), top = top_mesh(n, rings, false);
+    std::unique_ptr<Mesh> a, b;
+    Record rc = quad_record("nurbsub", 3, cup, 0);
+    rc.variant = "charted (cup)";
+    rc.note = "subdivide_quad_mesh on a cup of " + std::to_string(cup.n_faces()) + " quads (boundary, clamped strip), rule catmull-clark";
+    Record& timed = r.time(rc, trials, [&] { a.reset(new Mesh(subdivide_quad_mesh(cup, {}))); });
+    if (a) {  // zero strips are not split: fewer output points than the closed mesh's formula
+      timed.out_points = std::int64_t(a->n_vertices());
+      timed.out_bytes = timed.out_points * 24;
+    }
+    rc = timed;
+    Record rt = quad_record("nurbsub", 3, top, top.n_vertices() + top.n_edges() + top.n_faces());
+    rt.variant = "planned (top)";
+    rt.note = "subdivide_quad_mesh on a closed spinning top of " + std::to_string(top.n_faces()) + " quads";
+    r.time(rt, trials, [&] { b.reset(new Mesh(subdivide_quad_mesh(top, {}))); }, [&] { b.reset(); });
+    b.reset();
+    if (threads > 1) {
+      Record rp = rc;
+      rp.variant = "charted (cup), " + std::to_string(threads) + " threads";
+      rp.threads = threads;
+      rp.note = "the same, QuadOptions::threads = " + std::to_string(threads);
+      r.time(rp, trials, [&] { b.reset(new Mesh(subdivide_quad_mesh(cup, {.levels = 1, .degree = 0, .ev_rule = nullptr, .ratio = 0.5, .threads = threads}))); });
+      if (r.checking() && a && b && points_of(*b) != points_of(*a)) r.fail("quadmesh: threads change the charted level's result");
+    }
+  }
   {  // A grid through both paths.
     const Mesh g = surface_to_mesh(uniform_torus(torus_n));
     std::unique_ptr<Mesh> a, b;
@@ -296,12 +350,24 @@ void report_quadmesh(std::ostream& o, const std::vector<Record>& rs) {
       o << buf;
     }
   for (const Record& x : rs)
-    if (x.case_name == "quadmesh" && x.impl == "nurbsub" && x.threads > 1)
+    if (x.case_name == "quadmesh" && x.impl == "nurbsub" && x.threads > 1 && x.variant.rfind("charted", 0) != 0)
       for (const char* peer : {"openmesh-cc", "cgal-cc", "opensubdiv"})
         if (const Record* p = get(peer, "", 3)) {
           std::snprintf(buf, sizeof buf, "- with %d threads, against %s (single-threaded): %.2fx\n", x.threads, peer, p->median_s / x.median_s);
           o << buf;
         }
+  const Record* cc = get("nurbsub", "charted (cup)", 3);
+  const Record* ct = get("nurbsub", "planned (top)", 3);
+  if (cc && ct) {
+    const double ratio = (cc->median_s / double(cc->out_points)) / (ct->median_s / double(ct->out_points));
+    std::snprintf(buf, sizeof buf, "- a mesh with boundary (charted level) at most 3x a closed mesh per output point: %.2fx (%s)\n", ratio, ratio <= 3 ? "met" : "missed");
+    o << buf;
+    for (const Record& x : rs)
+      if (x.case_name == "quadmesh" && x.threads > 1 && x.variant.rfind("charted", 0) == 0) {
+        std::snprintf(buf, sizeof buf, "- the charted level with %d threads: %.2fx its single-threaded time\n", x.threads, cc->median_s / x.median_s);
+        o << buf;
+      }
+  }
   const Record* gp = get("grid path", "torus", 3);
   const Record* qp = get("nurbsub", "torus", 3);
   if (gp && qp) {

@@ -5,6 +5,8 @@
 #include "charted_level.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <exception>
 #include <limits>
 #include <map>
@@ -397,7 +399,20 @@ class Charter {
   Chart chart_;
   mutable std::vector<Index> col_, below_;  // build()'s scratch
   std::vector<double> edges_, ratios_, iu_, ru_, iv_, rv_, key_;
-  std::map<std::vector<double>, std::vector<std::pair<Index, double>>> memo_;
+  // Keys hashed by their bits (0 for both zeros, which compare equal).
+  struct KeyHash {
+    std::size_t operator()(const std::vector<double>& key) const {
+      std::uint64_t h = 1469598103934665603ull;
+      for (const double x : key) {
+        const std::uint64_t b = x == 0 ? 0 : std::bit_cast<std::uint64_t>(x);
+        h = (h ^ b) * 1099511628211ull;
+        h ^= h >> 29;
+      }
+      return std::size_t(h);
+    }
+  };
+  // Node-based: the rows handed out stay where they are as others are added.
+  std::unordered_map<std::vector<double>, std::vector<std::pair<Index, double>>, KeyHash> memo_;
 };
 
 // The closed planner's rows (point_rules.hpp) composed over the level's stages, for points whose

@@ -2,12 +2,13 @@
 # is linked with a replay driver and ctest runs it over its seed corpus and regression inputs.
 set(fuzz_kernel_libs nurbsub_kernel)
 set(fuzz_json_model_libs nurbsub_formats)
+set(fuzz_charted_level_libs nurbsub_quad)
 set(fuzz_obj_freeform_libs nurbsub_formats)
 set(fuzz_obj_mesh_libs nurbsub_formats)
 set(fuzz_off_mesh_libs nurbsub_formats)
 set(fuzz_om_mesh_libs nurbsub_formats)
 set(fuzz_step_libs nurbsub_formats)
-set(fuzz_targets kernel json_model obj_freeform obj_mesh off_mesh om_mesh)
+set(fuzz_targets kernel json_model charted_level obj_freeform obj_mesh off_mesh om_mesh)
 if(NURBSUB_WITH_OCCT)
   list(APPEND fuzz_targets step)  # STEP needs OCCT
 endif()

@@ -4,9 +4,12 @@
 // and the refusals.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <functional>
 #include <map>
 
 #include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/mesh/grid_mesh.hpp"
 #include "nurbsub/mesh/knot_properties.hpp"
 #include "nurbsub/surface/surface.hpp"
 #include "quad_support.hpp"
@@ -270,6 +273,70 @@ Poly cup(int n, int rings, std::uint64_t seed) {
   return c;
 }
 
+using SparseRows = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+
+std::vector<P3> apply_rows(const SparseRows& M, const std::vector<P3>& pts) {
+  std::vector<P3> out(std::size_t(M.rows()), P3{0, 0, 0});
+  for (Index r = 0; r < M.rows(); ++r)
+    for (SparseRows::InnerIterator it(M, r); it; ++it)
+      for (int c = 0; c < 3; ++c) out[std::size_t(r)][std::size_t(c)] += it.value() * pts[std::size_t(it.col())][std::size_t(c)];
+  return out;
+}
+
+// Every row sums to 1 and has no negative weight.
+void expect_convex_rows(const SparseRows& M) {
+  for (Index r = 0; r < M.rows(); ++r) {
+    double sum = 0;
+    for (SparseRows::InnerIterator it(M, r); it; ++it) {
+      EXPECT_GE(it.value(), 0.0) << "row " << r;
+      sum += it.value();
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-14) << "row " << r;
+  }
+}
+
+// The rows of a level of `open` (a mesh with boundary) against those of `closed` (the same mesh
+// closed off beyond its boundary): every closed row whose sources all lie `far` rings or more
+// from the boundary (ring_of: a closed vertex's ring, -1 for vertices the open mesh lacks) has
+// an open row at the same place with the same weights (open_of: a closed vertex's open index).
+// Returns how many rows were compared, and counts those reading `watched` (a closed vertex).
+int expect_local_rows(const Poly& open, const Poly& closed, const QuadOptions& qopt,
+                      const std::function<Index(Index)>& open_of, const std::function<int(Index)>& ring_of,
+                      int far, Index watched, int& reading_watched) {
+  const SparseRows Mo = quad_level_matrix(plan_quad_level(to_mesh(open), qopt));
+  const SparseRows Mc = quad_level_matrix(plan_quad_level(to_mesh(closed), qopt));
+  if (qopt.ev_rule && qopt.ev_rule->name() == "unmodified") expect_convex_rows(Mo);
+  // Output points of both levels, matched by position (the points of the two meshes agree).
+  const std::vector<P3> po = apply_rows(Mo, open.points), pc = apply_rows(Mc, closed.points);
+  int compared = 0;
+  reading_watched = 0;
+  for (Index r = 0; r < Mc.rows(); ++r) {
+    bool inside = true;
+    for (SparseRows::InnerIterator it(Mc, r); it; ++it) inside = inside && ring_of(it.col()) >= far;
+    if (!inside) continue;
+    // The open output point at the same place.
+    Index best = -1;
+    double bd = 1e300;
+    for (Index q = 0; q < Mo.rows(); ++q) {
+      const double dd = test::dist(po[std::size_t(q)], pc[std::size_t(r)]);
+      if (dd < bd) {
+        bd = dd;
+        best = q;
+      }
+    }
+    EXPECT_LT(bd, 1e-12) << "closed output point " << r;
+    if (bd >= 1e-12) return compared;
+    std::map<Index, double> a, b;
+    for (SparseRows::InnerIterator it(Mc, r); it; ++it) a[open_of(it.col())] += it.value();
+    for (SparseRows::InnerIterator it(Mo, best); it; ++it) b[it.col()] += it.value();
+    EXPECT_EQ(a.size(), b.size()) << "closed output point " << r;
+    for (const auto& [src, w] : a) EXPECT_NEAR(b[src], w, 1e-15) << "closed output point " << r;
+    ++compared;
+    for (SparseRows::InnerIterator it(Mc, r); it; ++it) reading_watched += it.col() == watched ? 1 : 0;
+  }
+  return compared;
+}
+
 // (b) Extraordinary vertices inside a mesh with boundary: every row sums to 1 and has no
 // negative weight (unmodified rule), and away from the boundary the rows are those of the
 // closed mesh (the rules are local).
@@ -279,66 +346,129 @@ TEST(QuadBoundary, CupRowsAreConvexAndLocal) {
       if (rule->name() == "catmull-clark" && d != 3) continue;
       SCOPED_TRACE("degree " + std::to_string(d) + ", " + rule->name());
       const int n = 5, k = 2 * n, rings = 8 + 3 * d;
-      const Poly closed = test::spinning_top(n, rings, 3);
-      const Poly open = cup(n, rings, 3);
-      const Mesh mo = to_mesh(open);
       QuadOptions qopt;
       qopt.degree = d;
       qopt.ev_rule = rule;
-      const QuadLevel lo = plan_quad_level(mo, qopt);
-      const Mesh mc = to_mesh(closed);
-      const QuadLevel lc = plan_quad_level(mc, qopt);
-      const auto Mo = quad_level_matrix(lo);
-      const auto Mc = quad_level_matrix(lc);
-      if (rule->name() == "unmodified")
-        for (Index r = 0; r < Mo.rows(); ++r) {
-          double sum = 0;
-          for (decltype(Mo)::InnerIterator it(Mo, r); it; ++it) {
-            EXPECT_GE(it.value(), 0.0) << "row " << r;
-            sum += it.value();
-          }
-          EXPECT_NEAR(sum, 1.0, 1e-14) << "row " << r;
-        }
       // Closed vertex -> open vertex (the bottom pole has none), and the ring of each vertex.
       const int bottom = rings * k;
       auto open_of = [&](Index v) -> Index { return v < bottom ? v : v == bottom ? -1 : bottom; };
       auto ring_of = [&](Index v) -> int { return v < bottom ? int(v / k) : v == bottom ? -1 : rings; };
-      // Output points of both levels, matched by position (the points of the two meshes agree).
-      auto apply = [](const Eigen::SparseMatrix<double, Eigen::RowMajor>& M, const std::vector<P3>& pts) {
-        std::vector<P3> out(std::size_t(M.rows()), P3{0, 0, 0});
-        for (Index r = 0; r < M.rows(); ++r)
-          for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(M, r); it; ++it)
-            for (int c = 0; c < 3; ++c) out[std::size_t(r)][std::size_t(c)] += it.value() * pts[std::size_t(it.col())][std::size_t(c)];
-        return out;
-      };
-      const std::vector<P3> po = apply(Mo, open.points), pc = apply(Mc, closed.points);
-      int compared = 0, near_pole = 0;
-      const int far = 2 * d + 2;  // rings from the boundary beyond which the closed rows apply
-      for (Index r = 0; r < Mc.rows(); ++r) {
-        bool inside = true;
-        for (decltype(Mc)::InnerIterator it(Mc, r); it; ++it) inside = inside && ring_of(it.col()) >= far;
-        if (!inside) continue;
-        // The open output point at the same place.
-        Index best = -1;
-        double bd = 1e300;
-        for (Index q = 0; q < Mo.rows(); ++q) {
-          const double dd = test::dist(po[std::size_t(q)], pc[std::size_t(r)]);
-          if (dd < bd) {
-            bd = dd;
-            best = q;
-          }
-        }
-        ASSERT_LT(bd, 1e-12) << "closed output point " << r;
-        std::map<Index, double> a, b;
-        for (decltype(Mc)::InnerIterator it(Mc, r); it; ++it) a[open_of(it.col())] += it.value();
-        for (decltype(Mo)::InnerIterator it(Mo, best); it; ++it) b[it.col()] += it.value();
-        ASSERT_EQ(a.size(), b.size()) << "closed output point " << r;
-        for (const auto& [src, w] : a) EXPECT_NEAR(b[src], w, 1e-15) << "closed output point " << r;
-        ++compared;
-        for (decltype(Mc)::InnerIterator it(Mc, r); it; ++it) near_pole += it.col() == bottom + 1 ? 1 : 0;
-      }
+      int near_pole = 0;
+      const int compared = expect_local_rows(cup(n, rings, 3), test::spinning_top(n, rings, 3), qopt, open_of,
+                                             ring_of, 2 * d + 2, bottom + 1, near_pole);
       EXPECT_GT(compared, 100);
       EXPECT_GT(near_pole, 0);
+    }
+  }
+}
+
+// A tube of k vertices around and `rings` rings (ring 0 the bottom), its top closed by one
+// k-gon (a triangle, a pentagon: a face that is not a quad, its corners of valence 3), and
+// its bottom too if `closed`: vertex r * k + i, the same vertices either way.
+Poly capped_tube(int k, int rings, bool closed, std::uint64_t seed) {
+  Poly m;
+  for (int r = 0; r < rings; ++r)
+    for (int i = 0; i < k; ++i) {
+      const double a = 2 * test::kPi * i / k;
+      m.points.push_back({std::cos(a), std::sin(a), 0.6 * r});
+    }
+  for (int r = 0; r + 1 < rings; ++r)
+    for (int i = 0; i < k; ++i) {
+      const int i1 = (i + 1) % k;
+      m.faces.push_back({r * k + i, r * k + i1, (r + 1) * k + i1, (r + 1) * k + i});
+    }
+  std::vector<int> top, bottom;
+  for (int i = 0; i < k; ++i) {
+    top.push_back((rings - 1) * k + i);
+    bottom.push_back(k - 1 - i);
+  }
+  m.faces.push_back(top);
+  if (closed) m.faces.push_back(bottom);
+  test::jitter(m, seed, 0.15);
+  return m;
+}
+
+// (b') A face that is not a quad inside a mesh with boundary (through the charted level):
+// at degree 1 the plain linear split (vertices kept, edge midpoints, face centroids, computed
+// here); at degree 3 rows that sum to 1 with no negative weight, and away from the boundary
+// the rows of the closed mesh with the same neighbourhood (the tube capped at both ends).
+TEST(QuadBoundary, NonQuadFaceWithBoundary_LinearSplitAndClosedRows) {
+  for (int k : {3, 5}) {
+    SCOPED_TRACE(std::to_string(k) + "-gon");
+    const int rings = 12;
+    const Poly open = capped_tube(k, rings, false, 20 + std::uint64_t(k));
+    {
+      QuadOptions o;
+      o.degree = 1;
+      o.ev_rule = unmodified_rule();
+      const Mesh got = subdivide_quad_mesh(to_mesh(open), o);
+      std::vector<P3> want = open.points;
+      std::map<std::pair<int, int>, int> seen;
+      for (const auto& f : open.faces) {
+        P3 c{0, 0, 0};
+        for (std::size_t j = 0; j < f.size(); ++j) {
+          const int a = f[j], b = f[(j + 1) % f.size()];
+          for (int x = 0; x < 3; ++x) c[std::size_t(x)] += open.points[std::size_t(a)][std::size_t(x)] / double(f.size());
+          if (seen.emplace(std::pair(std::min(a, b), std::max(a, b)), 0).second) {
+            P3 mid;
+            for (int x = 0; x < 3; ++x)
+              mid[std::size_t(x)] = 0.5 * (open.points[std::size_t(a)][std::size_t(x)] + open.points[std::size_t(b)][std::size_t(x)]);
+            want.push_back(mid);
+          }
+        }
+        want.push_back(c);
+      }
+      const double size = bbox_diagonal(open.points);
+      const MatchResult r = match_points(points_of(got), want, 1e-15 * size);
+      EXPECT_TRUE(r.ok) << r.why;
+      std::size_t corners = 0;
+      for (const auto& f : open.faces) corners += f.size();
+      EXPECT_EQ(got.n_faces(), corners);  // a quad per corner
+    }
+    for (const auto& rule : {unmodified_rule(), catmull_clark_rule()}) {
+      SCOPED_TRACE(rule->name());
+      QuadOptions qopt;
+      qopt.degree = 3;
+      qopt.ev_rule = rule;
+      auto same = [](Index v) { return v; };
+      auto ring_of = [&](Index v) { return int(v / k); };
+      int near_cap = 0;
+      const int compared = expect_local_rows(open, capped_tube(k, rings, true, 20 + std::uint64_t(k)), qopt, same,
+                                             ring_of, 6, (rings - 1) * k, near_cap);
+      EXPECT_GT(compared, 10 * k);
+      EXPECT_GT(near_cap, 0);
+    }
+  }
+}
+
+// Symmetry on meshes with boundary: reversing every face's orientation, or starting every face
+// list at another corner, gives the same points (rows are rounded in another order: to 1e-15).
+TEST(QuadBoundary, ReversedAndRotatedFaces_GiveTheSamePoints) {
+  struct Case {
+    std::string name;
+    Poly poly;
+    int degree;
+  };
+  std::vector<Case> cases{{"cup, degree 3", cup(5, 9, 6), 3},
+                          {"cup, degree 5", cup(5, 13, 6), 5},
+                          {"pentagon-capped tube, degree 3", capped_tube(5, 9, false, 7), 3},
+                          {"rectangle, degree 5", grid(14, 13, false, 8), 5}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    QuadOptions o;
+    o.degree = c.degree;
+    const Mesh want = subdivide_quad_mesh(to_mesh(c.poly), o);
+    for (int variant : {0, 1}) {
+      Poly p = c.poly;
+      for (auto& f : p.faces) {
+        if (variant == 0) std::reverse(f.begin(), f.end());
+        else std::rotate(f.begin(), f.begin() + 1 + std::ptrdiff_t(f.size() % 3), f.end());
+      }
+      const Mesh got = subdivide_quad_mesh(to_mesh(p), o);
+      EXPECT_EQ(got.n_faces(), want.n_faces());
+      const double size = bbox_diagonal(c.poly.points);
+      const MatchResult r = match_points(points_of(got), points_of(want), 1e-15 * size);
+      EXPECT_TRUE(r.ok) << (variant == 0 ? "reversed: " : "rotated: ") << r.why;
     }
   }
 }
@@ -457,6 +587,142 @@ TEST(QuadBoundary, ReachOfTheStencils_AsDocumented) {
     const std::string e = error_of([&] { subdivide_quad_mesh(to_mesh(cup(5, edges, 2)), o); });
     EXPECT_TRUE(Has(e, "extraordinary vertex "));
     EXPECT_TRUE(Has(e, "too close to the boundary"));
+  }
+}
+
+}  // namespace
+}  // namespace nurbsub
+
+namespace nurbsub {
+namespace {
+
+// The charted level's rows are split among QuadOptions::threads: the same bits for any number,
+// on a cup (extraordinary vertices: rows from the per-face planner too) and on a rectangle with
+// zero strips and random intervals, over two levels; and the same refusal.
+TEST(QuadBoundary, Threads_GiveTheSameBits) {
+  std::mt19937_64 rng(31);
+  const int nu = 70, nv = 60, d = 3;
+  const std::vector<double> eu = open_edges(nu, d, rng, true), ev = open_edges(nv, d, rng, true);
+  const std::vector<Mesh> meshes{to_mesh(cup(20, 40, 5)), quad_mesh_of(grid(nu, nv, false, 32), nu, nv, eu, ev, d)};
+  for (const Mesh& m : meshes) {
+    QuadOptions o;
+    o.levels = 2;
+    const Mesh want = subdivide_quad_mesh(m, o);
+    ASSERT_GT(want.n_vertices(), 4u * 4096u);  // large enough to be split at the first level
+    for (int threads : {2, 3, 7}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads");
+      o.threads = threads;
+      const Mesh got = subdivide_quad_mesh(m, o);
+      ASSERT_EQ(got.n_vertices(), want.n_vertices());
+      ASSERT_EQ(got.n_faces(), want.n_faces());
+      const std::vector<P3> a = points_of(got), b = points_of(want);
+      EXPECT_TRUE(std::memcmp(a.data(), b.data(), a.size() * sizeof(P3)) == 0);
+      EXPECT_EQ(edge_intervals(got), edge_intervals(want));
+      for (auto f : want.faces()) {
+        std::vector<int> fa, fb;
+        for (auto v : want.fv_range(f)) fa.push_back(v.idx());
+        for (auto v : got.fv_range(Mesh::FaceHandle(f.idx()))) fb.push_back(v.idx());
+        ASSERT_EQ(fa, fb) << "face " << f.idx();
+      }
+    }
+  }
+  // A cup too shallow for degree 5, large enough to be split among threads.
+  QuadOptions o;
+  o.degree = 5;
+  const Mesh shallow = to_mesh(cup(60, 10, 2));
+  const std::string want = error_of([&] { subdivide_quad_mesh(shallow, o); });
+  EXPECT_TRUE(Has(want, "too close to the boundary"));
+  for (int threads : {2, 5}) {
+    o.threads = threads;
+    EXPECT_EQ(error_of([&] { subdivide_quad_mesh(shallow, o); }), want);
+  }
+}
+
+// The level's output topology is numbered as reading the mesh of its faces (mesh_from_polygons,
+// face by face with OpenMesh's add_face) numbers it, and the subdivided mesh (written by the
+// level's own writer) reads back to it, with OpenMesh's boundary links.
+TEST(QuadBoundary, OutputTopology_IsTheMeshOfItsFaces) {
+  std::mt19937_64 rng(41);
+  const int nu = 16, nv = 14, d = 5;
+  const std::vector<double> eu = open_edges(nu, d, rng, true), ev = open_edges(nv, d, rng, true);
+  const std::vector<Mesh> meshes{to_mesh(cup(5, 9, 1)), quad_mesh_of(grid(nu, nv, false, 42), nu, nv, eu, ev, d),
+                                 to_mesh(capped_tube(5, 9, false, 43))};
+  for (const Mesh& m : meshes) {
+    const QuadLevel L = plan_quad_level(m);
+    const PolyTopology& t = L.output;
+    ASSERT_TRUE(t.all_quads());
+    std::vector<std::vector<int>> faces;
+    for (Index f = 0; f < t.face_count(); ++f)
+      faces.push_back({int(t.from[4 * f]), int(t.from[4 * f + 1]), int(t.from[4 * f + 2]), int(t.from[4 * f + 3])});
+    const std::vector<P3> origin(std::size_t(t.vertex_count), P3{0, 0, 0});
+    const Mesh built = subdivide_quad_mesh(m);
+    for (const PolyTopology& u : {topology_from_mesh(mesh_from_polygons(origin, faces)), topology_from_mesh(built)}) {
+      EXPECT_EQ(u.vertex_count, t.vertex_count);
+      EXPECT_EQ(u.edge_count, t.edge_count);
+      EXPECT_TRUE(u.face_start.empty());
+      EXPECT_TRUE(std::equal(u.from.begin(), u.from.end(), t.from.begin(), t.from.end()));
+      EXPECT_TRUE(std::equal(u.twin.begin(), u.twin.end(), t.twin.begin(), t.twin.end()));
+      EXPECT_TRUE(std::equal(u.edge.begin(), u.edge.end(), t.edge.begin(), t.edge.end()));
+      EXPECT_TRUE(std::equal(u.edge_halfedge.begin(), u.edge_halfedge.end(), t.edge_halfedge.begin(), t.edge_halfedge.end()));
+      EXPECT_TRUE(std::equal(u.vertex_halfedge.begin(), u.vertex_halfedge.end(), t.vertex_halfedge.begin(), t.vertex_halfedge.end()));
+      EXPECT_EQ(u.valence, t.valence);
+    }
+    // OpenMesh's own view of the written mesh: boundary vertices hold a boundary halfedge, each
+    // boundary halfedge runs on to the next one, every vertex's ring closes with its valence.
+    std::vector<char> on_boundary(std::size_t(t.vertex_count), 0);
+    for (Index h = 0; h < t.halfedge_count(); ++h)
+      if (t.twin[h] < 0) on_boundary[std::size_t(t.from[h])] = 1;
+    for (auto v : built.vertices()) {
+      EXPECT_EQ(built.is_boundary(v), on_boundary[std::size_t(v.idx())] != 0) << "vertex " << v.idx();
+      std::size_t ring = 0;
+      for (auto w : built.vv_range(v)) ring += w.is_valid() ? 1 : 0;
+      EXPECT_EQ(int(ring), t.valence[std::size_t(v.idx())]) << "vertex " << v.idx();
+    }
+    for (auto h : built.halfedges())
+      if (built.is_boundary(h)) {
+        EXPECT_TRUE(built.is_boundary(built.next_halfedge_handle(h)));
+        EXPECT_EQ(built.to_vertex_handle(h), built.from_vertex_handle(built.next_halfedge_handle(h)));
+        EXPECT_EQ(built.prev_halfedge_handle(built.next_halfedge_handle(h)), h);
+      }
+  }
+}
+
+// Refusals name an element of the input (kept as a MeshElementError, so a file reader can add
+// its line), never a refined point.
+TEST(QuadBoundary, Refusals_NameInputElementsOnly) {
+  Poly c = test::cube(1);
+  c.faces.erase(c.faces.begin());
+  try {
+    subdivide_quad_mesh(to_mesh(c));
+    ADD_FAILURE() << "accepted";
+  } catch (const MeshElementError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.element, MeshElementError::Element::vertex);
+    EXPECT_TRUE(Has(what, "extraordinary vertex " + std::to_string(e.index) + " "));
+    EXPECT_TRUE(what.find("refined point") == std::string::npos) << what;
+    EXPECT_TRUE(Has(what, "the point of vertex ") || Has(what, "the new point on edge ") ||
+                Has(what, "the new point in face "));
+  }
+  // A face that is not a quad too near the boundary: the capped tube, too short for degree 3.
+  try {
+    QuadOptions o;
+    o.ev_rule = unmodified_rule();
+    subdivide_quad_mesh(to_mesh(capped_tube(5, 3, false, 1)), o);
+    ADD_FAILURE() << "accepted";
+  } catch (const MeshElementError& e) {
+    const std::string what = e.what();
+    EXPECT_TRUE(what.find("refined point") == std::string::npos) << what;
+    EXPECT_TRUE(Has(what, "too close to the boundary"));
+  }
+  // A boundary vertex of valence 4.
+  const Poly l{{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0}},
+               {{0, 1, 4, 3}, {1, 2, 5, 4}, {3, 4, 7, 6}}};
+  try {
+    subdivide_quad_mesh(to_mesh(l));
+    ADD_FAILURE() << "accepted";
+  } catch (const MeshElementError& e) {
+    EXPECT_EQ(e.element, MeshElementError::Element::vertex);
+    EXPECT_EQ(e.index, 4);
   }
 }
 
