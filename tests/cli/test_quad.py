@@ -417,6 +417,9 @@ def test_mesh_with_boundary_cup(run, tmp_path):
     p = run("subdivide", DATA / "cup-5.obj", "-o", tmp_path / "c5.obj", "--degree", "5")
     assert p.returncode == INPUT and "extraordinary vertex " in p.stderr
     assert "too close to the boundary" in p.stderr and "cup-5.obj" in p.stderr
+    # Named by the input's elements only, at the vertex's line of the file (vertex 61, line 64).
+    assert "extraordinary vertex 61 " in p.stderr and "cup-5.obj:64:" in p.stderr
+    assert "refined point" not in p.stderr
     assert not (tmp_path / "c5.obj").exists()
 
 
