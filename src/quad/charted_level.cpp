@@ -103,30 +103,46 @@ struct Input {
   Input(const PolyTopology& topology, const EdgeKnots& k, int d)
       : t(topology), knots(k), degree(d), bnd(boundary_vertices(topology)) {
     // clear[v]: every vertex within d + 1 rings of faces around v is inside the mesh, of
-    // valence 4, with quads only around it. Then the patch of any base quad at v (nodes -d ..
-    // d + 1 each way from v) is a regular grid with no boundary: nothing in it needs checking.
-    // Distances to the nearest vertex that is not so, relaxed face by face d + 1 times (each
-    // pass makes one more ring exact; they only ever fall to the true distance).
+    // valence 4, with quads only around it (1); and its edges have the mesh's largest interval,
+    // split at the midpoint (2). Then the patch of any base quad at v (nodes -d .. d + 1 each
+    // way from v) is a regular grid with no boundary: nothing in it needs checking; and with 2
+    // its knots are those of every such patch. Distances to the nearest vertex that is not so,
+    // relaxed face by face d + 1 times (each pass makes one more ring exact; they only ever fall
+    // to the true distance).
     const Index nV = t.vertex_count, nF = t.face_count();
     const int far = d + 2;
-    std::vector<int> dist(std::size_t(nV), far);
+    double h0 = 0;
+    for (const double h : k.interval) h0 = std::max(h0, h);
+    std::vector<std::array<int, 2>> dist(std::size_t(nV), {far, far});
     for (Index v = 0; v < nV; ++v)
-      if (bnd[std::size_t(v)] || t.valence[v] != 4 || t.vertex_halfedge[v] < 0) dist[std::size_t(v)] = 0;
+      if (bnd[std::size_t(v)] || t.valence[v] != 4 || t.vertex_halfedge[v] < 0) dist[std::size_t(v)] = {0, 0};
     for (Index f = 0; f < nF; ++f)
       if (t.face_size(f) != 4)
-        for (Index k2 = 0; k2 < t.face_size(f); ++k2) dist[std::size_t(t.from[t.first_halfedge(f) + k2])] = 0;
+        for (Index k2 = 0; k2 < t.face_size(f); ++k2) dist[std::size_t(t.from[t.first_halfedge(f) + k2])] = {0, 0};
+    for (Index e = 0; e < t.edge_count; ++e) {
+      const Index c = t.edge_halfedge[e];
+      const double len = k.interval[std::size_t(e)];
+      // As directions() reads them: the ratio of the near part along u, of the far one along v.
+      if (len == h0 && k.near(t, c) / len == 0.5 && k.far(t, c) / len == 0.5) continue;
+      dist[std::size_t(t.from[c])][1] = 0;
+      dist[std::size_t(t.to(c))][1] = 0;
+    }
     for (int pass = 0; pass <= d; ++pass)
       for (Index f = 0; f < nF; ++f) {
-        const Index h0 = t.first_halfedge(f), n = t.face_size(f);
-        int low = far;
-        for (Index k2 = 0; k2 < n; ++k2) low = std::min(low, dist[std::size_t(t.from[h0 + k2])]);
+        const Index f0 = t.first_halfedge(f), n = t.face_size(f);
+        std::array<int, 2> low{far, far};
         for (Index k2 = 0; k2 < n; ++k2) {
-          int& x = dist[std::size_t(t.from[h0 + k2])];
-          x = std::min(x, low + 1);
+          const auto& x = dist[std::size_t(t.from[f0 + k2])];
+          low = {std::min(low[0], x[0]), std::min(low[1], x[1])};
+        }
+        for (Index k2 = 0; k2 < n; ++k2) {
+          auto& x = dist[std::size_t(t.from[f0 + k2])];
+          x = {std::min(x[0], low[0] + 1), std::min(x[1], low[1] + 1)};
         }
       }
     clear.resize(std::size_t(nV));
-    for (Index v = 0; v < nV; ++v) clear[std::size_t(v)] = dist[std::size_t(v)] >= far ? 1 : 0;
+    for (Index v = 0; v < nV; ++v)
+      clear[std::size_t(v)] = char(dist[std::size_t(v)][0] < far ? 0 : dist[std::size_t(v)][1] < far ? 1 : 2);
   }
   const PolyTopology& t;
   const EdgeKnots& knots;
@@ -142,6 +158,56 @@ struct Irregular {
   std::string text;
 };
 
+// The row of a point whose patch is regular with the same knots as every such patch
+// (Input::clear 2): the same terms, by node (i, j) of its chart, in the order row() makes them.
+struct Pattern {
+  bool ready = false;
+  Index i_lo = 0, i_hi = -1, j_lo = 0, j_hi = -1;
+  std::vector<std::array<Index, 2>> at;  // node (i, j) of each term
+  std::vector<double> weight;
+
+  void learn(const std::vector<std::pair<Index, double>>& tu, const std::vector<std::pair<Index, double>>& tv,
+             Index i0, Index j0, Index d) {
+    at.clear();
+    weight.clear();
+    i_lo = j_lo = d + 1;
+    i_hi = j_hi = -d - 1;
+    for (const auto& [pu, wu] : tu)
+      for (const auto& [pv, wv] : tv) {
+        const Index i = i0 + pu, j = j0 + pv;
+        at.push_back({i, j});
+        weight.push_back(wu * wv);
+        i_lo = std::min(i_lo, i);
+        i_hi = std::max(i_hi, i);
+        j_lo = std::min(j_lo, j);
+        j_hi = std::max(j_hi, j);
+      }
+    // Nodes of cells -d .. d (node (i, j) the first corner of cell (i, j)), as read below.
+    ready = !at.empty() && i_lo >= -d && i_hi <= d && j_lo >= -d && j_hi <= d;
+  }
+  // The terms at base quad hb: the nodes found by stepping from cell to cell as Chart does.
+  void apply(const PolyTopology& t, Index hb, std::vector<Index>& nodes, Row& out) const {
+    const Index nj = j_hi - j_lo + 1;
+    nodes.resize(std::size_t((i_hi - i_lo + 1) * nj));
+    Index h = hb;
+    for (Index i = 0; i > i_lo; --i) h = down_u(t, h);
+    for (Index i = 0; i < i_lo; ++i) h = up_u(t, h);
+    for (Index i = i_lo; i <= i_hi; ++i) {
+      Index g = h;
+      for (Index j = 0; j > j_lo; --j) g = down_v(t, g);
+      for (Index j = 0; j < j_lo; ++j) g = up_v(t, g);
+      for (Index j = j_lo; j <= j_hi; ++j) {
+        nodes[std::size_t((i - i_lo) * nj + (j - j_lo))] = t.from[g];
+        if (j < j_hi) g = up_v(t, g);
+      }
+      if (i < i_hi) h = up_u(t, h);
+    }
+    out.resize(at.size());
+    for (std::size_t k = 0; k < at.size(); ++k)
+      out[k] = {nodes[std::size_t((at[k][0] - i_lo) * nj + (at[k][1] - j_lo))], weight[k]};
+  }
+};
+
 class Charter {
  public:
   explicit Charter(const Input& in) : in_(in), t_(in.t), k_(in.knots), d_(in.degree), m_((in.degree - 1) / 2) {
@@ -152,7 +218,14 @@ class Charter {
   // False when the patch is not regular; `why` then names the irregular element.
   bool row(Index hb, int new_u, int new_v, Row& out, Irregular& why) {
     Chart& c = chart_;
-    if (in_.clear[std::size_t(t_.from[hb])])
+    const char clear = in_.clear[std::size_t(t_.from[hb])];
+    Pattern& pattern = patterns_[std::size_t(new_u + new_v)];
+    if (clear == 2 && pattern.ready) {
+      pattern.apply(t_, hb, nodes_, out);
+      merge_terms(out);
+      return true;
+    }
+    if (clear)
       cross(hb, c);
     else if (!build(hb, c, why))
       return false;
@@ -173,6 +246,7 @@ class Charter {
     out.clear();
     for (const auto& [pu, wu] : *tu)
       for (const auto& [pv, wv] : *tv) out.push_back({c.node(c.i0 + pu, c.j0 + pv), wu * wv});
+    if (clear == 2) pattern.learn(*tu, *tv, c.i0, c.j0, d_);
     // A patch that wraps around a closed strip meets a vertex twice: one term per vertex.
     merge_terms(out);
     return true;
@@ -397,6 +471,8 @@ class Charter {
   const EdgeKnots& k_;
   int d_, m_;
   Chart chart_;
+  std::array<Pattern, 3> patterns_;  // old point, edge point, face point
+  std::vector<Index> nodes_;
   mutable std::vector<Index> col_, below_;  // build()'s scratch
   std::vector<double> edges_, ratios_, iu_, ru_, iv_, rv_, key_;
   // Keys hashed by their bits (0 for both zeros, which compare equal).
