@@ -825,20 +825,30 @@ void base_of(const PolyTopology& t, Index p, Index& hb, int& nu, int& nv) {
   }
 }
 
-// The rows of one part of the refined points, from regular patches; the others left to the
-// planner (on the calling thread, which alone calls the rule).
+// What one part of the refined points left: the points whose patch is not regular (for the
+// planner, on the calling thread, which alone calls the rule), and the first point whose row
+// threw, if any (the part stops there).
 struct Part {
-  std::vector<Index> terms;     // per point with an output row: its terms here, or -1 (planner)
-  std::vector<Index> deferred;  // the points left to the planner, in order
-  std::vector<Index> source;
-  std::vector<double> weight;
-  Index failed = -1;  // the point whose row threw `error` (the part stops there)
+  std::vector<Index> deferred;
+  Index failed = -1;
   std::exception_ptr error;
 };
 
+// Hands a row to the sink without its zero terms.
+void emit(RowSink& sink, Index r, const Row& row, std::vector<Index>& src, std::vector<double>& w) {
+  src.clear();
+  w.clear();
+  for (const auto& [s, x] : row) {
+    if (x == 0) continue;
+    src.push_back(s);
+    w.push_back(x);
+  }
+  sink.row(r, src, w);
+}
+
 }  // namespace
 
-Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& rule, int threads) {
+Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& rule, RowSink& sink, int threads) {
   const bool open = has_boundary(t);
   if (d % 2 == 0)
     throw InputError("degree " + std::to_string(d) + (open ? " on a mesh with boundary" : " with zero intervals") +
@@ -916,39 +926,32 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
 
   // Rows: a regular patch where there is one (split among the threads), else the per-face
   // planner. Each row is a function of its point alone, so the parts give the same rows as one.
+  sink.begin(count);
   const int parts = N < 4096 ? 1 : std::max(1, threads);
   std::vector<Part> part(static_cast<std::size_t>(parts));
   for_parts(parts, N, [&](int k, Index begin, Index end) {
     Part& P = part[std::size_t(k)];
     Charter charter(in);
     Row row;
+    std::vector<Index> src;
+    std::vector<double> w;
     Irregular irregular;
     for (Index p = begin; p < end; ++p) {
       if (out_of[std::size_t(p)] < 0) continue;
       Index hb;
       int nu, nv;
       base_of(t, p, hb, nu, nv);
-      bool regular = false;
       try {
-        regular = charter.row(hb, nu, nv, row, irregular);
+        if (!charter.row(hb, nu, nv, row, irregular)) {
+          P.deferred.push_back(p);
+          continue;
+        }
+        emit(sink, out_of[std::size_t(p)], row, src, w);
       } catch (...) {
         P.failed = p;
         P.error = std::current_exception();
         return;
       }
-      if (!regular) {
-        P.terms.push_back(-1);
-        P.deferred.push_back(p);
-        continue;
-      }
-      Index n = 0;
-      for (const auto& [src, w] : row) {
-        if (w == 0) continue;
-        P.source.push_back(src);
-        P.weight.push_back(w);
-        ++n;
-      }
-      P.terms.push_back(n);
     }
   });
   // The first point whose row threw, and the planner's rows of the points before it, in order:
@@ -962,7 +965,8 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
       break;
     }
   std::unique_ptr<Planner> planner;
-  std::vector<const Row*> late;
+  std::vector<Index> src;
+  std::vector<double> w;
   for (const Part& P : part)
     for (const Index p : P.deferred) {
       if (p >= stop) break;
@@ -970,7 +974,7 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
       const Row* r = nullptr;
       std::string why;
       if (planner->composed(p, planner->stages() - 1, r, why)) {
-        late.push_back(r);
+        emit(sink, out_of[std::size_t(p)], *r, src, w);
         continue;
       }
       // Refused: named by the irregular element nearest to the point's patch, else by what
@@ -999,34 +1003,30 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
                                  "reach, see docs/quad-meshes.md");
     }
   if (first) std::rethrow_exception(first);
+  return L;
+}
 
-  Stage& st = L.stage;
-  st.name = "charted";
-  st.input_size = nV;
-  std::size_t terms = 0;
-  for (const Part& P : part) terms += P.source.size();
-  for (const Row* r : late) terms += r->size();
-  st.row_start.reserve(std::size_t(count + 1));
-  st.source.reserve(terms);
-  st.weight.reserve(terms);
-  std::size_t next_late = 0;
-  for (Part& P : part) {
-    std::size_t at = 0;
-    for (const Index n : P.terms) {
-      if (n >= 0) {
-        st.source.insert(st.source.end(), P.source.begin() + std::ptrdiff_t(at), P.source.begin() + std::ptrdiff_t(at) + n);
-        st.weight.insert(st.weight.end(), P.weight.begin() + std::ptrdiff_t(at), P.weight.begin() + std::ptrdiff_t(at) + n);
-        at += std::size_t(n);
-      } else {
-        for (const auto& [src, w] : *late[next_late++]) {
-          if (w == 0) continue;
-          st.source.push_back(src);
-          st.weight.push_back(w);
-        }
-      }
-      st.row_start.push_back(Index(st.source.size()));
+Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& rule, Stage& stage) {
+  struct Rows : RowSink {
+    std::vector<std::vector<Index>> src;
+    std::vector<std::vector<double>> w;
+    void begin(Index n) override {
+      src.assign(std::size_t(n), {});
+      w.assign(std::size_t(n), {});
     }
-    P = Part{};
+    void row(Index r, std::span<const Index> s, std::span<const double> x) override {
+      src[std::size_t(r)].assign(s.begin(), s.end());
+      w[std::size_t(r)].assign(x.begin(), x.end());
+    }
+  } rows;
+  Level L = plan(t, knots, d, rule, rows, 1);
+  stage = Stage{};
+  stage.name = "charted";
+  stage.input_size = t.vertex_count;
+  for (std::size_t r = 0; r < rows.src.size(); ++r) {
+    stage.source.insert(stage.source.end(), rows.src[r].begin(), rows.src[r].end());
+    stage.weight.insert(stage.weight.end(), rows.w[r].begin(), rows.w[r].end());
+    stage.row_start.push_back(Index(stage.source.size()));
   }
   return L;
 }

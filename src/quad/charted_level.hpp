@@ -8,6 +8,7 @@
 // the boundary or a zero interval (else the level is refused, naming the vertex or face).
 #include <algorithm>
 #include <array>
+#include <span>
 #include <system_error>
 #include <thread>
 #include <utility>
@@ -37,23 +38,35 @@ bool needed(const PolyTopology& t, const EdgeKnots& knots);
 std::vector<double> clamped_intervals(const PolyTopology& t, int degree);
 
 struct Level {
-  // One stage: the level's whole rows, from the input's vertices to the output's.
-  Stage stage;
-  // The output (quads) over output vertices 0 .. stage.output_size() - 1: the input's vertices
-  // first (same indices), then a point per edge of nonzero interval, then a point per face split
-  // both ways. Numbered as topology_from_mesh numbers the mesh that adding its faces one by one
-  // with add_face makes (edges in order of first use, each face from its first corner).
+  // The output (quads) over output vertices 0 .. n - 1: the input's vertices first (same
+  // indices), then a point per edge of nonzero interval, then a point per face split both ways.
+  // Numbered as topology_from_mesh numbers the mesh that adding its faces one by one with
+  // add_face makes (edges in order of first use, each face from its first corner).
   PolyTopology output;
   std::vector<double> output_intervals;  // per output edge
 };
 
-// Plans one level. Throws InputError for even degree with boundary, a boundary vertex of
-// valence above 3, an extraordinary vertex or non-quad face closer to the boundary (or to a
+// Receives a level's rows, from the input's vertices to the output's: begin(n) first, then
+// row(r, ...) once for each output vertex r, in no particular order, from several threads at a
+// time (for distinct rows) when the level is planned with more than one.
+class RowSink {
+ public:
+  virtual ~RowSink() = default;
+  virtual void begin(Index rows) = 0;
+  virtual void row(Index r, std::span<const Index> sources, std::span<const double> weights) = 0;
+};
+
+// Plans one level, its rows handed to `rows`. Throws InputError (MeshElementError naming an
+// input vertex or face, where one is at fault) for even degree with boundary, a boundary vertex
+// of valence above 3, an extraordinary vertex or non-quad face closer to the boundary (or to a
 // zero interval) than the degree's stencils reach, and what the rule refuses. The rows of the
 // regular patches are split among `threads` threads (the rule is only called from the calling
-// thread); the result does not depend on their number.
-Level plan(const PolyTopology& t, const EdgeKnots& knots, int degree, const EvRule& rule,
+// thread); each row is the same for any number of them.
+Level plan(const PolyTopology& t, const EdgeKnots& knots, int degree, const EvRule& rule, RowSink& rows,
            int threads = 1);
+
+// The same with the rows as one stage, "charted", in order.
+Level plan(const PolyTopology& t, const EdgeKnots& knots, int degree, const EvRule& rule, Stage& stage);
 
 // An OpenMesh mesh on `t` (a level's output: all quads, with or without boundary) with the given
 // points: vertex v = vertex v, face f = face f listed from its first corner, edge e = edge e

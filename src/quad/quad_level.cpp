@@ -410,12 +410,12 @@ QuadLevel plan_quad_level(const PolyTopology& t, const EdgeKnots& knots, int d,
                           const EvRule& rule) {
   if (charted::needed(t, knots)) {
     // A boundary or a zero interval: one stage of whole rows (charted_level.hpp).
-    charted::Level cl = charted::plan(t, knots, d, rule);
     QuadLevel L;
     L.degree = d;
+    L.stages.emplace_back();
+    charted::Level cl = charted::plan(t, knots, d, rule, L.stages.back());
     L.output = std::move(cl.output);
     L.output_intervals = std::move(cl.output_intervals);
-    L.stages.push_back(std::move(cl.stage));
     return L;
   }
   return plan_level_impl(t, knots, d, rule, true).level;
@@ -482,35 +482,33 @@ std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels, double r
 template <class P>
 Mesh subdivide_charted(Prepared& pr, std::vector<P> pts, const QuadOptions& opt) {
   for (int l = 0;; ++l) {
+    // Each row applied as it is planned, summed in extended precision: a row here is a whole
+    // level (up to (d + 2)^2 terms). Rows come from several threads, each written once.
+    struct Apply : charted::RowSink {
+      const std::vector<P>& in;
+      std::vector<P> out;
+      explicit Apply(const std::vector<P>& input) : in(input) {}
+      void begin(Index n) override { out.resize(std::size_t(n)); }
+      void row(Index r, std::span<const Index> src, std::span<const double> w) override {
+        constexpr std::size_t D = std::tuple_size_v<P>;
+        std::array<long double, D> acc{};
+        for (std::size_t j = 0; j < src.size(); ++j)
+          for (std::size_t c = 0; c < D; ++c)
+            acc[c] += static_cast<long double>(w[j]) * in[std::size_t(src[j])][c];
+        for (std::size_t c = 0; c < D; ++c) out[std::size_t(r)][c] = double(acc[c]);
+      }
+    } apply(pts);
     charted::Level cl;
     try {
-      cl = charted::plan(pr.topology, pr.knots, pr.degree, *pr.rule, opt.threads);
+      cl = charted::plan(pr.topology, pr.knots, pr.degree, *pr.rule, apply, opt.threads);
     } catch (const MeshElementError& e) {
       if (l == 0) throw;
       // Elements of a refined mesh: no line of the input names them.
       throw InputError("level " + std::to_string(l + 1) + ", on the input refined " + std::to_string(l) +
                        (l == 1 ? " time: " : " times: ") + e.what());
     }
-    const Stage& st = cl.stage;
-    // Sums in extended precision: a row here is a whole level (up to (d + 2)^2 terms). Rows
-    // split among the threads, each written once.
-    constexpr std::size_t D = std::tuple_size_v<P>;
-    std::vector<P> next(std::size_t(st.output_size()));
-    const int parts = st.output_size() < 65536 ? 1 : std::max(1, opt.threads);
-    charted::for_parts(parts, st.output_size(), [&](int, Index begin, Index end) {
-      for (Index r = begin; r < end; ++r) {
-        std::array<long double, D> acc{};
-        const auto src = st.sources(r);
-        const auto w = st.weights(r);
-        for (std::size_t j = 0; j < src.size(); ++j)
-          for (std::size_t c = 0; c < D; ++c)
-            acc[c] += static_cast<long double>(w[j]) * pts[std::size_t(src[j])][c];
-        for (std::size_t c = 0; c < D; ++c) next[std::size_t(r)][c] = double(acc[c]);
-      }
-    });
-    pts = std::move(next);
+    pts = std::move(apply.out);
     if (l + 1 >= opt.levels) {
-      cl.stage = Stage{};
       std::vector<std::array<double, 3>> xyz(pts.size());
       std::vector<double> weights;
       for (std::size_t v = 0; v < pts.size(); ++v) {
