@@ -739,40 +739,19 @@ namespace {
 
 using TopologyIndex = decltype(PolyTopology::from)::value_type;
 
-// The output topology of a level from its quads (4 corners each, in face order) and the
-// interval of each quad's sides, numbered as topology_from_mesh numbers the mesh that add_face
+// The rest of a level's output topology from its quads' corners and opposite sides (from, twin)
+// and the interval of each side, numbered as topology_from_mesh numbers the mesh that add_face
 // makes of them face by face: an edge per pair of opposite sides, in order of first use, its
 // canonical halfedge the side that first uses it; each vertex's halfedge its first side.
-void output_topology(Index nv, const std::vector<Index>& corners, const std::vector<double>& side, Level& L) {
+void output_topology(Index nv, const std::vector<double>& side, Level& L) {
   PolyTopology& o = L.output;
-  const Index nq = Index(corners.size());
-  o = PolyTopology{};
+  const Index nq = Index(o.from.size());
   o.vertex_count = nv;
-  o.from.resize(std::size_t(nq));
-  for (Index q = 0; q < nq; ++q) o.from[std::size_t(q)] = TopologyIndex(corners[std::size_t(q)]);
-  // The sides out of each vertex, in order.
-  std::vector<Index> start(static_cast<std::size_t>(nv + 1), 0), out(static_cast<std::size_t>(nq));
-  for (Index q = 0; q < nq; ++q) ++start[std::size_t(corners[std::size_t(q)] + 1)];
-  for (Index v = 0; v < nv; ++v) start[std::size_t(v + 1)] += start[std::size_t(v)];
-  {
-    std::vector<Index> fill(start.begin(), start.end() - 1);
-    for (Index q = 0; q < nq; ++q) out[std::size_t(fill[std::size_t(corners[std::size_t(q)])]++)] = q;
-  }
   auto next = [](Index q) { return (q & ~Index(3)) | ((q + 1) & 3); };
-  o.twin.assign(std::size_t(nq), TopologyIndex(-1));
-  for (Index q = 0; q < nq; ++q) {
-    const Index a = corners[std::size_t(q)], b = corners[std::size_t(next(q))];
-    Index found = -1;
-    for (Index k = start[std::size_t(b)]; k < start[std::size_t(b + 1)]; ++k) {
-      const Index x = out[std::size_t(k)];
-      if (corners[std::size_t(next(x))] != a) continue;
-      if (found >= 0) throw std::logic_error("charted level: an output edge with three sides");
-      found = x;
-    }
-    o.twin[std::size_t(q)] = TopologyIndex(found);
-  }
   o.edge.resize(std::size_t(nq));
+  o.edge_halfedge.reserve(std::size_t(nq / 2 + nq / 8 + 8));
   L.output_intervals.clear();
+  L.output_intervals.reserve(o.edge_halfedge.capacity());
   Index edges = 0;
   for (Index q = 0; q < nq; ++q) {
     const Index tw = o.twin[std::size_t(q)];
@@ -793,10 +772,8 @@ void output_topology(Index nv, const std::vector<Index>& corners, const std::vec
     ++o.valence[std::size_t(o.from[std::size_t(c)])];
     ++o.valence[std::size_t(o.from[std::size_t(next(c))])];
   }
-  o.vertex_halfedge.resize(std::size_t(nv));
-  for (Index v = 0; v < nv; ++v)
-    o.vertex_halfedge[std::size_t(v)] =
-        TopologyIndex(start[std::size_t(v)] < start[std::size_t(v + 1)] ? out[std::size_t(start[std::size_t(v)])] : -1);
+  o.vertex_halfedge.assign(std::size_t(nv), TopologyIndex(-1));
+  for (Index q = nq - 1; q >= 0; --q) o.vertex_halfedge[std::size_t(o.from[std::size_t(q)])] = TopologyIndex(q);
 }
 
 // Which refined point p is, in the input's words.
@@ -887,41 +864,94 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
     if (n != 4 || (iv[std::size_t(t.edge[h0])] > 0 && iv[std::size_t(t.edge[h0 + 1])] > 0))
       out_of[std::size_t(nV + nE + f)] = count++;
   }
-  // The output quads, each with the intervals of its sides.
-  std::vector<Index> corners;
+  // Every quad's opposite sides split alike (strips of one interval; checked, as a caller may
+  // hand any knots).
+  for (Index f = 0; f < nF; ++f) {
+    if (t.face_size(f) != 4) continue;
+    const Index h0 = t.first_halfedge(f);
+    for (Index k = 0; k < 2; ++k)
+      if ((iv[std::size_t(t.edge[h0 + k])] > 0) != (iv[std::size_t(t.edge[h0 + k + 2])] > 0))
+        throw MeshElementError(MeshElementError::Element::face, int(f),
+                               "face " + std::to_string(f) + ": " + edge_name(t, t.edge[h0 + k]) + " and " +
+                                   edge_name(t, t.edge[h0 + k + 2]) +
+                                   " are opposite sides of a quad (one strip), but only one has a zero interval");
+  }
+  // The output quads (halfedge 4 g + j from corner j of quad g), each side with its interval
+  // and its opposite side: inside an input face by construction; along an input halfedge h,
+  // its pieces (the one from from[h], and the one on to to(h) when h is split) meet those of
+  // its twin.
+  Level L;
+  PolyTopology& o = L.output;
   std::vector<double> side;
-  corners.reserve(std::size_t(4 * t.halfedge_count()));
-  side.reserve(std::size_t(4 * t.halfedge_count()));
+  const Index nH = t.halfedge_count();
+  o.from.reserve(std::size_t(4 * nH));
+  side.reserve(std::size_t(4 * nH));
+  o.twin.reserve(std::size_t(4 * nH));
+  std::vector<Index> piece0(std::size_t(nH), -1), piece1(std::size_t(nH), -1);
   auto E = [&](Index h) { return out_of[std::size_t(nV + t.edge[h])]; };
   auto add_face = [&](std::array<Index, 4> c, std::array<double, 4> h) {
-    corners.insert(corners.end(), c.begin(), c.end());
-    side.insert(side.end(), h.begin(), h.end());
+    const Index q = Index(o.from.size());
+    for (std::size_t j = 0; j < 4; ++j) {
+      o.from.push_back(TopologyIndex(c[j]));
+      side.push_back(h[j]);
+      o.twin.push_back(TopologyIndex(-1));
+    }
+    return q;
+  };
+  auto pair = [&](Index x, Index y) {
+    o.twin[std::size_t(x)] = TopologyIndex(y);
+    o.twin[std::size_t(y)] = TopologyIndex(x);
   };
   auto I = [&](Index h) { return iv[std::size_t(t.edge[h])]; };
   for (Index f = 0; f < nF; ++f) {
     const Index h0 = t.first_halfedge(f), n = t.face_size(f);
     const Index F = out_of[std::size_t(nV + nE + f)];
     if (F >= 0) {
+      // Quad k: from[h], E(h), F, E(prev h); its side 1 meets side 2 of quad k + 1.
+      const Index q0 = Index(o.from.size());
       for (Index k = 0; k < n; ++k) {
         const Index h = h0 + k, p = t.prev(h);
-        add_face({t.from[h], E(h), F, E(p)},
-                 {knots.near(t, h), knots.far(t, p), knots.far(t, t.prev(p)), knots.far(t, p)});
+        const Index q = add_face({t.from[h], E(h), F, E(p)},
+                                 {knots.near(t, h), knots.far(t, p), knots.far(t, t.prev(p)), knots.far(t, p)});
+        piece0[std::size_t(h)] = q;
+        piece1[std::size_t(p)] = q + 3;
+        if (k > 0) pair(q - 4 + 1, q + 2);
       }
+      pair(q0 + 4 * (n - 1) + 1, q0 + 2);
       continue;
     }
     const bool split0 = I(h0) > 0, split1 = I(h0 + 1) > 0;
     if (!split0 && !split1) {
-      add_face({t.from[h0], t.from[h0 + 1], t.from[h0 + 2], t.from[h0 + 3]}, {I(h0), I(h0 + 1), I(h0 + 2), I(h0 + 3)});
+      const Index q = add_face({t.from[h0], t.from[h0 + 1], t.from[h0 + 2], t.from[h0 + 3]},
+                               {I(h0), I(h0 + 1), I(h0 + 2), I(h0 + 3)});
+      for (Index k = 0; k < 4; ++k) piece0[std::size_t(h0 + k)] = q + k;
       continue;
     }
     // Split across one direction only: halfedges a and c get points, b and e are zero.
     const Index a = split0 ? h0 : h0 + 1, b = t.next(a), c = t.next(b), e = t.next(c);
-    add_face({t.from[a], E(a), E(c), t.from[e]}, {knots.near(t, a), 0.0, knots.far(t, c), I(e)});
-    add_face({E(a), t.from[b], t.from[c], E(c)}, {knots.far(t, a), I(b), knots.near(t, c), 0.0});
+    const Index qa = add_face({t.from[a], E(a), E(c), t.from[e]}, {knots.near(t, a), 0.0, knots.far(t, c), I(e)});
+    const Index qb = add_face({E(a), t.from[b], t.from[c], E(c)}, {knots.far(t, a), I(b), knots.near(t, c), 0.0});
+    piece0[std::size_t(a)] = qa;
+    piece1[std::size_t(c)] = qa + 2;
+    piece0[std::size_t(e)] = qa + 3;
+    piece1[std::size_t(a)] = qb;
+    piece0[std::size_t(b)] = qb + 1;
+    piece0[std::size_t(c)] = qb + 2;
+    pair(qa + 1, qb + 3);
   }
-  Level L;
-  output_topology(count, corners, side, L);
-  corners = {};
+  for (Index h = 0; h < nH; ++h) {
+    const Index tw = t.twin[h];
+    if (tw < h) continue;  // each edge once (a boundary halfedge's twin is -1: no pair)
+    if (I(h) > 0) {
+      pair(piece0[std::size_t(h)], piece1[std::size_t(tw)]);
+      pair(piece1[std::size_t(h)], piece0[std::size_t(tw)]);
+    } else {
+      pair(piece0[std::size_t(h)], piece0[std::size_t(tw)]);
+    }
+  }
+  piece0 = {};
+  piece1 = {};
+  output_topology(count, side, L);
   side = {};
 
   // Rows: a regular patch where there is one (split among the threads), else the per-face
@@ -1031,7 +1061,7 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
   return L;
 }
 
-Mesh mesh_of(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
+Mesh mesh_of(const PolyTopology& t, const std::vector<std::array<double, 3>>& points, int threads) {
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
   if (!t.all_quads()) throw std::logic_error("charted::mesh_of: quads only");
   if (Index(points.size()) != nV) throw std::logic_error("charted::mesh_of: one point per vertex is needed");
@@ -1041,51 +1071,61 @@ Mesh mesh_of(const PolyTopology& t, const std::vector<std::array<double, 3>>& po
   using VH = Mesh::VertexHandle;
   Mesh m;
   size_fresh_mesh(m, std::size_t(nV), std::size_t(nE), std::size_t(nF));
-  // OpenMesh halfedge 2 e is edge e's canonical halfedge, 2 e + 1 the other (a boundary
-  // halfedge when the edge has one face).
-  auto om = [&](Index h) { return HH(int(2 * t.edge[h] + (t.edge_halfedge[t.edge[h]] == h ? 0 : 1))); };
+  // OpenMesh halfedge of each halfedge: 2 e for edge e's canonical halfedge, 2 e + 1 for the
+  // other (a boundary halfedge when the edge has one face). The boundary halfedge out of each
+  // boundary vertex (one: the vertices are manifold).
+  std::vector<int> om(static_cast<std::size_t>(nH)), boundary_out(static_cast<std::size_t>(nV), -1);
+  const int parts = nH < 65536 ? 1 : std::max(1, threads);
+  for_parts(parts, nE, [&](int, Index begin, Index end) {
+    for (Index e = begin; e < end; ++e) {
+      const Index c = t.edge_halfedge[e], tw = t.twin[c];
+      om[std::size_t(c)] = int(2 * e);
+      if (tw >= 0) om[std::size_t(tw)] = int(2 * e + 1);
+      m.set_vertex_handle(HH(int(2 * e)), VH(int(t.to(c))));
+      m.set_vertex_handle(HH(int(2 * e + 1)), VH(int(t.from[c])));
+    }
+  });
   for (Index e = 0; e < nE; ++e) {
     const Index c = t.edge_halfedge[e];
-    m.set_vertex_handle(HH(int(2 * e)), VH(int(t.to(c))));
-    m.set_vertex_handle(HH(int(2 * e + 1)), VH(int(t.from[c])));
-  }
-  // The boundary halfedge out of each boundary vertex (one: the vertices are manifold).
-  std::vector<int> boundary_out(std::size_t(nV), -1);
-  for (Index h = 0; h < nH; ++h) {
-    if (t.twin[h] >= 0) continue;
-    int& b = boundary_out[std::size_t(t.to(h))];
+    if (t.twin[c] >= 0) continue;
+    int& b = boundary_out[std::size_t(t.to(c))];
     if (b >= 0) throw std::logic_error("charted::mesh_of: a vertex with two boundary gaps");
-    b = om(h).idx() ^ 1;
+    b = int(2 * e + 1);
   }
-  for (Index f = 0; f < nF; ++f) {
-    const auto fh = Mesh::FaceHandle(int(f));
-    for (Index k = 0; k < 4; ++k) {
-      const Index h = 4 * f + k;
-      m.set_face_handle(om(h), fh);
-      m.set_next_halfedge_handle(om(h), om(t.next(h)));  // sets the prev link too
+  for_parts(parts, nF, [&](int, Index begin, Index end) {
+    for (Index f = begin; f < end; ++f) {
+      const auto fh = Mesh::FaceHandle(int(f));
+      const HH hs[4] = {HH(om[std::size_t(4 * f)]), HH(om[std::size_t(4 * f + 1)]), HH(om[std::size_t(4 * f + 2)]),
+                        HH(om[std::size_t(4 * f + 3)])};
+      for (int k = 0; k < 4; ++k) {
+        m.set_face_handle(hs[k], fh);
+        m.set_next_halfedge_handle(hs[k], hs[(k + 1) & 3]);  // sets the prev link too
+      }
+      // As add_face does: the face's halfedge ends at its first corner, where fv_range starts.
+      m.set_halfedge_handle(fh, hs[3]);
     }
-    // As add_face does: the face's halfedge ends at its first corner, where fv_range starts.
-    m.set_halfedge_handle(fh, om(4 * f + 3));
-  }
-  for (Index h = 0; h < nH; ++h) {
-    if (t.twin[h] >= 0) continue;
-    // Along the boundary: from to(h) to from(h), then on out of from(h).
-    const int b = om(h).idx() ^ 1;
-    m.set_face_handle(HH(b), Mesh::FaceHandle());
-    m.set_next_halfedge_handle(HH(b), HH(boundary_out[std::size_t(t.from[h])]));
+  });
+  for (Index e = 0; e < nE; ++e) {
+    const Index c = t.edge_halfedge[e];
+    if (t.twin[c] >= 0) continue;
+    // Along the boundary: from to(c) to from(c), then on out of from(c).
+    const HH b(int(2 * e + 1));
+    m.set_face_handle(b, Mesh::FaceHandle());
+    m.set_next_halfedge_handle(b, HH(boundary_out[std::size_t(t.from[c])]));
   }
   // A boundary vertex's halfedge is its boundary one, as OpenMesh keeps it.
-  for (Index v = 0; v < nV; ++v) {
-    const Index b = boundary_out[std::size_t(v)];
-    if (b >= 0)
-      m.set_halfedge_handle(VH(int(v)), HH(int(b)));
-    else if (t.vertex_halfedge[v] >= 0)
-      m.set_halfedge_handle(VH(int(v)), om(t.vertex_halfedge[v]));
-  }
   static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
   double* xyz = m.property(m.points_pph()).data_vector().data()->data();
-  for (std::size_t v = 0; v < points.size(); ++v)
-    for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = points[v][k];
+  for_parts(parts, nV, [&](int, Index begin, Index end) {
+    for (Index v = begin; v < end; ++v) {
+      const int b = boundary_out[std::size_t(v)];
+      if (b >= 0)
+        m.set_halfedge_handle(VH(int(v)), HH(b));
+      else if (t.vertex_halfedge[v] >= 0)
+        m.set_halfedge_handle(VH(int(v)), HH(om[std::size_t(t.vertex_halfedge[v])]));
+      for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + Index(k)] = points[std::size_t(v)][k];
+    }
+  });
   return m;
 }
 

@@ -520,7 +520,7 @@ Mesh subdivide_charted(Prepared& pr, std::vector<P> pts, const QuadOptions& opt)
         }
       }
       pts = {};
-      Mesh res = charted::mesh_of(cl.output, xyz);
+      Mesh res = charted::mesh_of(cl.output, xyz, opt.threads);
       set_edge_intervals(res, cl.output_intervals);  // mesh_of keeps the edge numbering
       set_degree(res, pr.degree);
       if (!weights.empty()) set_weights(res, weights);
