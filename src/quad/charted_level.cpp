@@ -17,6 +17,7 @@
 
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/level.hpp"
+#include "nurbsub/kernel/memory.hpp"
 #include "nurbsub/mesh/grid_mesh.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
 #include "point_rules.hpp"
@@ -739,6 +740,15 @@ namespace {
 
 using TopologyIndex = decltype(PolyTopology::from)::value_type;
 
+// Room for n elements in an empty vector, on huge pages where they are given (memory.hpp): a
+// level's arrays are written in full right after.
+template <class T>
+void make_room(std::vector<T>& v, std::size_t n) {
+  v.clear();
+  v.reserve(n);
+  advise_huge_pages(v.data(), n * sizeof(T));
+}
+
 // The rest of a level's output topology from its quads' corners and opposite sides (from, twin)
 // and the interval of each side, numbered as topology_from_mesh numbers the mesh that add_face
 // makes of them face by face: an edge per pair of opposite sides, in order of first use, its
@@ -748,10 +758,10 @@ void output_topology(Index nv, const std::vector<double>& side, Level& L) {
   const Index nq = Index(o.from.size());
   o.vertex_count = nv;
   auto next = [](Index q) { return (q & ~Index(3)) | ((q + 1) & 3); };
+  make_room(o.edge, std::size_t(nq));
   o.edge.resize(std::size_t(nq));
-  o.edge_halfedge.reserve(std::size_t(nq / 2 + nq / 8 + 8));
-  L.output_intervals.clear();
-  L.output_intervals.reserve(o.edge_halfedge.capacity());
+  make_room(o.edge_halfedge, std::size_t(nq));  // at most one edge per side; untouched beyond
+  make_room(L.output_intervals, std::size_t(nq));
   Index edges = 0;
   for (Index q = 0; q < nq; ++q) {
     const Index tw = o.twin[std::size_t(q)];
@@ -884,10 +894,14 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
   PolyTopology& o = L.output;
   std::vector<double> side;
   const Index nH = t.halfedge_count();
-  o.from.reserve(std::size_t(4 * nH));
-  side.reserve(std::size_t(4 * nH));
-  o.twin.reserve(std::size_t(4 * nH));
-  std::vector<Index> piece0(std::size_t(nH), -1), piece1(std::size_t(nH), -1);
+  make_room(o.from, std::size_t(4 * nH));
+  make_room(side, std::size_t(4 * nH));
+  make_room(o.twin, std::size_t(4 * nH));
+  std::vector<Index> piece0, piece1;
+  make_room(piece0, std::size_t(nH));
+  make_room(piece1, std::size_t(nH));
+  piece0.resize(std::size_t(nH), -1);
+  piece1.resize(std::size_t(nH), -1);
   auto E = [&](Index h) { return out_of[std::size_t(nV + t.edge[h])]; };
   auto add_face = [&](std::array<Index, 4> c, std::array<double, 4> h) {
     const Index q = Index(o.from.size());
@@ -1074,7 +1088,11 @@ Mesh mesh_of(const PolyTopology& t, const std::vector<std::array<double, 3>>& po
   // OpenMesh halfedge of each halfedge: 2 e for edge e's canonical halfedge, 2 e + 1 for the
   // other (a boundary halfedge when the edge has one face). The boundary halfedge out of each
   // boundary vertex (one: the vertices are manifold).
-  std::vector<int> om(static_cast<std::size_t>(nH)), boundary_out(static_cast<std::size_t>(nV), -1);
+  std::vector<int> om, boundary_out;
+  make_room(om, std::size_t(nH));
+  om.resize(std::size_t(nH));
+  make_room(boundary_out, std::size_t(nV));
+  boundary_out.resize(std::size_t(nV), -1);
   const int parts = nH < 65536 ? 1 : std::max(1, threads);
   for_parts(parts, nE, [&](int, Index begin, Index end) {
     for (Index e = begin; e < end; ++e) {

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/kernel/memory.hpp"
 #include "nurbsub/mesh/grid_mesh.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
@@ -488,7 +489,11 @@ Mesh subdivide_charted(Prepared& pr, std::vector<P> pts, const QuadOptions& opt)
       const std::vector<P>& in;
       std::vector<P> out;
       explicit Apply(const std::vector<P>& input) : in(input) {}
-      void begin(Index n) override { out.resize(std::size_t(n)); }
+      void begin(Index n) override {
+        out.reserve(std::size_t(n));
+        advise_huge_pages(out.data(), std::size_t(n) * sizeof(P));
+        out.resize(std::size_t(n));
+      }
       void row(Index r, std::span<const Index> src, std::span<const double> w) override {
         constexpr std::size_t D = std::tuple_size_v<P>;
         std::array<long double, D> acc{};
