@@ -34,7 +34,19 @@ std::string edge_name(const PolyTopology& t, Index e) {
 
 // Sorts a row's terms by source and adds the terms of one source into one.
 void merge_terms(Row& row) {
-  std::sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  auto by_source = [](const auto& a, const auto& b) { return a.first < b.first; };
+  if (row.size() <= 16) {
+    // Insertion sort, as std::sort itself sorts so few (the same order, equal sources kept in
+    // turn), without its call.
+    for (std::size_t i = 1; i < row.size(); ++i) {
+      const auto x = row[i];
+      std::size_t j = i;
+      for (; j > 0 && x.first < row[j - 1].first; --j) row[j] = row[j - 1];
+      row[j] = x;
+    }
+  } else {
+    std::sort(row.begin(), row.end(), by_source);
+  }
   std::size_t n = 0;
   for (std::size_t r = 0; r < row.size(); ++r) {
     if (n > 0 && row[n - 1].first == row[r].first)
@@ -55,21 +67,29 @@ std::vector<char> boundary_vertices(const PolyTopology& t) {
   return b;
 }
 
+// next and prev, by formula when every face is a quad (the common case, inlined).
+inline Index next_of(const PolyTopology& t, Index h) {
+  return t.all_quads() ? (h & ~Index(3)) | ((h + 1) & 3) : t.next(h);
+}
+inline Index prev_of(const PolyTopology& t, Index h) {
+  return t.all_quads() ? (h & ~Index(3)) | ((h + 3) & 3) : t.prev(h);
+}
+
 // Steps from a grid cell (a quad, held as one of its halfedges) to its neighbours: along u
 // (across the quad's next / previous side) and along v (across its opposite / own side); -1
 // across the boundary.
-Index up_u(const PolyTopology& t, Index h) {
-  const Index x = t.twin[t.next(h)];
-  return x < 0 ? -1 : t.next(x);
+inline Index up_u(const PolyTopology& t, Index h) {
+  const Index x = t.twin[next_of(t, h)];
+  return x < 0 ? -1 : next_of(t, x);
 }
-Index down_u(const PolyTopology& t, Index h) {
-  const Index x = t.twin[t.prev(h)];
-  return x < 0 ? -1 : t.prev(x);
+inline Index down_u(const PolyTopology& t, Index h) {
+  const Index x = t.twin[prev_of(t, h)];
+  return x < 0 ? -1 : prev_of(t, x);
 }
-Index up_v(const PolyTopology& t, Index h) { return t.twin[t.next(t.next(h))]; }
-Index down_v(const PolyTopology& t, Index h) {
+inline Index up_v(const PolyTopology& t, Index h) { return t.twin[next_of(t, next_of(t, h))]; }
+inline Index down_v(const PolyTopology& t, Index h) {
   const Index x = t.twin[h];
-  return x < 0 ? -1 : t.next(t.next(x));
+  return x < 0 ? -1 : next_of(t, next_of(t, x));
 }
 
 // A regular patch of quads around a base quad, read as grid cells (i, j): cell (0, 0) is the
@@ -892,41 +912,62 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
   // its twin.
   Level L;
   PolyTopology& o = L.output;
-  std::vector<double> side;
   const Index nH = t.halfedge_count();
-  make_room(o.from, std::size_t(4 * nH));
-  make_room(side, std::size_t(4 * nH));
-  make_room(o.twin, std::size_t(4 * nH));
+  Index quads = 0;
+  for (Index f = 0; f < nF; ++f) {
+    const Index h0 = t.first_halfedge(f);
+    quads += out_of[std::size_t(nV + nE + f)] >= 0 ? t.face_size(f)
+             : (iv[std::size_t(t.edge[h0])] > 0 || iv[std::size_t(t.edge[h0 + 1])] > 0) ? 2 : 1;
+  }
+  std::vector<double> side;
+  make_room(o.from, std::size_t(4 * quads));
+  make_room(side, std::size_t(4 * quads));
+  make_room(o.twin, std::size_t(4 * quads));
+  o.from.resize(std::size_t(4 * quads));
+  side.resize(std::size_t(4 * quads));
+  o.twin.resize(std::size_t(4 * quads), TopologyIndex(-1));  // -1: on the boundary, until paired
   std::vector<Index> piece0, piece1;
   make_room(piece0, std::size_t(nH));
   make_room(piece1, std::size_t(nH));
   piece0.resize(std::size_t(nH), -1);
   piece1.resize(std::size_t(nH), -1);
-  auto E = [&](Index h) { return out_of[std::size_t(nV + t.edge[h])]; };
-  auto add_face = [&](std::array<Index, 4> c, std::array<double, 4> h) {
-    const Index q = Index(o.from.size());
-    for (std::size_t j = 0; j < 4; ++j) {
-      o.from.push_back(TopologyIndex(c[j]));
-      side.push_back(h[j]);
-      o.twin.push_back(TopologyIndex(-1));
-    }
+  // The knots as EdgeKnots::near and far read them.
+  const auto* edge_of = t.edge.data();
+  const auto* canonical = t.edge_halfedge.data();
+  const double* left = knots.left.data();
+  const double* right = knots.right.data();
+  auto near = [&](Index h) { const Index e = edge_of[h]; return canonical[e] == h ? left[e] : right[e]; };
+  auto far = [&](Index h) { const Index e = edge_of[h]; return canonical[e] == h ? right[e] : left[e]; };
+  auto E = [&](Index h) { return out_of[std::size_t(nV + edge_of[h])]; };
+  auto I = [&](Index h) { return iv[std::size_t(edge_of[h])]; };
+  Index next_q = 0;
+  auto add_face = [&](Index c0, Index c1, Index c2, Index c3, double s0, double s1, double s2, double s3) {
+    const Index q = next_q;
+    next_q += 4;
+    o.from[std::size_t(q)] = TopologyIndex(c0);
+    o.from[std::size_t(q + 1)] = TopologyIndex(c1);
+    o.from[std::size_t(q + 2)] = TopologyIndex(c2);
+    o.from[std::size_t(q + 3)] = TopologyIndex(c3);
+    side[std::size_t(q)] = s0;
+    side[std::size_t(q + 1)] = s1;
+    side[std::size_t(q + 2)] = s2;
+    side[std::size_t(q + 3)] = s3;
     return q;
   };
   auto pair = [&](Index x, Index y) {
     o.twin[std::size_t(x)] = TopologyIndex(y);
     o.twin[std::size_t(y)] = TopologyIndex(x);
   };
-  auto I = [&](Index h) { return iv[std::size_t(t.edge[h])]; };
   for (Index f = 0; f < nF; ++f) {
     const Index h0 = t.first_halfedge(f), n = t.face_size(f);
     const Index F = out_of[std::size_t(nV + nE + f)];
     if (F >= 0) {
       // Quad k: from[h], E(h), F, E(prev h); its side 1 meets side 2 of quad k + 1.
-      const Index q0 = Index(o.from.size());
+      const Index q0 = next_q;
       for (Index k = 0; k < n; ++k) {
-        const Index h = h0 + k, p = t.prev(h);
-        const Index q = add_face({t.from[h], E(h), F, E(p)},
-                                 {knots.near(t, h), knots.far(t, p), knots.far(t, t.prev(p)), knots.far(t, p)});
+        const Index h = h0 + k, p = k > 0 ? h - 1 : h0 + n - 1, pp = k > 1 ? h - 2 : h0 + n - 2 + k;
+        const double fp = far(p);
+        const Index q = add_face(t.from[h], E(h), F, E(p), near(h), fp, far(pp), fp);
         piece0[std::size_t(h)] = q;
         piece1[std::size_t(p)] = q + 3;
         if (k > 0) pair(q - 4 + 1, q + 2);
@@ -936,15 +977,15 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
     }
     const bool split0 = I(h0) > 0, split1 = I(h0 + 1) > 0;
     if (!split0 && !split1) {
-      const Index q = add_face({t.from[h0], t.from[h0 + 1], t.from[h0 + 2], t.from[h0 + 3]},
-                               {I(h0), I(h0 + 1), I(h0 + 2), I(h0 + 3)});
+      const Index q = add_face(t.from[h0], t.from[h0 + 1], t.from[h0 + 2], t.from[h0 + 3], I(h0), I(h0 + 1),
+                               I(h0 + 2), I(h0 + 3));
       for (Index k = 0; k < 4; ++k) piece0[std::size_t(h0 + k)] = q + k;
       continue;
     }
     // Split across one direction only: halfedges a and c get points, b and e are zero.
-    const Index a = split0 ? h0 : h0 + 1, b = t.next(a), c = t.next(b), e = t.next(c);
-    const Index qa = add_face({t.from[a], E(a), E(c), t.from[e]}, {knots.near(t, a), 0.0, knots.far(t, c), I(e)});
-    const Index qb = add_face({E(a), t.from[b], t.from[c], E(c)}, {knots.far(t, a), I(b), knots.near(t, c), 0.0});
+    const Index a = split0 ? h0 : h0 + 1, b = a + 1, c = split0 ? h0 + 2 : h0 + 3, e = split0 ? h0 + 3 : h0;
+    const Index qa = add_face(t.from[a], E(a), E(c), t.from[e], near(a), 0.0, far(c), I(e));
+    const Index qb = add_face(E(a), t.from[b], t.from[c], E(c), far(a), I(b), near(c), 0.0);
     piece0[std::size_t(a)] = qa;
     piece1[std::size_t(c)] = qa + 2;
     piece0[std::size_t(e)] = qa + 3;
