@@ -769,43 +769,6 @@ void make_room(std::vector<T>& v, std::size_t n) {
   advise_huge_pages(v.data(), n * sizeof(T));
 }
 
-// The rest of a level's output topology from its quads' corners and opposite sides (from, twin)
-// and the interval of each side, numbered as topology_from_mesh numbers the mesh that add_face
-// makes of them face by face: an edge per pair of opposite sides, in order of first use, its
-// canonical halfedge the side that first uses it; each vertex's halfedge its first side.
-void output_topology(Index nv, const std::vector<double>& side, Level& L) {
-  PolyTopology& o = L.output;
-  const Index nq = Index(o.from.size());
-  o.vertex_count = nv;
-  auto next = [](Index q) { return (q & ~Index(3)) | ((q + 1) & 3); };
-  make_room(o.edge, std::size_t(nq));
-  o.edge.resize(std::size_t(nq));
-  make_room(o.edge_halfedge, std::size_t(nq));  // at most one edge per side; untouched beyond
-  make_room(L.output_intervals, std::size_t(nq));
-  Index edges = 0;
-  for (Index q = 0; q < nq; ++q) {
-    const Index tw = o.twin[std::size_t(q)];
-    if (tw >= 0 && tw < q) {
-      o.edge[std::size_t(q)] = o.edge[std::size_t(tw)];
-      if (side[std::size_t(q)] != side[std::size_t(tw)])
-        throw std::logic_error("charted level: an output edge with two intervals");
-      continue;
-    }
-    o.edge[std::size_t(q)] = TopologyIndex(edges++);
-    o.edge_halfedge.push_back(TopologyIndex(q));
-    L.output_intervals.push_back(side[std::size_t(q)]);
-  }
-  o.edge_count = edges;
-  o.valence.assign(std::size_t(nv), 0);
-  for (Index e = 0; e < edges; ++e) {
-    const Index c = o.edge_halfedge[std::size_t(e)];
-    ++o.valence[std::size_t(o.from[std::size_t(c)])];
-    ++o.valence[std::size_t(o.from[std::size_t(next(c))])];
-  }
-  o.vertex_halfedge.assign(std::size_t(nv), TopologyIndex(-1));
-  for (Index q = nq - 1; q >= 0; --q) o.vertex_halfedge[std::size_t(o.from[std::size_t(q)])] = TopologyIndex(q);
-}
-
 // Which refined point p is, in the input's words.
 std::string point_name(const PolyTopology& t, Index p) {
   const Index nV = t.vertex_count, nE = t.edge_count;
@@ -906,10 +869,12 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
                                    edge_name(t, t.edge[h0 + k + 2]) +
                                    " are opposite sides of a quad (one strip), but only one has a zero interval");
   }
-  // The output quads (halfedge 4 g + j from corner j of quad g), each side with its interval
-  // and its opposite side: inside an input face by construction; along an input halfedge h,
-  // its pieces (the one from from[h], and the one on to to(h) when h is split) meet those of
-  // its twin.
+  // The output quads (halfedge 4 g + j from corner j of quad g), numbered as topology_from_mesh
+  // numbers the mesh that add_face makes of them face by face: sides taken in order, an edge
+  // made at the first side of each pair (its canonical halfedge), each vertex's halfedge its
+  // first side. Opposite sides are known by construction: inside an input face, from its
+  // pattern; along an input halfedge h, its pieces (piece0 from from[h], piece1 on to to(h)
+  // when h is split) meet those of its twin, once that has been made.
   Level L;
   PolyTopology& o = L.output;
   const Index nH = t.halfedge_count();
@@ -919,13 +884,18 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
     quads += out_of[std::size_t(nV + nE + f)] >= 0 ? t.face_size(f)
              : (iv[std::size_t(t.edge[h0])] > 0 || iv[std::size_t(t.edge[h0 + 1])] > 0) ? 2 : 1;
   }
-  std::vector<double> side;
-  make_room(o.from, std::size_t(4 * quads));
-  make_room(side, std::size_t(4 * quads));
-  make_room(o.twin, std::size_t(4 * quads));
-  o.from.resize(std::size_t(4 * quads));
-  side.resize(std::size_t(4 * quads));
-  o.twin.resize(std::size_t(4 * quads), TopologyIndex(-1));  // -1: on the boundary, until paired
+  const std::size_t nq = std::size_t(4 * quads);
+  o.vertex_count = count;
+  make_room(o.from, nq);
+  make_room(o.twin, nq);
+  make_room(o.edge, nq);
+  o.from.resize(nq);
+  o.twin.resize(nq, TopologyIndex(-1));  // -1: on the boundary, unless paired
+  o.edge.resize(nq);
+  make_room(o.edge_halfedge, nq);  // at most an edge per side; untouched beyond their number
+  make_room(L.output_intervals, nq);
+  o.valence.assign(std::size_t(count), 0);
+  o.vertex_halfedge.assign(std::size_t(count), TopologyIndex(-1));
   std::vector<Index> piece0, piece1;
   make_room(piece0, std::size_t(nH));
   make_room(piece1, std::size_t(nH));
@@ -940,74 +910,77 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
   auto far = [&](Index h) { const Index e = edge_of[h]; return canonical[e] == h ? right[e] : left[e]; };
   auto E = [&](Index h) { return out_of[std::size_t(nV + edge_of[h])]; };
   auto I = [&](Index h) { return iv[std::size_t(edge_of[h])]; };
-  Index next_q = 0;
-  auto add_face = [&](Index c0, Index c1, Index c2, Index c3, double s0, double s1, double s2, double s3) {
-    const Index q = next_q;
-    next_q += 4;
-    o.from[std::size_t(q)] = TopologyIndex(c0);
-    o.from[std::size_t(q + 1)] = TopologyIndex(c1);
-    o.from[std::size_t(q + 2)] = TopologyIndex(c2);
-    o.from[std::size_t(q + 3)] = TopologyIndex(c3);
-    side[std::size_t(q)] = s0;
-    side[std::size_t(q + 1)] = s1;
-    side[std::size_t(q + 2)] = s2;
-    side[std::size_t(q + 3)] = s3;
-    return q;
+  // One side, in order: q from corner c with interval x, opposite `other` (-1: none made yet).
+  Index edges = 0;
+  auto side = [&](Index q, Index c, double x, Index other) {
+    o.from[std::size_t(q)] = TopologyIndex(c);
+    ++o.valence[std::size_t(c)];
+    if (o.vertex_halfedge[std::size_t(c)] < 0) o.vertex_halfedge[std::size_t(c)] = TopologyIndex(q);
+    if (other >= 0) {
+      o.twin[std::size_t(q)] = TopologyIndex(other);
+      o.twin[std::size_t(other)] = TopologyIndex(q);
+      o.edge[std::size_t(q)] = o.edge[std::size_t(other)];
+      if (L.output_intervals[std::size_t(o.edge[std::size_t(q)])] != x)
+        throw std::logic_error("charted level: an output edge with two intervals");
+      return;
+    }
+    o.edge[std::size_t(q)] = TopologyIndex(edges++);
+    o.edge_halfedge.push_back(TopologyIndex(q));
+    L.output_intervals.push_back(x);
   };
-  auto pair = [&](Index x, Index y) {
-    o.twin[std::size_t(x)] = TopologyIndex(y);
-    o.twin[std::size_t(y)] = TopologyIndex(x);
+  // The piece of input halfedge h that q is (0: from from[h], 1: on to to(h)), met with its
+  // twin's made so far.
+  auto piece = [&](Index q, Index h, int which, Index c, double x) {
+    (which == 0 ? piece0 : piece1)[std::size_t(h)] = q;
+    const Index tw = t.twin[h];
+    Index other = -1;
+    if (tw >= 0) other = which == 1 ? piece0[std::size_t(tw)] : I(h) > 0 ? piece1[std::size_t(tw)] : piece0[std::size_t(tw)];
+    side(q, c, x, other);
   };
+  Index q = 0;
   for (Index f = 0; f < nF; ++f) {
     const Index h0 = t.first_halfedge(f), n = t.face_size(f);
     const Index F = out_of[std::size_t(nV + nE + f)];
     if (F >= 0) {
       // Quad k: from[h], E(h), F, E(prev h); its side 1 meets side 2 of quad k + 1.
-      const Index q0 = next_q;
-      for (Index k = 0; k < n; ++k) {
+      const Index q0 = q;
+      for (Index k = 0; k < n; ++k, q += 4) {
         const Index h = h0 + k, p = k > 0 ? h - 1 : h0 + n - 1, pp = k > 1 ? h - 2 : h0 + n - 2 + k;
         const double fp = far(p);
-        const Index q = add_face(t.from[h], E(h), F, E(p), near(h), fp, far(pp), fp);
-        piece0[std::size_t(h)] = q;
-        piece1[std::size_t(p)] = q + 3;
-        if (k > 0) pair(q - 4 + 1, q + 2);
+        piece(q, h, 0, t.from[h], near(h));
+        side(q + 1, E(h), fp, k + 1 == n ? q0 + 2 : -1);
+        side(q + 2, F, far(pp), k > 0 ? q - 4 + 1 : -1);
+        piece(q + 3, p, 1, E(p), fp);
       }
-      pair(q0 + 4 * (n - 1) + 1, q0 + 2);
       continue;
     }
     const bool split0 = I(h0) > 0, split1 = I(h0 + 1) > 0;
     if (!split0 && !split1) {
-      const Index q = add_face(t.from[h0], t.from[h0 + 1], t.from[h0 + 2], t.from[h0 + 3], I(h0), I(h0 + 1),
-                               I(h0 + 2), I(h0 + 3));
-      for (Index k = 0; k < 4; ++k) piece0[std::size_t(h0 + k)] = q + k;
+      for (Index k = 0; k < 4; ++k) piece(q + k, h0 + k, 0, t.from[h0 + k], I(h0 + k));
+      q += 4;
       continue;
     }
-    // Split across one direction only: halfedges a and c get points, b and e are zero.
+    // Split across one direction only: halfedges a and c get points, b and e are zero. Quad A
+    // (from[a], E(a), E(c), from[e]) and quad B (E(a), from[b], from[c], E(c)); A's side 1
+    // meets B's side 3.
     const Index a = split0 ? h0 : h0 + 1, b = a + 1, c = split0 ? h0 + 2 : h0 + 3, e = split0 ? h0 + 3 : h0;
-    const Index qa = add_face(t.from[a], E(a), E(c), t.from[e], near(a), 0.0, far(c), I(e));
-    const Index qb = add_face(E(a), t.from[b], t.from[c], E(c), far(a), I(b), near(c), 0.0);
-    piece0[std::size_t(a)] = qa;
-    piece1[std::size_t(c)] = qa + 2;
-    piece0[std::size_t(e)] = qa + 3;
-    piece1[std::size_t(a)] = qb;
-    piece0[std::size_t(b)] = qb + 1;
-    piece0[std::size_t(c)] = qb + 2;
-    pair(qa + 1, qb + 3);
+    piece(q, a, 0, t.from[a], near(a));
+    side(q + 1, E(a), 0.0, -1);
+    piece(q + 2, c, 1, E(c), far(c));
+    piece(q + 3, e, 0, t.from[e], I(e));
+    piece(q + 4, a, 1, E(a), far(a));
+    piece(q + 5, b, 0, t.from[b], I(b));
+    piece(q + 6, c, 0, t.from[c], near(c));
+    side(q + 7, E(c), 0.0, q + 1);
+    q += 8;
   }
-  for (Index h = 0; h < nH; ++h) {
-    const Index tw = t.twin[h];
-    if (tw < h) continue;  // each edge once (a boundary halfedge's twin is -1: no pair)
-    if (I(h) > 0) {
-      pair(piece0[std::size_t(h)], piece1[std::size_t(tw)]);
-      pair(piece1[std::size_t(h)], piece0[std::size_t(tw)]);
-    } else {
-      pair(piece0[std::size_t(h)], piece0[std::size_t(tw)]);
-    }
-  }
+  o.edge_count = edges;
+  // An edge with one side counts at its other end too.
+  auto next_q = [](Index x) { return (x & ~Index(3)) | ((x + 1) & 3); };
+  for (Index x = 0; x < Index(nq); ++x)
+    if (o.twin[std::size_t(x)] < 0) ++o.valence[std::size_t(o.from[std::size_t(next_q(x))])];
   piece0 = {};
   piece1 = {};
-  output_topology(count, side, L);
-  side = {};
 
   // Rows: a regular patch where there is one (split among the threads), else the per-face
   // planner. Each row is a function of its point alone, so the parts give the same rows as one.
