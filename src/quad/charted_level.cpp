@@ -1089,10 +1089,9 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
   return L;
 }
 
-Mesh mesh_of(const PolyTopology& t, const std::vector<std::array<double, 3>>& points, int threads) {
+Mesh mesh_of(const PolyTopology& t, int threads) {
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
   if (!t.all_quads()) throw std::logic_error("charted::mesh_of: quads only");
-  if (Index(points.size()) != nV) throw std::logic_error("charted::mesh_of: one point per vertex is needed");
   if (2 * nE + nV + nF > Index(std::numeric_limits<int>::max()))
     throw InputError("the refined mesh (" + std::to_string(nF) + " faces) is too large for OpenMesh's 32-bit handles");
   using HH = Mesh::HalfedgeHandle;
@@ -1100,35 +1099,23 @@ Mesh mesh_of(const PolyTopology& t, const std::vector<std::array<double, 3>>& po
   Mesh m;
   size_fresh_mesh(m, std::size_t(nV), std::size_t(nE), std::size_t(nF));
   // OpenMesh halfedge of each halfedge: 2 e for edge e's canonical halfedge, 2 e + 1 for the
-  // other (a boundary halfedge when the edge has one face). The boundary halfedge out of each
-  // boundary vertex (one: the vertices are manifold).
-  std::vector<int> om, boundary_out;
-  make_room(om, std::size_t(nH));
-  om.resize(std::size_t(nH));
-  make_room(boundary_out, std::size_t(nV));
-  boundary_out.resize(std::size_t(nV), -1);
+  // other (a boundary halfedge when the edge has one face).
+  auto om = [&](Index h) {
+    const Index e = t.edge[h];
+    return HH(int(2 * e + (t.edge_halfedge[e] == h ? 0 : 1)));
+  };
   const int parts = nH < 65536 ? 1 : std::max(1, threads);
   for_parts(parts, nE, [&](int, Index begin, Index end) {
     for (Index e = begin; e < end; ++e) {
-      const Index c = t.edge_halfedge[e], tw = t.twin[c];
-      om[std::size_t(c)] = int(2 * e);
-      if (tw >= 0) om[std::size_t(tw)] = int(2 * e + 1);
+      const Index c = t.edge_halfedge[e];
       m.set_vertex_handle(HH(int(2 * e)), VH(int(t.to(c))));
       m.set_vertex_handle(HH(int(2 * e + 1)), VH(int(t.from[c])));
     }
   });
-  for (Index e = 0; e < nE; ++e) {
-    const Index c = t.edge_halfedge[e];
-    if (t.twin[c] >= 0) continue;
-    int& b = boundary_out[std::size_t(t.to(c))];
-    if (b >= 0) throw std::logic_error("charted::mesh_of: a vertex with two boundary gaps");
-    b = int(2 * e + 1);
-  }
   for_parts(parts, nF, [&](int, Index begin, Index end) {
     for (Index f = begin; f < end; ++f) {
       const auto fh = Mesh::FaceHandle(int(f));
-      const HH hs[4] = {HH(om[std::size_t(4 * f)]), HH(om[std::size_t(4 * f + 1)]), HH(om[std::size_t(4 * f + 2)]),
-                        HH(om[std::size_t(4 * f + 3)])};
+      const HH hs[4] = {om(4 * f), om(4 * f + 1), om(4 * f + 2), om(4 * f + 3)};
       for (int k = 0; k < 4; ++k) {
         m.set_face_handle(hs[k], fh);
         m.set_next_halfedge_handle(hs[k], hs[(k + 1) & 3]);  // sets the prev link too
@@ -1137,27 +1124,29 @@ Mesh mesh_of(const PolyTopology& t, const std::vector<std::array<double, 3>>& po
       m.set_halfedge_handle(fh, hs[3]);
     }
   });
+  // Vertex halfedges; a boundary vertex's is its boundary one (one: the vertices are
+  // manifold), as OpenMesh keeps it.
+  for_parts(parts, nV, [&](int, Index begin, Index end) {
+    for (Index v = begin; v < end; ++v)
+      if (t.vertex_halfedge[v] >= 0) m.set_halfedge_handle(VH(int(v)), om(t.vertex_halfedge[v]));
+  });
+  std::vector<char> gap(static_cast<std::size_t>(nV), 0);
+  for (Index e = 0; e < nE; ++e) {
+    const Index c = t.edge_halfedge[e];
+    if (t.twin[c] >= 0) continue;
+    char& g = gap[std::size_t(t.to(c))];
+    if (g) throw std::logic_error("charted::mesh_of: a vertex with two boundary gaps");
+    g = 1;
+    m.set_halfedge_handle(VH(int(t.to(c))), HH(int(2 * e + 1)));
+  }
   for (Index e = 0; e < nE; ++e) {
     const Index c = t.edge_halfedge[e];
     if (t.twin[c] >= 0) continue;
     // Along the boundary: from to(c) to from(c), then on out of from(c).
     const HH b(int(2 * e + 1));
     m.set_face_handle(b, Mesh::FaceHandle());
-    m.set_next_halfedge_handle(b, HH(boundary_out[std::size_t(t.from[c])]));
+    m.set_next_halfedge_handle(b, m.halfedge_handle(VH(int(t.from[c]))));
   }
-  // A boundary vertex's halfedge is its boundary one, as OpenMesh keeps it.
-  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
-  double* xyz = m.property(m.points_pph()).data_vector().data()->data();
-  for_parts(parts, nV, [&](int, Index begin, Index end) {
-    for (Index v = begin; v < end; ++v) {
-      const int b = boundary_out[std::size_t(v)];
-      if (b >= 0)
-        m.set_halfedge_handle(VH(int(v)), HH(b));
-      else if (t.vertex_halfedge[v] >= 0)
-        m.set_halfedge_handle(VH(int(v)), HH(om[std::size_t(t.vertex_halfedge[v])]));
-      for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + Index(k)] = points[std::size_t(v)][k];
-    }
-  });
   return m;
 }
 

@@ -68,11 +68,11 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int degree, const EvRu
 // The same with the rows as one stage, "charted", in order.
 Level plan(const PolyTopology& t, const EdgeKnots& knots, int degree, const EvRule& rule, Stage& stage);
 
-// An OpenMesh mesh on `t` (a level's output: all quads, with or without boundary) with the given
-// points: vertex v = vertex v, face f = face f listed from its first corner, edge e = edge e
-// with its canonical halfedge as halfedge 0, so topology_from_mesh gives `t` back. Written by
-// `threads` threads (the same mesh for any number).
-Mesh mesh_of(const PolyTopology& t, const std::vector<std::array<double, 3>>& points, int threads = 1);
+// An OpenMesh mesh on `t` (a level's output: all quads, with or without boundary), its points
+// left to the caller: vertex v = vertex v, face f = face f listed from its first corner, edge e
+// = edge e with its canonical halfedge as halfedge 0, so topology_from_mesh gives `t` back.
+// Written by `threads` threads (the same mesh for any number).
+Mesh mesh_of(const PolyTopology& t, int threads = 1);
 
 // Runs body(part, begin, end) over [0, n) split into `parts` ranges, part 0 on the calling
 // thread, the others on threads of their own (or on the calling thread when one cannot be

@@ -514,18 +514,19 @@ Mesh subdivide_charted(Prepared& pr, std::vector<P> pts, const QuadOptions& opt)
     }
     pts = std::move(apply.out);
     if (l + 1 >= opt.levels) {
-      std::vector<std::array<double, 3>> xyz(pts.size());
+      Mesh res = charted::mesh_of(cl.output, opt.threads);
+      static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+      double* xyz = res.property(res.points_pph()).data_vector().data()->data();
       std::vector<double> weights;
       for (std::size_t v = 0; v < pts.size(); ++v) {
         if constexpr (std::tuple_size_v<P> == 3) {
-          xyz[v] = pts[v];
+          for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = pts[v][k];
         } else {
-          for (std::size_t k = 0; k < 3; ++k) xyz[v][k] = pts[v][k] / pts[v][3];
+          for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = pts[v][k] / pts[v][3];
           weights.push_back(pts[v][3]);
         }
       }
       pts = {};
-      Mesh res = charted::mesh_of(cl.output, xyz, opt.threads);
       set_edge_intervals(res, cl.output_intervals);  // mesh_of keeps the edge numbering
       set_degree(res, pr.degree);
       if (!weights.empty()) set_weights(res, weights);
