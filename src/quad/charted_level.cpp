@@ -804,16 +804,10 @@ struct Part {
   std::exception_ptr error;
 };
 
-// Hands a row to the sink without its zero terms.
-void emit(RowSink& sink, Index r, const Row& row, std::vector<Index>& src, std::vector<double>& w) {
-  src.clear();
-  w.clear();
-  for (const auto& [s, x] : row) {
-    if (x == 0) continue;
-    src.push_back(s);
-    w.push_back(x);
-  }
-  sink.row(r, src, w);
+// Hands a row to the sink without its zero terms (removed in place).
+void emit(RowSink& sink, Index r, Row& row) {
+  std::erase_if(row, [](const auto& term) { return term.second == 0; });
+  sink.row(r, row);
 }
 
 }  // namespace
@@ -991,8 +985,6 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
     Part& P = part[std::size_t(k)];
     Charter charter(in);
     Row row;
-    std::vector<Index> src;
-    std::vector<double> w;
     Irregular irregular;
     for (Index p = begin; p < end; ++p) {
       if (out_of[std::size_t(p)] < 0) continue;
@@ -1004,7 +996,7 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
           P.deferred.push_back(p);
           continue;
         }
-        emit(sink, out_of[std::size_t(p)], row, src, w);
+        emit(sink, out_of[std::size_t(p)], row);
       } catch (...) {
         P.failed = p;
         P.error = std::current_exception();
@@ -1023,8 +1015,7 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
       break;
     }
   std::unique_ptr<Planner> planner;
-  std::vector<Index> src;
-  std::vector<double> w;
+  Row copy;
   for (const Part& P : part)
     for (const Index p : P.deferred) {
       if (p >= stop) break;
@@ -1032,7 +1023,8 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
       const Row* r = nullptr;
       std::string why;
       if (planner->composed(p, planner->stages() - 1, r, why)) {
-        emit(sink, out_of[std::size_t(p)], *r, src, w);
+        copy = *r;
+        emit(sink, out_of[std::size_t(p)], copy);
         continue;
       }
       // Refused: named by the irregular element nearest to the point's patch, else by what
@@ -1066,24 +1058,21 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
 
 Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& rule, Stage& stage) {
   struct Rows : RowSink {
-    std::vector<std::vector<Index>> src;
-    std::vector<std::vector<double>> w;
-    void begin(Index n) override {
-      src.assign(std::size_t(n), {});
-      w.assign(std::size_t(n), {});
-    }
-    void row(Index r, std::span<const Index> s, std::span<const double> x) override {
-      src[std::size_t(r)].assign(s.begin(), s.end());
-      w[std::size_t(r)].assign(x.begin(), x.end());
+    std::vector<Row> rows;
+    void begin(Index n) override { rows.assign(std::size_t(n), {}); }
+    void row(Index r, std::span<const std::pair<Index, double>> terms) override {
+      rows[std::size_t(r)].assign(terms.begin(), terms.end());
     }
   } rows;
   Level L = plan(t, knots, d, rule, rows, 1);
   stage = Stage{};
   stage.name = "charted";
   stage.input_size = t.vertex_count;
-  for (std::size_t r = 0; r < rows.src.size(); ++r) {
-    stage.source.insert(stage.source.end(), rows.src[r].begin(), rows.src[r].end());
-    stage.weight.insert(stage.weight.end(), rows.w[r].begin(), rows.w[r].end());
+  for (const Row& r : rows.rows) {
+    for (const auto& [src, w] : r) {
+      stage.source.push_back(src);
+      stage.weight.push_back(w);
+    }
     stage.row_start.push_back(Index(stage.source.size()));
   }
   return L;

@@ -47,13 +47,14 @@ struct Level {
 };
 
 // Receives a level's rows, from the input's vertices to the output's: begin(n) first, then
-// row(r, ...) once for each output vertex r, in no particular order, from several threads at a
-// time (for distinct rows) when the level is planned with more than one.
+// row(r, terms) once for each output vertex r (its terms by source, none of weight 0), in no
+// particular order, from several threads at a time (for distinct rows) when the level is
+// planned with more than one.
 class RowSink {
  public:
   virtual ~RowSink() = default;
   virtual void begin(Index rows) = 0;
-  virtual void row(Index r, std::span<const Index> sources, std::span<const double> weights) = 0;
+  virtual void row(Index r, std::span<const std::pair<Index, double>> terms) = 0;
 };
 
 // Plans one level, its rows handed to `rows`. Throws InputError (MeshElementError naming an

@@ -494,12 +494,12 @@ Mesh subdivide_charted(Prepared& pr, std::vector<P> pts, const QuadOptions& opt)
         advise_huge_pages(out.data(), std::size_t(n) * sizeof(P));
         out.resize(std::size_t(n));
       }
-      void row(Index r, std::span<const Index> src, std::span<const double> w) override {
+      void row(Index r, std::span<const std::pair<Index, double>> terms) override {
         constexpr std::size_t D = std::tuple_size_v<P>;
         std::array<long double, D> acc{};
-        for (std::size_t j = 0; j < src.size(); ++j)
+        for (const auto& [src, w] : terms)
           for (std::size_t c = 0; c < D; ++c)
-            acc[c] += static_cast<long double>(w[j]) * in[std::size_t(src[j])][c];
+            acc[c] += static_cast<long double>(w) * in[std::size_t(src)][c];
         for (std::size_t c = 0; c < D; ++c) out[std::size_t(r)][c] = double(acc[c]);
       }
     } apply(pts);
