@@ -603,12 +603,13 @@ TEST(QuadBoundary, Threads_GiveTheSameBits) {
   std::mt19937_64 rng(31);
   const int nu = 70, nv = 60, d = 3;
   const std::vector<double> eu = open_edges(nu, d, rng, true), ev = open_edges(nv, d, rng, true);
-  const std::vector<Mesh> meshes{to_mesh(cup(20, 40, 5)), quad_mesh_of(grid(nu, nv, false, 32), nu, nv, eu, ev, d)};
+  const std::vector<Mesh> meshes{to_mesh(cup(30, 50, 5)), quad_mesh_of(grid(nu, nv, false, 32), nu, nv, eu, ev, d)};
   for (const Mesh& m : meshes) {
+    // Large enough to be split among threads from the first level on (4096 refined points).
+    ASSERT_GT(m.n_vertices() + m.n_edges() + m.n_faces(), 4096u);
     QuadOptions o;
     o.levels = 2;
     const Mesh want = subdivide_quad_mesh(m, o);
-    ASSERT_GT(want.n_vertices(), 4u * 4096u);  // large enough to be split at the first level
     for (int threads : {2, 3, 7}) {
       SCOPED_TRACE(std::to_string(threads) + " threads");
       o.threads = threads;
@@ -630,6 +631,7 @@ TEST(QuadBoundary, Threads_GiveTheSameBits) {
   QuadOptions o;
   o.degree = 5;
   const Mesh shallow = to_mesh(cup(60, 10, 2));
+  ASSERT_GT(shallow.n_vertices() + shallow.n_edges() + shallow.n_faces(), 4096u);
   const std::string want = error_of([&] { subdivide_quad_mesh(shallow, o); });
   EXPECT_TRUE(Has(want, "too close to the boundary"));
   for (int threads : {2, 5}) {
