@@ -265,7 +265,8 @@ void append_quad_knots(std::string& out, const Mesh& mesh, bool every_strip, con
     std::vector<std::pair<Index, Index>> name(std::size_t(s.count), {-1, -1});
     for (Index e = 0; e < t.edge_count; ++e) {
       const Index he = t.edge_halfedge[e];
-      const std::pair<Index, Index> p{std::min(t.from[he], t.to(he)), std::max(t.from[he], t.to(he))};
+      const Index a = t.from[he], b = t.to(he);
+      const std::pair<Index, Index> p{std::min(a, b), std::max(a, b)};
       auto& n = name[std::size_t(s.of_edge[std::size_t(e)])];
       if (n.first < 0 || p < n) n = p;
     }

@@ -63,7 +63,7 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   t.vertex_count = Index(mesh.n_vertices());
   t.edge_count = Index(mesh.n_edges());
   const std::size_t nh = mesh.n_halfedges();
-  std::vector<Index> om2q(nh, -1);
+  std::vector<TopoIndex> om2q(nh, -1);
   bool quads = true;
   t.from.reserve(nh);
   t.edge.reserve(nh);
@@ -76,7 +76,7 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
     HH h = h0;
     Index n = 0;
     do {
-      om2q[std::size_t(h.idx())] = Index(t.from.size());
+      om2q[std::size_t(h.idx())] = TopoIndex(t.from.size());
       t.from.push_back(mesh.from_vertex_handle(h).idx());
       t.edge.push_back(h.idx() >> 1);
       h = mesh.next_halfedge_handle(h);
@@ -87,7 +87,7 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
     if (n < 3) throw MeshElementError(MeshElementError::Element::face, int(f.idx()),
                                       "face " + std::to_string(f.idx()) + " has fewer than 3 sides");
     if (n != 4) quads = false;
-    t.face_start.push_back(Index(t.from.size()));
+    t.face_start.push_back(TopoIndex(t.from.size()));
   }
   const Index nq = Index(t.from.size());
   t.twin.resize(std::size_t(nq));
@@ -95,7 +95,7 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
     if (om2q[h] >= 0) t.twin[om2q[h]] = om2q[h ^ 1];
   t.edge_halfedge.resize(std::size_t(t.edge_count));
   for (Index e = 0; e < t.edge_count; ++e)
-    t.edge_halfedge[e] = om2q[2 * e] >= 0 ? om2q[2 * e] : om2q[2 * e + 1];
+    t.edge_halfedge[e] = TopoIndex(om2q[2 * e] >= 0 ? om2q[2 * e] : om2q[2 * e + 1]);
   // Valence: every edge counts once at each end. One outgoing halfedge with a face per vertex.
   t.valence.assign(std::size_t(t.vertex_count), 0);
   for (Index e = 0; e < t.edge_count; ++e) {
@@ -104,13 +104,13 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
     ++t.valence[mesh.to_vertex_handle(h).idx()];
   }
   t.vertex_halfedge.assign(std::size_t(t.vertex_count), -1);
-  for (Index q = nq - 1; q >= 0; --q) t.vertex_halfedge[t.from[q]] = q;
+  for (Index q = nq - 1; q >= 0; --q) t.vertex_halfedge[t.from[q]] = TopoIndex(q);
   if (quads) {
     t.face_start.clear();
   } else {
     t.face_of.resize(std::size_t(nq));
     for (Index f = 0; f + 1 < Index(t.face_start.size()); ++f)
-      for (Index q = t.face_start[f]; q < t.face_start[f + 1]; ++q) t.face_of[q] = f;
+      for (Index q = t.face_start[f]; q < t.face_start[f + 1]; ++q) t.face_of[q] = TopoIndex(f);
   }
   for (Index v = 0; v < t.vertex_count; ++v) {
     if (t.valence[v] == 0)

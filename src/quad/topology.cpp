@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
+#include <string>
+
+#include "nurbsub/kernel/errors.hpp"
 
 namespace nurbsub {
 namespace {
@@ -95,6 +98,9 @@ Strips find_strips(const PolyTopology& t) {
 
 PolyTopology refine_topology(const PolyTopology& t) {
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
+  if (4 * nH > kMaxTopoIndex)
+    throw InputError("the refined mesh (" + std::to_string(nH) +
+                     " faces) is too large for 32-bit indices");
   PolyTopology r;
   r.vertex_count = nV + nE + nF;
   r.edge_count = 2 * nE + nH;
@@ -105,31 +111,31 @@ PolyTopology refine_topology(const PolyTopology& t) {
     const Index p = t.prev(h), f = t.face(h);
     const Index eh = t.edge[h], ep = t.edge[p];
     const Index c = 4 * h;
-    r.from[c + 0] = t.from[h];
-    r.from[c + 1] = nV + eh;
-    r.from[c + 2] = nV + nE + f;
-    r.from[c + 3] = nV + ep;
+    r.from[c + 0] = TopoIndex(t.from[h]);
+    r.from[c + 1] = TopoIndex(nV + eh);
+    r.from[c + 2] = TopoIndex(nV + nE + f);
+    r.from[c + 3] = TopoIndex(nV + ep);
     const Index th = t.twin[h], tp = t.twin[p];
-    r.twin[c + 0] = th >= 0 ? 4 * t.next(th) + 3 : -1;
-    r.twin[c + 1] = 4 * t.next(h) + 2;
-    r.twin[c + 2] = 4 * p + 1;
-    r.twin[c + 3] = tp >= 0 ? 4 * tp + 0 : -1;
-    r.edge[c + 0] = t.canonical(h) ? 2 * eh : 2 * eh + 1;
-    r.edge[c + 1] = 2 * nE + h;
-    r.edge[c + 2] = 2 * nE + p;
-    r.edge[c + 3] = t.canonical(p) ? 2 * ep + 1 : 2 * ep;
+    r.twin[c + 0] = TopoIndex(th >= 0 ? 4 * t.next(th) + 3 : -1);
+    r.twin[c + 1] = TopoIndex(4 * t.next(h) + 2);
+    r.twin[c + 2] = TopoIndex(4 * p + 1);
+    r.twin[c + 3] = TopoIndex(tp >= 0 ? 4 * tp + 0 : -1);
+    r.edge[c + 0] = TopoIndex(t.canonical(h) ? 2 * eh : 2 * eh + 1);
+    r.edge[c + 1] = TopoIndex(2 * nE + h);
+    r.edge[c + 2] = TopoIndex(2 * nE + p);
+    r.edge[c + 3] = TopoIndex(t.canonical(p) ? 2 * ep + 1 : 2 * ep);
   }
   r.edge_halfedge.resize(std::size_t(r.edge_count));
   for (Index e = 0; e < nE; ++e) {
     const Index c = t.edge_halfedge[e];
-    r.edge_halfedge[2 * e] = 4 * c + 0;
-    r.edge_halfedge[2 * e + 1] = 4 * t.next(c) + 3;
+    r.edge_halfedge[2 * e] = TopoIndex(4 * c + 0);
+    r.edge_halfedge[2 * e + 1] = TopoIndex(4 * t.next(c) + 3);
   }
-  for (Index h = 0; h < nH; ++h) r.edge_halfedge[2 * nE + h] = 4 * h + 1;
+  for (Index h = 0; h < nH; ++h) r.edge_halfedge[2 * nE + h] = TopoIndex(4 * h + 1);
   r.vertex_halfedge.resize(std::size_t(r.vertex_count));
   r.valence.resize(std::size_t(r.vertex_count));
   for (Index v = 0; v < nV; ++v) {
-    r.vertex_halfedge[v] = 4 * t.vertex_halfedge[v];
+    r.vertex_halfedge[v] = TopoIndex(4 * t.vertex_halfedge[v]);
     r.valence[v] = t.valence[v];
   }
   for (Index e = 0; e < nE; ++e) {
@@ -137,11 +143,11 @@ PolyTopology refine_topology(const PolyTopology& t) {
     const Index c = t.edge_halfedge[e], tw = t.twin[c];
     Index lo = std::min(4 * c + 1, 4 * t.next(c) + 3);
     if (tw >= 0) lo = std::min({lo, 4 * tw + 1, 4 * t.next(tw) + 3});
-    r.vertex_halfedge[nV + e] = lo;
+    r.vertex_halfedge[nV + e] = TopoIndex(lo);
     r.valence[nV + e] = t.twin[t.edge_halfedge[e]] >= 0 ? 4 : 3;
   }
   for (Index f = 0; f < nF; ++f) {
-    r.vertex_halfedge[nV + nE + f] = 4 * t.first_halfedge(f) + 2;
+    r.vertex_halfedge[nV + nE + f] = TopoIndex(4 * t.first_halfedge(f) + 2);
     r.valence[nV + nE + f] = int(t.face_size(f));
   }
   return r;
@@ -165,23 +171,23 @@ PolyTopology dual_topology(const PolyTopology& t) {
       y = t.rotate(y);
     } while (y != y0 && k <= nH);
     quads = quads && k == 4;
-    d.face_start.push_back(d.face_start.back() + k);
+    d.face_start.push_back(TopoIndex(d.face_start.back() + k));
   }
   d.from.resize(std::size_t(nH));
   d.edge.resize(std::size_t(nH));
   d.twin.resize(std::size_t(nH));
   for (Index y = 0; y < nH; ++y) {
     const Index q = pos[y];
-    d.from[q] = t.face(y);
-    d.edge[q] = t.edge[t.prev(y)];
-    d.twin[q] = pos[t.next(t.rotate(y))];
+    d.from[q] = TopoIndex(t.face(y));
+    d.edge[q] = TopoIndex(t.edge[t.prev(y)]);
+    d.twin[q] = TopoIndex(pos[t.next(t.rotate(y))]);
   }
   d.edge_halfedge.assign(std::size_t(d.edge_count), -1);
-  for (Index q = nH - 1; q >= 0; --q) d.edge_halfedge[d.edge[q]] = q;
+  for (Index q = nH - 1; q >= 0; --q) d.edge_halfedge[d.edge[q]] = TopoIndex(q);
   d.vertex_halfedge.resize(std::size_t(d.vertex_count));
   d.valence.resize(std::size_t(d.vertex_count));
   for (Index g = 0; g < t.face_count(); ++g) {
-    d.vertex_halfedge[g] = pos[t.first_halfedge(g)];
+    d.vertex_halfedge[g] = TopoIndex(pos[t.first_halfedge(g)]);
     d.valence[g] = int(t.face_size(g));
   }
   if (quads) {
@@ -191,7 +197,7 @@ PolyTopology dual_topology(const PolyTopology& t) {
   } else {
     d.face_of.resize(std::size_t(nH));
     for (Index f = 0; f + 1 < Index(d.face_start.size()); ++f)
-      for (Index q = d.face_start[f]; q < d.face_start[f + 1]; ++q) d.face_of[q] = f;
+      for (Index q = d.face_start[f]; q < d.face_start[f + 1]; ++q) d.face_of[q] = TopoIndex(f);
   }
   return d;
 }

@@ -288,10 +288,10 @@ TEST(QuadRefusals, RatioOnNonOrientableStrip_IsRefused) {
       auto it = edges.find(key);
       if (it == edges.end()) {
         it = edges.emplace(key, Index(edges.size())).first;
-        t.edge_halfedge.push_back(Index(t.from.size()));
+        t.edge_halfedge.push_back(TopoIndex(t.from.size()));
       }
-      t.from.push_back(a);
-      t.edge.push_back(it->second);
+      t.from.push_back(TopoIndex(a));
+      t.edge.push_back(TopoIndex(it->second));
       t.twin.push_back(-1);
     }
   t.edge_count = Index(edges.size());

@@ -5,22 +5,28 @@
 // face_start[f + 1] - 1 in the face's winding, halfedge h running from corner from[h] to the
 // next corner. A mesh made by refine_topology has only quads and no face_start: halfedge
 // 4 f + i is corner i of face f. Geometry is never looked at.
+#include <cstdint>
 #include <vector>
 
 #include "nurbsub/kernel/knots.hpp"
 
 namespace nurbsub {
 
+// The arrays hold 32-bit indices, as OpenMesh's handles do: half the memory and cache traffic
+// of Index on the large meshes the level runs on. The accessors return Index.
+using TopoIndex = std::int32_t;
+inline constexpr Index kMaxTopoIndex = Index(INT32_MAX);
+
 struct PolyTopology {
   Index vertex_count = 0;
   Index edge_count = 0;
   // Empty when every face is a quad and halfedge 4 f + i is corner i of face f.
-  std::vector<Index> face_start;
-  std::vector<Index> from;             // per halfedge: its first vertex (a corner of its face)
-  std::vector<Index> twin;             // per halfedge: the opposite halfedge (closed meshes)
-  std::vector<Index> edge;             // per halfedge: its edge
-  std::vector<Index> edge_halfedge;    // per edge: its canonical halfedge
-  std::vector<Index> vertex_halfedge;  // per vertex: one outgoing halfedge
+  std::vector<TopoIndex> face_start;
+  std::vector<TopoIndex> from;             // per halfedge: its first vertex (a corner of its face)
+  std::vector<TopoIndex> twin;             // per halfedge: the opposite halfedge (-1: boundary)
+  std::vector<TopoIndex> edge;             // per halfedge: its edge
+  std::vector<TopoIndex> edge_halfedge;    // per edge: its canonical halfedge
+  std::vector<TopoIndex> vertex_halfedge;  // per vertex: one outgoing halfedge
   std::vector<int> valence;            // per vertex: number of edges at it
 
   bool all_quads() const { return face_start.empty(); }
@@ -31,7 +37,7 @@ struct PolyTopology {
   Index face_size(Index f) const { return all_quads() ? 4 : face_start[f + 1] - face_start[f]; }
   Index first_halfedge(Index f) const { return all_quads() ? 4 * f : face_start[f]; }
   // Face of a halfedge: kept per halfedge for general meshes (face_of), by formula for quads.
-  std::vector<Index> face_of;
+  std::vector<TopoIndex> face_of;
   Index face(Index h) const { return all_quads() ? h / 4 : face_of[h]; }
   Index next(Index h) const {
     if (all_quads()) return (h & ~Index(3)) | ((h + 1) & 3);
