@@ -152,6 +152,8 @@ struct RegularRow {
 struct PlannedLevel {
   QuadLevel level;
   bool compact = false;
+  // Compact levels leave level.output_intervals empty: every refined edge gets this part.
+  double uniform_part = 0;
   std::vector<Index> listed;
   std::array<std::vector<RegularRow>, 3> regular;  // per type, per stage (final: a copy)
 };
@@ -214,7 +216,9 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
   }
   // Refined edges 2 e and 2 e + 1 are the parts of edge e, 2 nE + h the inner edge of quad h
   // (refine_topology's numbering), whose interval is the far part of the previous edge.
-  if (uniform) {
+  if (planned.compact) {
+    planned.uniform_part = ri.part;
+  } else if (uniform) {
     L.output_intervals.assign(std::size_t(nE2), ri.part);
   } else {
     L.output_intervals.resize(std::size_t(nE2));
@@ -296,8 +300,9 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
 
 // The sources of a regular refined point p in slot order (see RegularRow): per_face::neighbourhood's
 // lists for a valence-4 point, written straight into an array (this runs for every point of
-// every stage); the compact-level test checks the two agree, bit for bit in the result.
-inline void regular_sources(const PolyTopology& t, Index p, int type, Index* src) {
+// every stage); only the slots in `used` (bit k: slot k) are looked up, as most rows have few
+// terms. The compact-level test checks the two agree, bit for bit in the result.
+inline void regular_sources(const PolyTopology& t, Index p, int type, unsigned used, Index* src) {
   const Index nV = t.vertex_count, E0 = nV, F0 = nV + t.edge_count;
   src[0] = p;
   if (type == 0) {
@@ -308,16 +313,19 @@ inline void regular_sources(const PolyTopology& t, Index p, int type, Index* src
       h = t.twin[t.prev(h)];
     }
   } else if (type == 1) {
-    const Index c = t.edge_halfedge[p - E0], tw = t.twin[c];
-    const Index nc = t.next(c), nt = t.next(tw);
-    src[1] = F0 + t.face(c);
-    src[2] = t.from[c];
-    src[3] = F0 + t.face(tw);
-    src[4] = t.from[nc];
-    src[5] = E0 + t.edge[t.prev(c)];
-    src[6] = E0 + t.edge[nt];
-    src[7] = E0 + t.edge[t.prev(tw)];
-    src[8] = E0 + t.edge[nc];
+    const Index c = t.edge_halfedge[p - E0];
+    const Index nc = t.next(c);
+    if (used & 0x2) src[1] = F0 + t.face(c);
+    if (used & 0x4) src[2] = t.from[c];
+    if (used & 0x10) src[4] = t.from[nc];
+    if (used & 0x20) src[5] = E0 + t.edge[t.prev(c)];
+    if (used & 0x100) src[8] = E0 + t.edge[nc];
+    if (used & 0xC8) {
+      const Index tw = t.twin[c];
+      src[3] = F0 + t.face(tw);
+      src[6] = E0 + t.edge[t.next(tw)];
+      src[7] = E0 + t.edge[t.prev(tw)];
+    }
   } else {
     const Index h0 = t.first_halfedge(p - F0);
     for (Index k = 0; k < 4; ++k) {
@@ -350,6 +358,8 @@ void run_stage(const PolyTopology& t, const PlannedLevel& pl, std::size_t s, con
                               ? RegularRow{}
                               : pl.regular[std::size_t(type)][s];
     const bool copy = rr.terms == 1 && rr.slot[0] == 0 && rr.weight[0] == 1.0;
+    unsigned used = 0;
+    for (int k = 0; k < rr.terms; ++k) used |= 1u << rr.slot[std::size_t(k)];
     for (const Index type_stop = std::min(end, type_end[type]); p < type_stop; ++p) {
       if (i < pl.listed.size() && pl.listed[i] == p) {
         sink(p, combine_row<P, Ops>(st, Index(i), input));
@@ -361,13 +371,20 @@ void run_stage(const PolyTopology& t, const PlannedLevel& pl, std::size_t s, con
         continue;
       }
       Index src[9];
-      regular_sources(t, p, type, src);
+      regular_sources(t, p, type, used, src);
       P acc = Ops::scaled(rr.weight[0], in[src[rr.slot[0]]]);
       for (int k = 1; k < rr.terms; ++k)
         Ops::add_scaled(acc, rr.weight[std::size_t(k)], in[src[rr.slot[std::size_t(k)]]]);
       sink(p, acc);
     }
   }
+}
+
+// The level's output intervals, one per output edge (a compact level's are all one part),
+// moved out of the level.
+std::vector<double> output_intervals(PlannedLevel& pl, Index edges) {
+  if (!pl.compact) return std::move(pl.level.output_intervals);
+  return std::vector<double>(std::size_t(edges), pl.uniform_part);
 }
 
 // Applies a planned level to `input` (one point per vertex of t) stage by stage; the last
@@ -474,7 +491,7 @@ std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels, double r
                    [&next](Index r, const P& v) { next[std::size_t(r)] = v; });
     pts = std::move(next);
     pr.topology = std::move(planned.level.output);
-    pr.knots = next_knots(pr.topology, std::move(planned.level.output_intervals), ratio);
+    pr.knots = next_knots(pr.topology, output_intervals(planned, pr.topology.edge_count), ratio);
   }
   return pts;
 }
@@ -692,8 +709,7 @@ template <class P>
 Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
                 bool input_had_intervals) {
   const bool odd = pr.degree % 2 == 1;
-  const PlannedLevel planned =
-      plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !odd, true);
+  PlannedLevel planned = plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !odd, true);
   Mesh res = odd ? refinement_connectivity(pr.topology, opt.threads)
                  : topology_connectivity(planned.level.output);
   static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
@@ -712,11 +728,13 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
                      w[r] = v[3];
                    });
   }
-  const std::vector<double>& intervals = planned.level.output_intervals;
-  bool equal = true;
-  for (double h : intervals) equal = equal && h == intervals[0];
-  if (!equal || input_had_intervals)
-    set_edge_intervals(res, intervals);  // both builders keep the level's edge numbering
+  bool equal = planned.compact;
+  if (!equal) {
+    const std::vector<double>& iv = planned.level.output_intervals;
+    equal = std::all_of(iv.begin(), iv.end(), [&](double h) { return h == iv[0]; });
+  }
+  if (!equal || input_had_intervals)  // both builders keep the level's edge numbering
+    set_edge_intervals(res, output_intervals(planned, Index(res.n_edges())));
   set_degree(res, pr.degree);
   if (!weights.empty()) set_weights(res, weights);
   return res;
