@@ -72,13 +72,17 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   for (auto f : mesh.faces()) {
     // From the face's first corner as fv_range lists it (the face halfedge ends there), so
     // that a mesh made by mesh_from_topology reads back with the same numbering.
-    const HH h0 = mesh.next_halfedge_handle(mesh.halfedge_handle(f));
+    // A halfedge's first vertex is where the one before it in the face ends.
+    const HH last = mesh.halfedge_handle(f);
+    const HH h0 = mesh.next_halfedge_handle(last);
     HH h = h0;
+    int from = mesh.to_vertex_handle(last).idx();
     Index n = 0;
     do {
       om2q[std::size_t(h.idx())] = TopoIndex(t.from.size());
-      t.from.push_back(mesh.from_vertex_handle(h).idx());
+      t.from.push_back(from);
       t.edge.push_back(h.idx() >> 1);
+      from = mesh.to_vertex_handle(h).idx();
       h = mesh.next_halfedge_handle(h);
       if (++n > Index(nh))
         throw MeshElementError(MeshElementError::Element::face, int(f.idx()),
@@ -164,13 +168,16 @@ EdgeKnots split_intervals(const PolyTopology& t, const Strips& s, std::vector<do
 
 EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double default_ratio) {
   std::vector<double> interval = edge_intervals(mesh);
+  // Without stored intervals every edge has 1: nothing to check.
+  const bool stored = OpenMesh::hasProperty<EH, double>(const_cast<Mesh&>(mesh), kQuadIntervalProperty);
   for (auto e : mesh.edges()) {
+    if (!stored) break;
     const double h = interval[e.idx()];
     if (!std::isfinite(h))
       throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is not finite");
     if (h < 0) throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is negative");
   }
-  for (Index f = 0; f < t.face_count(); ++f) {
+  for (Index f = 0; f < t.face_count() && stored; ++f) {
     const Index h0 = t.first_halfedge(f), n = t.face_size(f);
     if (n == 4) {
       for (Index k = 0; k < 2; ++k) {
