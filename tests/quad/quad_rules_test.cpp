@@ -167,6 +167,27 @@ TEST(QuadRules, UniformKnots_CompactLevel_EqualsTheFullTables) {
   }
 }
 
+// A compact level keeps its output intervals as one number: the output carries intervals only
+// when the input stored some, and then every edge's is the input's quartered after two levels.
+// Scaling every interval by 2 changes no point (a B-spline does not depend on the knots' scale,
+// and the weights' ratios are exact under a power of 2).
+TEST(QuadRules, UniformKnots_OutputIntervals_StoredOnlyWhereTheInputHadThem) {
+  for (int d : {3, 5}) {
+    const Mesh plain = to_mesh(spinning_top(5, 3, 21));
+    Mesh scaled = plain;
+    set_edge_intervals(scaled, std::vector<double>(scaled.n_edges(), 2.0));
+    const QuadOptions opt{.levels = 2, .degree = d, .ev_rule = unmodified_rule()};
+    Mesh a = subdivide_quad_mesh(plain, opt);
+    Mesh b = subdivide_quad_mesh(scaled, opt);
+    EXPECT_FALSE((OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(a, kQuadIntervalProperty)));
+    ASSERT_TRUE((OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(b, kQuadIntervalProperty)));
+    const std::vector<double> iv = edge_intervals(b);
+    ASSERT_EQ(iv.size(), b.n_edges());
+    for (std::size_t e = 0; e < iv.size(); ++e) ASSERT_EQ(iv[e], 0.5) << "edge " << e;
+    EXPECT_EQ(points_of(a), points_of(b)) << "degree " << d;
+  }
+}
+
 // Rows are split among threads only for large levels: a cube refined to 24576 quads, whose
 // next level has about 98000 points.
 TEST(QuadRules, Threads_GiveTheSameMesh) {
