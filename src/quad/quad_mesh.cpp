@@ -170,13 +170,13 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
   std::vector<double> interval = edge_intervals(mesh);
   // Without stored intervals every edge has 1: nothing to check.
   const bool stored = OpenMesh::hasProperty<EH, double>(const_cast<Mesh&>(mesh), kQuadIntervalProperty);
-  for (auto e : mesh.edges()) {
-    if (!stored) break;
-    const double h = interval[e.idx()];
-    if (!std::isfinite(h))
-      throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is not finite");
-    if (h < 0) throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is negative");
-  }
+  if (stored)
+    for (auto e : mesh.edges()) {
+      const double h = interval[e.idx()];
+      if (!std::isfinite(h))
+        throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is not finite");
+      if (h < 0) throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is negative");
+    }
   for (Index f = 0; f < t.face_count() && stored; ++f) {
     const Index h0 = t.first_halfedge(f), n = t.face_size(f);
     if (n == 4) {
