@@ -64,7 +64,7 @@ class Reader : public JsonReader {
     if (faces.empty()) fail("faces", "a mesh needs at least one face");
     std::shared_ptr<Mesh> m;
     try {
-      m = std::make_shared<Mesh>(mesh_from_polygons(points, faces));
+      m.reset(new Mesh(mesh_from_polygons(points, faces)));  // in place: make_shared would copy
     } catch (const InputError& e) {
       fail("", e.what());
     }

@@ -139,7 +139,9 @@ JobResult quad_job(Document in, const JobOptions& opt) {
   if (opt.progress) opt.progress("subdivide", 0, opt.levels);
   MeshPtr out;
   try {
-    out = std::make_shared<Mesh>(subdivide_quad_mesh(mesh, q));
+    // Built in place: make_shared would copy the result (OpenMesh meshes have no move
+    // constructor).
+    out.reset(new Mesh(subdivide_quad_mesh(mesh, q)));
   } catch (const InputError& e) {
     throw located(in, e);
   }
