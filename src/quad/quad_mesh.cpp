@@ -63,7 +63,7 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   t.vertex_count = Index(mesh.n_vertices());
   t.edge_count = Index(mesh.n_edges());
   const std::size_t nh = mesh.n_halfedges();
-  std::vector<Index> om2q(nh, -1);
+  std::vector<TopoIndex> om2q(nh, -1);
   bool quads = true;
   t.from.reserve(nh);
   t.edge.reserve(nh);
@@ -72,13 +72,17 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   for (auto f : mesh.faces()) {
     // From the face's first corner as fv_range lists it (the face halfedge ends there), so
     // that a mesh made by mesh_from_topology reads back with the same numbering.
-    const HH h0 = mesh.next_halfedge_handle(mesh.halfedge_handle(f));
+    // A halfedge's first vertex is where the one before it in the face ends.
+    const HH last = mesh.halfedge_handle(f);
+    const HH h0 = mesh.next_halfedge_handle(last);
     HH h = h0;
+    int from = mesh.to_vertex_handle(last).idx();
     Index n = 0;
     do {
-      om2q[std::size_t(h.idx())] = Index(t.from.size());
-      t.from.push_back(mesh.from_vertex_handle(h).idx());
+      om2q[std::size_t(h.idx())] = TopoIndex(t.from.size());
+      t.from.push_back(from);
       t.edge.push_back(h.idx() >> 1);
+      from = mesh.to_vertex_handle(h).idx();
       h = mesh.next_halfedge_handle(h);
       if (++n > Index(nh))
         throw MeshElementError(MeshElementError::Element::face, int(f.idx()),
@@ -87,7 +91,7 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
     if (n < 3) throw MeshElementError(MeshElementError::Element::face, int(f.idx()),
                                       "face " + std::to_string(f.idx()) + " has fewer than 3 sides");
     if (n != 4) quads = false;
-    t.face_start.push_back(Index(t.from.size()));
+    t.face_start.push_back(TopoIndex(t.from.size()));
   }
   const Index nq = Index(t.from.size());
   t.twin.resize(std::size_t(nq));
@@ -95,7 +99,7 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
     if (om2q[h] >= 0) t.twin[om2q[h]] = om2q[h ^ 1];
   t.edge_halfedge.resize(std::size_t(t.edge_count));
   for (Index e = 0; e < t.edge_count; ++e)
-    t.edge_halfedge[e] = om2q[2 * e] >= 0 ? om2q[2 * e] : om2q[2 * e + 1];
+    t.edge_halfedge[e] = TopoIndex(om2q[2 * e] >= 0 ? om2q[2 * e] : om2q[2 * e + 1]);
   // Valence: every edge counts once at each end. One outgoing halfedge with a face per vertex.
   t.valence.assign(std::size_t(t.vertex_count), 0);
   for (Index e = 0; e < t.edge_count; ++e) {
@@ -104,13 +108,13 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
     ++t.valence[mesh.to_vertex_handle(h).idx()];
   }
   t.vertex_halfedge.assign(std::size_t(t.vertex_count), -1);
-  for (Index q = nq - 1; q >= 0; --q) t.vertex_halfedge[t.from[q]] = q;
+  for (Index q = nq - 1; q >= 0; --q) t.vertex_halfedge[t.from[q]] = TopoIndex(q);
   if (quads) {
     t.face_start.clear();
   } else {
     t.face_of.resize(std::size_t(nq));
     for (Index f = 0; f + 1 < Index(t.face_start.size()); ++f)
-      for (Index q = t.face_start[f]; q < t.face_start[f + 1]; ++q) t.face_of[q] = f;
+      for (Index q = t.face_start[f]; q < t.face_start[f + 1]; ++q) t.face_of[q] = TopoIndex(f);
   }
   for (Index v = 0; v < t.vertex_count; ++v) {
     if (t.valence[v] == 0)
@@ -164,13 +168,16 @@ EdgeKnots split_intervals(const PolyTopology& t, const Strips& s, std::vector<do
 
 EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double default_ratio) {
   std::vector<double> interval = edge_intervals(mesh);
-  for (auto e : mesh.edges()) {
-    const double h = interval[e.idx()];
-    if (!std::isfinite(h))
-      throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is not finite");
-    if (h < 0) throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is negative");
-  }
-  for (Index f = 0; f < t.face_count(); ++f) {
+  // Without stored intervals every edge has 1: nothing to check.
+  const bool stored = OpenMesh::hasProperty<EH, double>(const_cast<Mesh&>(mesh), kQuadIntervalProperty);
+  if (stored)
+    for (auto e : mesh.edges()) {
+      const double h = interval[e.idx()];
+      if (!std::isfinite(h))
+        throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is not finite");
+      if (h < 0) throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is negative");
+    }
+  for (Index f = 0; f < t.face_count() && stored; ++f) {
     const Index h0 = t.first_halfedge(f), n = t.face_size(f);
     if (n == 4) {
       for (Index k = 0; k < 2; ++k) {
