@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <exception>
 #include <limits>
-#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -20,6 +19,7 @@
 #include "nurbsub/kernel/memory.hpp"
 #include "nurbsub/mesh/grid_mesh.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
+#include "parallel.hpp"
 #include "point_rules.hpp"
 
 namespace nurbsub::charted {

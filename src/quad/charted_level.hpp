@@ -9,8 +9,6 @@
 #include <algorithm>
 #include <array>
 #include <span>
-#include <system_error>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -74,26 +72,5 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int degree, const EvRu
 // = edge e with its canonical halfedge as halfedge 0, so topology_from_mesh gives `t` back.
 // Written by `threads` threads (the same mesh for any number).
 Mesh mesh_of(const PolyTopology& t, int threads = 1);
-
-// Runs body(part, begin, end) over [0, n) split into `parts` ranges, part 0 on the calling
-// thread, the others on threads of their own (or on the calling thread when one cannot be
-// started). The parts must write disjoint data and not throw.
-template <class F>
-void for_parts(int parts, Index n, const F& body) {
-  parts = std::max(1, parts);
-  std::vector<std::thread> pool;
-  int started = 1;
-  try {
-    for (; started < parts; ++started)
-      pool.emplace_back([&body, n, started, parts] {
-        body(started, n * started / parts, n * (started + 1) / parts);
-      });
-  } catch (const std::system_error&) {
-    // the parts left over run below
-  }
-  body(0, Index(0), n / parts);
-  for (int i = started; i < parts; ++i) body(i, n * i / parts, n * (i + 1) / parts);
-  for (auto& th : pool) th.join();
-}
 
 }  // namespace nurbsub::charted

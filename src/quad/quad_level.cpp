@@ -8,8 +8,6 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <system_error>
-#include <thread>
 
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/memory.hpp"
@@ -18,6 +16,7 @@
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "charted_level.hpp"
+#include "parallel.hpp"
 #include "point_rules.hpp"
 
 namespace nurbsub {
@@ -46,32 +45,6 @@ std::string edge_name(const PolyTopology& t, Index e) {
   const Index h = t.edge_halfedge[e];
   m << "edge " << e << " (vertices " << t.from[h] << " - " << t.to(h) << ")";
   return m.str();
-}
-
-}  // namespace
-
-namespace {
-
-// Runs body(begin, end) over [0, n) split among `threads` threads (one part when n is small or
-// a thread cannot be started). The parts must write disjoint data and not throw.
-template <class F>
-void parallel_for(int threads, Index n, const F& body) {
-  const int k = n < 65536 ? 1 : std::max(1, threads);
-  if (k == 1) {
-    body(Index(0), n);
-    return;
-  }
-  std::vector<std::thread> pool;
-  int started = 1;
-  try {
-    for (; started < k; ++started)
-      pool.emplace_back([&body, n, started, k] { body(n * started / k, n * (started + 1) / k); });
-  } catch (const std::system_error&) {
-    // run the parts left over here
-  }
-  body(Index(0), n / k);
-  for (int i = started; i < k; ++i) body(n * i / k, n * (i + 1) / k);
-  for (auto& th : pool) th.join();
 }
 
 }  // namespace
