@@ -27,9 +27,12 @@ double available_memory_bytes() {
 // knot properties); the kernels keep about three arrays of homogeneous points besides.
 constexpr double kMeshBytesPerVertex = 200;
 
-// The quad-mesh path's stage tables and buffers besides the mesh: about 40 bytes per weight,
-// some ten weights per point and stage at degree 3.
-constexpr double kQuadBytesPerPoint = 600;
+// The quad-mesh path's scratch besides the meshes, per output point: a closed mesh's planned
+// levels keep two stage buffers of homogeneous points and the level's flat 32-bit topology
+// (about 100 bytes); a level with boundary or zero intervals (the charted level) plans whole
+// rows (a bound: the 400,000-point cup of docs/quad-meshes.md peaks at 216 MB in all).
+constexpr double kQuadBytesPerPoint = 100;
+constexpr double kChartedBytesPerPoint = 600;
 
 ValidationError failed_validation(const std::string& source, const ValidationReport& r) {
   return ValidationError("the subdivided mesh of " + source + " failed validation:\n" + r.summary());
@@ -213,7 +216,9 @@ ResourceEstimate estimate(const Document& input, int levels, std::optional<MeshP
     e.points = levels == 0 ? double(m.n_vertices())
                : degree == 0 ? std::max(odd, even)
                              : degree % 2 == 1 ? odd : even;
-    e.bytes = e.points * (8 * 3 + kMeshBytesPerVertex + kQuadBytesPerPoint) +
+    const std::vector<double> intervals = edge_intervals(m);
+    const bool charted = boundary > 0 || std::find(intervals.begin(), intervals.end(), 0.0) != intervals.end();
+    e.bytes = e.points * (8 * 3 + kMeshBytesPerVertex + (charted ? kChartedBytesPerPoint : kQuadBytesPerPoint)) +
               double(m.n_vertices()) * kMeshBytesPerVertex;
   } else {
     // Each level splits every quad into four: about four times the vertices.
