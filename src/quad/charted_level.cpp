@@ -18,7 +18,6 @@
 #include "nurbsub/kernel/level.hpp"
 #include "nurbsub/kernel/memory.hpp"
 #include "nurbsub/mesh/grid_mesh.hpp"
-#include "nurbsub/mesh/mesh_build.hpp"
 #include "parallel.hpp"
 #include "point_rules.hpp"
 
@@ -68,28 +67,21 @@ std::vector<char> boundary_vertices(const PolyTopology& t) {
 }
 
 // next and prev, by formula when every face is a quad (the common case, inlined).
-inline Index next_of(const PolyTopology& t, Index h) {
-  return t.all_quads() ? (h & ~Index(3)) | ((h + 1) & 3) : t.next(h);
-}
-inline Index prev_of(const PolyTopology& t, Index h) {
-  return t.all_quads() ? (h & ~Index(3)) | ((h + 3) & 3) : t.prev(h);
-}
-
 // Steps from a grid cell (a quad, held as one of its halfedges) to its neighbours: along u
 // (across the quad's next / previous side) and along v (across its opposite / own side); -1
 // across the boundary.
 inline Index up_u(const PolyTopology& t, Index h) {
-  const Index x = t.twin[next_of(t, h)];
-  return x < 0 ? -1 : next_of(t, x);
+  const Index x = t.twin[t.next(h)];
+  return x < 0 ? -1 : t.next(x);
 }
 inline Index down_u(const PolyTopology& t, Index h) {
-  const Index x = t.twin[prev_of(t, h)];
-  return x < 0 ? -1 : prev_of(t, x);
+  const Index x = t.twin[t.prev(h)];
+  return x < 0 ? -1 : t.prev(x);
 }
-inline Index up_v(const PolyTopology& t, Index h) { return t.twin[next_of(t, next_of(t, h))]; }
+inline Index up_v(const PolyTopology& t, Index h) { return t.twin[t.next(t.next(h))]; }
 inline Index down_v(const PolyTopology& t, Index h) {
   const Index x = t.twin[h];
-  return x < 0 ? -1 : next_of(t, next_of(t, x));
+  return x < 0 ? -1 : t.next(t.next(x));
 }
 
 // A regular patch of quads around a base quad, read as grid cells (i, j): cell (0, 0) is the
@@ -758,8 +750,6 @@ std::vector<double> clamped_intervals(const PolyTopology& t, int degree) {
 
 namespace {
 
-using TopologyIndex = decltype(PolyTopology::from)::value_type;
-
 // Room for n elements in an empty vector, on huge pages where they are given (memory.hpp): a
 // level's arrays are written in full right after.
 template <class T>
@@ -884,12 +874,12 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
   make_room(o.twin, nq);
   make_room(o.edge, nq);
   o.from.resize(nq);
-  o.twin.resize(nq, TopologyIndex(-1));  // -1: on the boundary, unless paired
+  o.twin.resize(nq, TopoIndex(-1));  // -1: on the boundary, unless paired
   o.edge.resize(nq);
   make_room(o.edge_halfedge, nq);  // at most an edge per side; untouched beyond their number
   make_room(L.output_intervals, nq);
   o.valence.assign(std::size_t(count), 0);
-  o.vertex_halfedge.assign(std::size_t(count), TopologyIndex(-1));
+  o.vertex_halfedge.assign(std::size_t(count), TopoIndex(-1));
   std::vector<Index> piece0, piece1;
   make_room(piece0, std::size_t(nH));
   make_room(piece1, std::size_t(nH));
@@ -907,19 +897,19 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
   // One side, in order: q from corner c with interval x, opposite `other` (-1: none made yet).
   Index edges = 0;
   auto side = [&](Index q, Index c, double x, Index other) {
-    o.from[std::size_t(q)] = TopologyIndex(c);
+    o.from[std::size_t(q)] = TopoIndex(c);
     ++o.valence[std::size_t(c)];
-    if (o.vertex_halfedge[std::size_t(c)] < 0) o.vertex_halfedge[std::size_t(c)] = TopologyIndex(q);
+    if (o.vertex_halfedge[std::size_t(c)] < 0) o.vertex_halfedge[std::size_t(c)] = TopoIndex(q);
     if (other >= 0) {
-      o.twin[std::size_t(q)] = TopologyIndex(other);
-      o.twin[std::size_t(other)] = TopologyIndex(q);
+      o.twin[std::size_t(q)] = TopoIndex(other);
+      o.twin[std::size_t(other)] = TopoIndex(q);
       o.edge[std::size_t(q)] = o.edge[std::size_t(other)];
       if (L.output_intervals[std::size_t(o.edge[std::size_t(q)])] != x)
         throw std::logic_error("charted level: an output edge with two intervals");
       return;
     }
-    o.edge[std::size_t(q)] = TopologyIndex(edges++);
-    o.edge_halfedge.push_back(TopologyIndex(q));
+    o.edge[std::size_t(q)] = TopoIndex(edges++);
+    o.edge_halfedge.push_back(TopoIndex(q));
     L.output_intervals.push_back(x);
   };
   // The piece of input halfedge h that q is (0: from from[h], 1: on to to(h)), met with its
@@ -1076,67 +1066,6 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
     stage.row_start.push_back(Index(stage.source.size()));
   }
   return L;
-}
-
-Mesh mesh_of(const PolyTopology& t, int threads) {
-  const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
-  if (!t.all_quads()) throw std::logic_error("charted::mesh_of: quads only");
-  if (2 * nE + nV + nF > Index(std::numeric_limits<int>::max()))
-    throw InputError("the refined mesh (" + std::to_string(nF) + " faces) is too large for OpenMesh's 32-bit handles");
-  using HH = Mesh::HalfedgeHandle;
-  using VH = Mesh::VertexHandle;
-  Mesh m;
-  size_fresh_mesh(m, std::size_t(nV), std::size_t(nE), std::size_t(nF));
-  // OpenMesh halfedge of each halfedge: 2 e for edge e's canonical halfedge, 2 e + 1 for the
-  // other (a boundary halfedge when the edge has one face).
-  auto om = [&](Index h) {
-    const Index e = t.edge[h];
-    return HH(int(2 * e + (t.edge_halfedge[e] == h ? 0 : 1)));
-  };
-  const int parts = nH < 65536 ? 1 : std::max(1, threads);
-  for_parts(parts, nE, [&](int, Index begin, Index end) {
-    for (Index e = begin; e < end; ++e) {
-      const Index c = t.edge_halfedge[e];
-      m.set_vertex_handle(HH(int(2 * e)), VH(int(t.to(c))));
-      m.set_vertex_handle(HH(int(2 * e + 1)), VH(int(t.from[c])));
-    }
-  });
-  for_parts(parts, nF, [&](int, Index begin, Index end) {
-    for (Index f = begin; f < end; ++f) {
-      const auto fh = Mesh::FaceHandle(int(f));
-      const HH hs[4] = {om(4 * f), om(4 * f + 1), om(4 * f + 2), om(4 * f + 3)};
-      for (int k = 0; k < 4; ++k) {
-        m.set_face_handle(hs[k], fh);
-        m.set_next_halfedge_handle(hs[k], hs[(k + 1) & 3]);  // sets the prev link too
-      }
-      // As add_face does: the face's halfedge ends at its first corner, where fv_range starts.
-      m.set_halfedge_handle(fh, hs[3]);
-    }
-  });
-  // Vertex halfedges; a boundary vertex's is its boundary one (one: the vertices are
-  // manifold), as OpenMesh keeps it.
-  for_parts(parts, nV, [&](int, Index begin, Index end) {
-    for (Index v = begin; v < end; ++v)
-      if (t.vertex_halfedge[v] >= 0) m.set_halfedge_handle(VH(int(v)), om(t.vertex_halfedge[v]));
-  });
-  std::vector<char> gap(static_cast<std::size_t>(nV), 0);
-  for (Index e = 0; e < nE; ++e) {
-    const Index c = t.edge_halfedge[e];
-    if (t.twin[c] >= 0) continue;
-    char& g = gap[std::size_t(t.to(c))];
-    if (g) throw std::logic_error("charted::mesh_of: a vertex with two boundary gaps");
-    g = 1;
-    m.set_halfedge_handle(VH(int(t.to(c))), HH(int(2 * e + 1)));
-  }
-  for (Index e = 0; e < nE; ++e) {
-    const Index c = t.edge_halfedge[e];
-    if (t.twin[c] >= 0) continue;
-    // Along the boundary: from to(c) to from(c), then on out of from(c).
-    const HH b(int(2 * e + 1));
-    m.set_face_handle(b, Mesh::FaceHandle());
-    m.set_next_halfedge_handle(b, m.halfedge_handle(VH(int(t.from[c]))));
-  }
-  return m;
 }
 
 }  // namespace nurbsub::charted

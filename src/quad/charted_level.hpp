@@ -67,10 +67,5 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int degree, const EvRu
 // The same with the rows as one stage, "charted", in order.
 Level plan(const PolyTopology& t, const EdgeKnots& knots, int degree, const EvRule& rule, Stage& stage);
 
-// An OpenMesh mesh on `t` (a level's output: all quads, with or without boundary), its points
-// left to the caller: vertex v = vertex v, face f = face f listed from its first corner, edge e
-// = edge e with its canonical halfedge as halfedge 0, so topology_from_mesh gives `t` back.
-// Written by `threads` threads (the same mesh for any number).
-Mesh mesh_of(const PolyTopology& t, int threads = 1);
 
 }  // namespace nurbsub::charted

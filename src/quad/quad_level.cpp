@@ -468,6 +468,8 @@ std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels, double r
   return pts;
 }
 
+Mesh topology_connectivity(const PolyTopology& t, int threads);
+
 // `levels` (at least 1) charted levels (a boundary or zero intervals), each planned from the
 // last one's output topology and intervals; the last written to a mesh.
 template <class P>
@@ -504,7 +506,7 @@ Mesh subdivide_charted(Prepared& pr, std::vector<P> pts, const QuadOptions& opt)
     }
     pts = std::move(apply.out);
     if (l + 1 >= opt.levels) {
-      Mesh res = charted::mesh_of(cl.output, opt.threads);
+      Mesh res = topology_connectivity(cl.output, opt.threads);
       static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
       double* xyz = res.property(res.points_pph()).data_vector().data()->data();
       std::vector<double> weights;
@@ -560,39 +562,68 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> quad_level_matrix(const QuadLevel& 
 
 namespace {
 
-// The connectivity of mesh_from_topology and mesh_from_refinement, with points to be written.
-Mesh topology_connectivity(const PolyTopology& t) {
-  if (2 * t.edge_count + t.vertex_count + t.face_count() > Index(std::numeric_limits<int>::max()))
-    throw InputError("the refined mesh (" + std::to_string(t.face_count()) +
-                     " faces) is too large for OpenMesh's 32-bit handles");
-  for (Index h = 0; h < t.halfedge_count(); ++h)
-    if (t.twin[h] < 0) throw std::logic_error("mesh_from_topology: closed meshes only");
-  // Every link written in place (add_face's searches cost several times the rest): OpenMesh
-  // edge e is edge e here, its halfedge 0 the canonical one.
+// An OpenMesh mesh on `t` (closed or with boundary), its points to be written: vertex v =
+// vertex v, face f = face f listed from its first corner, edge e = edge e with its canonical
+// halfedge as halfedge 0, so topology_from_mesh gives `t` back. Written by `threads` threads
+// (the same mesh for any number).
+Mesh topology_connectivity(const PolyTopology& t, int threads) {
+  const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
+  if (2 * nE + nV + nF > Index(std::numeric_limits<int>::max()))
+    throw InputError("the refined mesh (" + std::to_string(nF) + " faces) is too large for OpenMesh's 32-bit handles");
+  using HH = Mesh::HalfedgeHandle;
+  using VH = Mesh::VertexHandle;
   Mesh m;
-  size_fresh_mesh(m, std::size_t(t.vertex_count), std::size_t(t.edge_count),
-                  std::size_t(t.face_count()));
+  size_fresh_mesh(m, std::size_t(nV), std::size_t(nE), std::size_t(nF));
+  // OpenMesh halfedge of each halfedge: 2 e for edge e's canonical halfedge, 2 e + 1 for the
+  // other (a boundary halfedge when the edge has one face).
   auto om = [&](Index h) {
-    return Mesh::HalfedgeHandle(int(2 * t.edge[h] + (t.edge_halfedge[t.edge[h]] == h ? 0 : 1)));
+    const Index e = t.edge[h];
+    return HH(int(2 * e + (t.edge_halfedge[e] == h ? 0 : 1)));
   };
-  for (Index e = 0; e < t.edge_count; ++e) {
-    const Index c = t.edge_halfedge[e];
-    m.set_vertex_handle(Mesh::HalfedgeHandle(int(2 * e)), Mesh::VertexHandle(int(t.to(c))));
-    m.set_vertex_handle(Mesh::HalfedgeHandle(int(2 * e + 1)), Mesh::VertexHandle(int(t.from[c])));
-  }
-  for (Index f = 0; f < t.face_count(); ++f) {
-    const auto fh = Mesh::FaceHandle(int(f));
-    const Index h0 = t.first_halfedge(f), n = t.face_size(f);
-    for (Index k = 0; k < n; ++k) {
-      const Index h = h0 + k;
-      m.set_face_handle(om(h), fh);
-      m.set_next_halfedge_handle(om(h), om(t.next(h)));  // sets the prev link too
+  const int parts = nH < 65536 ? 1 : std::max(1, threads);
+  for_parts(parts, nE, [&](int, Index begin, Index end) {
+    for (Index e = begin; e < end; ++e) {
+      const Index c = t.edge_halfedge[e];
+      m.set_vertex_handle(HH(int(2 * e)), VH(int(t.to(c))));
+      m.set_vertex_handle(HH(int(2 * e + 1)), VH(int(t.from[c])));
     }
-    // As add_face does: the face's halfedge ends at its first corner, where fv_range starts.
-    m.set_halfedge_handle(fh, om(h0 + n - 1));
+  });
+  for_parts(parts, nF, [&](int, Index begin, Index end) {
+    for (Index f = begin; f < end; ++f) {
+      const auto fh = Mesh::FaceHandle(int(f));
+      const Index h0 = t.first_halfedge(f), n = t.face_size(f);
+      for (Index k = 0; k < n; ++k) {
+        const Index h = h0 + k;
+        m.set_face_handle(om(h), fh);
+        m.set_next_halfedge_handle(om(h), om(t.next(h)));  // sets the prev link too
+      }
+      // As add_face does: the face's halfedge ends at its first corner, where fv_range starts.
+      m.set_halfedge_handle(fh, om(h0 + n - 1));
+    }
+  });
+  // Vertex halfedges; a boundary vertex's is its boundary one (one: the vertices are
+  // manifold), as OpenMesh keeps it.
+  for_parts(parts, nV, [&](int, Index begin, Index end) {
+    for (Index v = begin; v < end; ++v)
+      if (t.vertex_halfedge[v] >= 0) m.set_halfedge_handle(VH(int(v)), om(t.vertex_halfedge[v]));
+  });
+  std::vector<char> gap(static_cast<std::size_t>(nV), 0);
+  for (Index e = 0; e < nE; ++e) {
+    const Index c = t.edge_halfedge[e];
+    if (t.twin[c] >= 0) continue;
+    char& g = gap[std::size_t(t.to(c))];
+    if (g) throw std::logic_error("topology_connectivity: a vertex with two boundary gaps");
+    g = 1;
+    m.set_halfedge_handle(VH(int(t.to(c))), HH(int(2 * e + 1)));
   }
-  for (Index v = 0; v < t.vertex_count; ++v)
-    m.set_halfedge_handle(Mesh::VertexHandle(int(v)), om(t.vertex_halfedge[v]));
+  for (Index e = 0; e < nE; ++e) {
+    const Index c = t.edge_halfedge[e];
+    if (t.twin[c] >= 0) continue;
+    // Along the boundary: from to(c) to from(c), then on out of from(c).
+    const HH b(int(2 * e + 1));
+    m.set_face_handle(b, Mesh::FaceHandle());
+    m.set_next_halfedge_handle(b, m.halfedge_handle(VH(int(t.from[c]))));
+  }
   return m;
 }
 
@@ -673,7 +704,7 @@ void write_points(Mesh& m, const std::vector<std::array<double, 3>>& points) {
 Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
   if (Index(points.size()) != t.vertex_count)
     throw std::logic_error("mesh_from_topology: one point per vertex is needed");
-  Mesh m = topology_connectivity(t);
+  Mesh m = topology_connectivity(t, 1);
   write_points(m, points);
   return m;
 }
@@ -698,7 +729,7 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
   const bool odd = pr.degree % 2 == 1;
   PlannedLevel planned = plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !odd, true);
   Mesh res = odd ? refinement_connectivity(pr.topology, opt.threads)
-                 : topology_connectivity(planned.level.output);
+                 : topology_connectivity(planned.level.output, opt.threads);
   static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
   double* xyz = res.property(res.points_pph()).data_vector().data()->data();
   std::vector<double> weights;

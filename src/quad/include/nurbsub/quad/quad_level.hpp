@@ -59,8 +59,9 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> quad_level_matrix(const QuadLevel& 
 // the element for unusable input.
 Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt = {});
 
-// A mesh on `t` (closed) with the given points: vertex i = point i, face f = face f, edge e =
-// edge e (its halfedge 0 the canonical one), each face listed from its first corner.
+// A mesh on `t` (closed or with boundary) with the given points: vertex i = point i, face f =
+// face f, edge e = edge e (its halfedge 0 the canonical one), each face listed from its first
+// corner.
 Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<double, 3>>& points);
 
 // The same as mesh_from_topology(refine_topology(t), points), written from `t` by formula
