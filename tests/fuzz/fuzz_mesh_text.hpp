@@ -1,5 +1,5 @@
 #pragma once
-// The body of the OBJ and OFF mesh fuzz targets: parse, build the mesh, recover the surface with
+// The body of the OBJ, OFF and PLY mesh fuzz targets: parse, build the mesh, recover the surface with
 // its knot data (or, for quad knot data and meshes that are not grids, encode the knot data
 // again and take the quad-mesh path), and subdivide it when small. Anything malformed must be an
 // InputError.
