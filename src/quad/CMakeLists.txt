@@ -4,5 +4,5 @@
 # on surface and kernel; only one nurbsub dependency is named because nurbsub_layer() records a
 # list of several as separate entries of NURBSUB_LAYERS).
 nurbsub_layer(quad
-  SOURCES topology.cpp quad_mesh.cpp ev_rules.cpp quad_level.cpp charted_level.cpp
+  SOURCES topology.cpp quad_mesh.cpp ev_rules.cpp quad_level.cpp charted_level.cpp regular_tiles.cpp
   PUBLIC_DEPS nurbsub_mesh)

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <ranges>
+#include <span>
 #include <sstream>
 
 #include "nurbsub/kernel/errors.hpp"
@@ -17,6 +19,7 @@
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "charted_level.hpp"
 #include "parallel.hpp"
+#include "regular_tiles.hpp"
 #include "point_rules.hpp"
 
 namespace nurbsub {
@@ -130,6 +133,9 @@ struct PlannedLevel {
   double uniform_part = 0;
   std::vector<Index> listed;
   std::array<std::vector<RegularRow>, 3> regular;  // per type, per stage (final: a copy)
+  // Compact levels of closed quad meshes: the regular regions' points as tiles on the grid
+  // path's stencils (regular_tiles.hpp); the stages then run only where the others need them.
+  tiles::Plan tiles;
 };
 
 // with_output: whether QuadLevel::output is built (the planning itself reads only the input
@@ -225,7 +231,13 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
   for (Index p = 0; p < N; ++p) {
     const int tp = per_face::point_type(t, p);
     if (planned.compact) {
-      if (!irregular[p] && !planned.regular[std::size_t(tp)].empty()) continue;
+      if (!irregular[p] && !planned.regular[std::size_t(tp)].empty()) {
+        // On to the next irregular point or the first point of the next type.
+        const Index type_end = tp == 0 ? nV : tp == 1 ? nV + nE : N;
+        const char* next = std::find(irregular.data() + p, irregular.data() + type_end, 1);
+        p = Index(next - irregular.data()) - 1;
+        continue;
+      }
       planned.listed.push_back(p);
     }
     per_face::neighbourhood(t, p, nb);
@@ -269,6 +281,7 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
     }
   }
   if (has_final) L.stages.push_back(std::move(final_stage));
+  if (planned.compact) planned.tiles = tiles::plan(t, d);
   return planned;
 }
 
@@ -309,49 +322,93 @@ inline void regular_sources(const PolyTopology& t, Index p, int type, unsigned u
   }
 }
 
-// Rows [begin, end) of stage s, each handed to sink(row, value). A compact level (PlannedLevel)
-// takes listed points from the table rows and the others from their type's regular row; the
-// sums run in the order the table rows would list them, so the result is the one the full
-// tables give.
-template <class P, class Ops, class Sink>
+// The rows of stage s for `points` (increasing), each handed to sink(row, value). A compact
+// level (PlannedLevel) takes listed points from the table rows and the others from their type's
+// regular row; the sums run in the order the table rows would list them, so the result is the
+// one the full tables give.
+template <class P, class Ops, class Points, class Sink>
 void run_stage(const PolyTopology& t, const PlannedLevel& pl, std::size_t s, const P* in,
-               Index begin, Index end, Sink& sink) {
+               const Points& points, Sink& sink) {
   const Stage& st = pl.level.stages[s];
   const std::span<const P> input(in, std::size_t(st.input_size));
   if (!pl.compact) {
-    for (Index r = begin; r < end; ++r) sink(r, combine_row<P, Ops>(st, r, input));
+    for (Index r : points) sink(r, combine_row<P, Ops>(st, r, input));
     return;
   }
+  if (std::ranges::empty(points)) return;
   const Index nV = t.vertex_count, nE = t.edge_count;
-  const Index type_end[3] = {nV, nV + nE, nV + nE + t.face_count()};
-  std::size_t i = std::size_t(std::lower_bound(pl.listed.begin(), pl.listed.end(), begin) -
-                              pl.listed.begin());
-  Index p = begin;
-  for (int type = 0; type < 3; ++type) {
-    const RegularRow rr = pl.regular[std::size_t(type)].empty()
-                              ? RegularRow{}
-                              : pl.regular[std::size_t(type)][s];
-    const bool copy = rr.terms == 1 && rr.slot[0] == 0 && rr.weight[0] == 1.0;
+  struct TypeRow {
+    RegularRow rr;
+    bool copy = false;
     unsigned used = 0;
-    for (int k = 0; k < rr.terms; ++k) used |= 1u << rr.slot[std::size_t(k)];
-    for (const Index type_stop = std::min(end, type_end[type]); p < type_stop; ++p) {
+  };
+  std::array<TypeRow, 3> types;
+  for (std::size_t type = 0; type < 3; ++type) {
+    if (pl.regular[type].empty()) continue;
+    TypeRow& tr = types[type];
+    tr.rr = pl.regular[type][s];
+    tr.copy = tr.rr.terms == 1 && tr.rr.slot[0] == 0 && tr.rr.weight[0] == 1.0;
+    for (int k = 0; k < tr.rr.terms; ++k) tr.used |= 1u << tr.rr.slot[std::size_t(k)];
+  }
+  std::size_t i = std::size_t(std::lower_bound(pl.listed.begin(), pl.listed.end(),
+                                               Index(*std::ranges::begin(points))) -
+                              pl.listed.begin());
+  for (Index p : points) {
+    while (i < pl.listed.size() && pl.listed[i] < p) ++i;
+    if (i < pl.listed.size() && pl.listed[i] == p) {
+      sink(p, combine_row<P, Ops>(st, Index(i), input));
+      ++i;
+      continue;
+    }
+    const int type = p < nV ? 0 : p < nV + nE ? 1 : 2;
+    const TypeRow& tr = types[std::size_t(type)];
+    if (tr.copy) {
+      sink(p, in[p]);
+      continue;
+    }
+    Index src[9];
+    regular_sources(t, p, type, tr.used, src);
+    const RegularRow& rr = tr.rr;
+    P acc = Ops::scaled(rr.weight[0], in[src[rr.slot[0]]]);
+    for (int k = 1; k < rr.terms; ++k)
+      Ops::add_scaled(acc, rr.weight[std::size_t(k)], in[src[rr.slot[std::size_t(k)]]]);
+    sink(p, acc);
+  }
+}
+
+// A tiled compact level's per-point work: for each stage, the points (increasing) whose rows
+// the points no tile owns depend on, the last stage's being those points themselves.
+std::vector<std::vector<TopoIndex>> untiled_points(const PolyTopology& t, const PlannedLevel& pl) {
+  const auto& stages = pl.level.stages;
+  const Index nV = t.vertex_count, nE = t.edge_count;
+  const Index N = nV + nE + t.face_count();
+  std::vector<std::vector<TopoIndex>> need(stages.size());
+  for (Index p = 0; p < N; ++p)
+    if (!pl.tiles.owned[std::size_t(p)]) need.back().push_back(TopoIndex(p));
+  std::vector<char> mark;
+  for (std::size_t s = stages.size() - 1; s > 0; --s) {
+    mark.assign(std::size_t(N), 0);
+    const Stage& st = stages[s];
+    std::size_t i = 0;
+    for (const Index p : need[s]) {
+      while (i < pl.listed.size() && pl.listed[i] < p) ++i;
       if (i < pl.listed.size() && pl.listed[i] == p) {
-        sink(p, combine_row<P, Ops>(st, Index(i), input));
+        for (Index q : st.sources(Index(i))) mark[std::size_t(q)] = 1;
         ++i;
         continue;
       }
-      if (copy) {
-        sink(p, in[p]);
-        continue;
-      }
+      const int type = p < nV ? 0 : p < nV + nE ? 1 : 2;
+      const RegularRow& rr = pl.regular[std::size_t(type)][s];
+      unsigned used = 0;
+      for (int k = 0; k < rr.terms; ++k) used |= 1u << rr.slot[std::size_t(k)];
       Index src[9];
       regular_sources(t, p, type, used, src);
-      P acc = Ops::scaled(rr.weight[0], in[src[rr.slot[0]]]);
-      for (int k = 1; k < rr.terms; ++k)
-        Ops::add_scaled(acc, rr.weight[std::size_t(k)], in[src[rr.slot[std::size_t(k)]]]);
-      sink(p, acc);
+      for (int k = 0; k < rr.terms; ++k) mark[std::size_t(src[rr.slot[std::size_t(k)]])] = 1;
     }
+    for (Index q = 0; q < N; ++q)
+      if (mark[std::size_t(q)]) need[s - 1].push_back(TopoIndex(q));
   }
+  return need;
 }
 
 // The level's output intervals, one per output edge (a compact level's are all one part),
@@ -373,10 +430,16 @@ void apply_level(const PolyTopology& t, const PlannedLevel& pl, std::span<const 
   auto rows_of = [&](const Stage& st) { return pl.compact ? refined : st.output_size(); };
   Index largest = 0;
   for (const Stage& st : stages) largest = std::max(largest, rows_of(st));
+  const bool tiled = !pl.tiles.tiles.empty();
+  std::vector<std::vector<TopoIndex>> need;
+  if (tiled) {
+    tiles::apply<P>(t, pl.tiles, input.data(), threads, last);
+    need = untiled_points(t, pl);
+  }
   std::unique_ptr<P[]> buffer[2];
   const P* in = input.data();
   for (std::size_t s = 0; s < stages.size(); ++s) {
-    const Index rows = rows_of(stages[s]);
+    const Index rows = tiled ? Index(need[s].size()) : rows_of(stages[s]);
     P* out = nullptr;
     if (s + 1 < stages.size()) {
       auto& b = buffer[s % 2];
@@ -385,10 +448,16 @@ void apply_level(const PolyTopology& t, const PlannedLevel& pl, std::span<const 
     }
     auto to_buffer = [out](Index r, const P& v) { out[r] = v; };
     auto part = [&](Index begin, Index end) {
-      if (out)
-        run_stage<P, Ops>(t, pl, s, in, begin, end, to_buffer);
+      auto run = [&](const auto& points) {
+        if (out)
+          run_stage<P, Ops>(t, pl, s, in, points, to_buffer);
+        else
+          run_stage<P, Ops>(t, pl, s, in, points, last);
+      };
+      if (tiled)
+        run(std::span<const TopoIndex>(need[s]).subspan(std::size_t(begin), std::size_t(end - begin)));
       else
-        run_stage<P, Ops>(t, pl, s, in, begin, end, last);
+        run(std::views::iota(begin, end));
     };
     parallel_for(threads, rows, part);
     in = out;
@@ -751,7 +820,9 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
     const std::vector<double>& iv = planned.level.output_intervals;
     equal = std::all_of(iv.begin(), iv.end(), [&](double h) { return h == iv[0]; });
   }
-  if (!equal || input_had_intervals)  // both builders keep the level's edge numbering
+  if (planned.compact && input_had_intervals)
+    set_edge_intervals(res, planned.uniform_part);
+  else if (!equal || input_had_intervals)  // both builders keep the level's edge numbering
     set_edge_intervals(res, output_intervals(planned, Index(res.n_edges())));
   set_degree(res, pr.degree);
   if (!weights.empty()) set_weights(res, weights);

@@ -280,6 +280,13 @@ void set_edge_intervals(Mesh& mesh, const std::vector<double>& per_edge) {
   for (auto e : mesh.edges()) p[e] = per_edge[e.idx()];
 }
 
+void set_edge_intervals(Mesh& mesh, double h) {
+  auto p = OpenMesh::getOrMakeProperty<EH, double>(mesh, kQuadIntervalProperty);
+  p.set_persistent(true);
+  auto& values = mesh.property(p.getRawProperty()).data_vector();
+  std::fill(values.begin(), values.end(), h);
+}
+
 void set_strip_interval(Mesh& mesh, EH edge, double h) {
   const PolyTopology t = topology_from_mesh(mesh);
   const Strips s = find_strips(t);

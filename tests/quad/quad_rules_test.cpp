@@ -5,6 +5,7 @@
 #include <map>
 
 #include "nurbsub/kernel/errors.hpp"
+#include "quad/regular_tiles.hpp"
 #include "quad_support.hpp"
 
 namespace nurbsub::test {
@@ -125,8 +126,11 @@ TEST(QuadRules, LevelMatrix_TimesPoints_GivesTheLevel) {
 }
 
 // With uniform knots subdivide_quad_mesh does not build full tables: regular points take their
-// type's row, computed once. It must give exactly what the full stage tables give, for every
-// rule (with and without a final stage) and odd degree, around EVs and non-quad faces.
+// type's row, computed once, and where the mesh is regular far enough around them they come
+// from tiles on the grid path's stencils (regular_tiles.hpp), which sum in another order. It
+// must give what the full stage tables give, to rounding, for every rule (with and without a
+// final stage) and odd degree, around EVs and non-quad faces (RegularTiles_* checks that the
+// points no tile owns keep the table rows bit for bit).
 TEST(QuadRules, UniformKnots_CompactLevel_EqualsTheFullTables) {
   struct Case {
     Poly poly;
@@ -159,10 +163,91 @@ TEST(QuadRules, UniformKnots_CompactLevel_EqualsTheFullTables) {
       }
       const auto full = points_of(cur);
       ASSERT_EQ(fast.size(), full.size());
-      std::size_t differing = 0;
-      for (std::size_t i = 0; i < fast.size(); ++i) differing += fast[i] != full[i];
-      EXPECT_EQ(differing, 0u) << c.poly.faces.size() << " faces, degree " << c.degree << ", "
-                               << c.rule->name() << ", " << levels << " levels";
+      const double tol = 4 * std::numeric_limits<double>::epsilon() * bbox_diagonal(full);
+      double worst = 0;
+      for (std::size_t i = 0; i < fast.size(); ++i) worst = std::max(worst, dist(fast[i], full[i]));
+      const std::string what = std::to_string(c.poly.faces.size()) + " faces, degree " +
+                               std::to_string(c.degree) + ", " + c.rule->name() + ", " +
+                               std::to_string(levels) + " levels";
+      EXPECT_LE(worst, tol) << what;
+    }
+  }
+}
+
+// The tiles of a compact level (regular_tiles.hpp), checked from outside: no tile quad has a
+// corner within the stencil's reach of an EV (ring distance by breadth-first search), every
+// refined point is written by at most one tile and exactly those it marks as owned, a torus is
+// tiled whole, a refined cube mostly; and the level's points are the full tables' to rounding
+// where a tile owns them, bit for bit elsewhere.
+TEST(QuadRules, RegularTiles_StayClearOfEVs_AndGiveTheTablesResult) {
+  const Mesh cube3 = subdivide_quad_mesh(to_mesh(cube(31)), {.levels = 3, .degree = 1, .ev_rule = nullptr});
+  const Mesh top2 = subdivide_quad_mesh(to_mesh(spinning_top(5, 3, 32)), {.levels = 2, .degree = 1, .ev_rule = nullptr});
+  const Mesh ring = to_mesh(torus(12, 10, 33));
+  struct Case {
+    const Mesh* mesh;
+    const char* name;
+    int degree;
+    std::shared_ptr<const EvRule> rule;
+    double min_owned;  // fraction of refined points owned by tiles
+  };
+  const std::vector<Case> cases = {
+      {&cube3, "cube", 1, unmodified_rule(), 0.8},          {&cube3, "cube", 3, catmull_clark_rule(), 0.6},
+      {&cube3, "cube", 5, bounded_curvature_rule(), 0.5},   {&cube3, "cube", 7, unmodified_rule(), 0.3},
+      {&top2, "top", 3, bounded_curvature_rule(), 0.3},     {&ring, "torus", 3, unmodified_rule(), 1.0},
+      {&ring, "torus", 9, unmodified_rule(), 1.0}};
+  for (const Case& c : cases) {
+    const std::string what = std::string(c.name) + ", degree " + std::to_string(c.degree);
+    const PolyTopology t = topology_from_mesh(*c.mesh);
+    const tiles::Plan plan = tiles::plan(t, c.degree);
+    const Index N = t.vertex_count + t.edge_count + t.face_count();
+    // Ring distance of every vertex from the nearest EV.
+    std::vector<int> ring_distance(std::size_t(t.vertex_count), INT32_MAX);
+    std::vector<Index> frontier;
+    for (Index v = 0; v < t.vertex_count; ++v)
+      if (t.valence[std::size_t(v)] != 4) {
+        ring_distance[std::size_t(v)] = 0;
+        frontier.push_back(v);
+      }
+    for (std::size_t i = 0; i < frontier.size(); ++i) {
+      const Index v = frontier[i];
+      const Index h0 = t.vertex_halfedge[std::size_t(v)];
+      Index h = h0;
+      do {
+        const Index w = t.to(h);
+        if (ring_distance[std::size_t(w)] == INT32_MAX) {
+          ring_distance[std::size_t(w)] = ring_distance[std::size_t(v)] + 1;
+          frontier.push_back(w);
+        }
+        h = t.rotate(h);
+      } while (h != h0);
+    }
+    for (TopoIndex b : plan.quads)
+      for (Index k = 0; k < 4; ++k)
+        ASSERT_GT(ring_distance[std::size_t(t.from[std::size_t((b & ~3) | ((b + k) & 3))])],
+                  plan.rows.reach)
+            << what << ": a tile quad is within reach of an EV";
+    // Who writes what.
+    std::vector<int> writes(std::size_t(N), 0);
+    std::vector<P3> unit(std::size_t(t.vertex_count), P3{0, 0, 0});
+    auto count = [&writes](Index r, const P3&) { ++writes[std::size_t(r)]; };
+    tiles::apply<P3>(t, plan, unit.data(), 1, count);
+    Index owned = 0;
+    for (Index p = 0; p < N; ++p) {
+      ASSERT_EQ(writes[std::size_t(p)], int(plan.owned[std::size_t(p)])) << what << ", point " << p;
+      owned += plan.owned[std::size_t(p)];
+    }
+    EXPECT_GE(double(owned), c.min_owned * double(N)) << what << ": " << owned << " of " << N;
+    // The level against the full tables.
+    const QuadOptions opt{.levels = 1, .degree = c.degree, .ev_rule = c.rule};
+    const auto fast = points_of(subdivide_quad_mesh(*c.mesh, opt));
+    const auto full = apply_stages<P3>(plan_quad_level(*c.mesh, opt).stages, points_of(*c.mesh));
+    ASSERT_EQ(fast.size(), full.size());
+    const double tol = 4 * std::numeric_limits<double>::epsilon() * bbox_diagonal(full);
+    for (std::size_t p = 0; p < full.size(); ++p) {
+      if (plan.owned[p])
+        ASSERT_LE(dist(fast[p], full[p]), tol) << what << ", tiled point " << p;
+      else
+        ASSERT_EQ(fast[p], full[p]) << what << ", untiled point " << p;
     }
   }
 }

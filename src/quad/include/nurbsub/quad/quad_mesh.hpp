@@ -69,6 +69,8 @@ std::optional<int> stored_degree(const Mesh& mesh);
 // Setters for the formats layer and for tests. Intervals: one per edge (OpenMesh index).
 // Strip intervals: every edge of the strip through `edge` gets `h`.
 void set_edge_intervals(Mesh& mesh, const std::vector<double>& per_edge);
+// The same interval on every edge.
+void set_edge_intervals(Mesh& mesh, double h);
 void set_strip_interval(Mesh& mesh, Mesh::EdgeHandle edge, double h);
 // Sets the ratio r on the halfedge (from its first vertex) and 1 - r on its opposite, for every
 // edge of its strip, following the strip's orientation.
