@@ -698,11 +698,11 @@ bool has_boundary(const PolyTopology& t) {
   return false;
 }
 
-bool needed(const PolyTopology& t, const EdgeKnots& knots) {
-  for (double h : knots.interval)
-    if (h == 0) return true;
-  return has_boundary(t);
+bool needed(const EdgeKnots& knots, bool boundary) {
+  return boundary || std::find(knots.interval.begin(), knots.interval.end(), 0.0) != knots.interval.end();
 }
+
+bool needed(const PolyTopology& t, const EdgeKnots& knots) { return needed(knots, has_boundary(t)); }
 
 namespace {
 

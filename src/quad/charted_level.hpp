@@ -29,6 +29,7 @@ void check_rule(const PolyTopology& t, int degree, const EvRule& rule,
 
 // Whether a level takes this path: the mesh has a boundary or some interval is zero.
 bool needed(const PolyTopology& t, const EdgeKnots& knots);
+bool needed(const EdgeKnots& knots, bool boundary);  // has_boundary(t) known
 
 // Default intervals of a mesh with boundary and no knot data: 1 everywhere except the
 // (d - 1) / 2 strips running along each boundary, which get 0 (clamped ends, as the grid

@@ -488,6 +488,7 @@ struct Prepared {
   std::shared_ptr<const EvRule> rule;
   PolyTopology topology;
   EdgeKnots knots;
+  bool boundary = false;
 };
 
 Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
@@ -496,7 +497,8 @@ Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
   p.rule = opt.ev_rule ? opt.ev_rule : default_ev_rule(p.degree);
   p.topology = topology_from_mesh(mesh);
   p.knots = read_edge_knots(mesh, p.topology, opt.ratio);
-  if (p.degree % 2 == 1 && charted::has_boundary(p.topology) &&
+  p.boundary = charted::has_boundary(p.topology);
+  if (p.degree % 2 == 1 && p.boundary &&
       !OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(const_cast<Mesh&>(mesh),
                                                            kQuadIntervalProperty)) {
     // No knot data on a mesh with boundary: clamped ends, as the grid path's defaults.
@@ -696,13 +698,13 @@ Mesh topology_connectivity(const PolyTopology& t, int threads) {
   return m;
 }
 
+// The OpenMesh mesh of refine_topology(t) for a closed t (its callers have checked), its points
+// to be written, built by formula with `threads` threads.
 Mesh refinement_connectivity(const PolyTopology& t, int threads) {
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
   if (4 * nE + 2 * nH + nV + nE + nF + nH > Index(std::numeric_limits<int>::max()))
     throw InputError("the refined mesh (" + std::to_string(nH) +
                      " faces) is too large for OpenMesh's 32-bit handles");
-  for (Index h = 0; h < nH; ++h)
-    if (t.twin[h] < 0) throw std::logic_error("mesh_from_refinement: closed meshes only");
   using HH = Mesh::HalfedgeHandle;
   using VH = Mesh::VertexHandle;
   Mesh m;
@@ -781,6 +783,7 @@ Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<doub
 Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
   if (Index(points.size()) != t.vertex_count + t.edge_count + t.face_count())
     throw std::logic_error("mesh_from_refinement: one point per refined vertex is needed");
+  if (charted::has_boundary(t)) throw std::logic_error("mesh_from_refinement: closed meshes only");
   Mesh m = refinement_connectivity(t, 1);
   write_points(m, points);
   return m;
@@ -851,7 +854,7 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
   const bool had_intervals = OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(
       const_cast<Mesh&>(mesh), kQuadIntervalProperty);
   // A boundary or a zero interval: charted levels; else the planned stages.
-  const bool charted_levels = charted::needed(pr.topology, pr.knots);
+  const bool charted_levels = charted::needed(pr.knots, pr.boundary);
   // Prvalues, so that the result is built in place: OpenMesh's kernels have no move
   // constructor, and a named mesh returned beside another return statement is copied.
   if (weights.empty()) {

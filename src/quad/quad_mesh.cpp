@@ -205,11 +205,16 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
   if (!has_ratios && default_ratio == 0.5) {
     // Midpoints everywhere: no strips needed (0.5 h is exact, so both parts are equal).
     EdgeKnots k;
-    k.left.resize(interval.size());
-    k.right.resize(interval.size());
-    for (std::size_t e = 0; e < interval.size(); ++e) {
-      k.left[e] = 0.5 * interval[e];
-      k.right[e] = interval[e] - k.left[e];
+    if (!stored) {  // every interval 1
+      k.left.assign(interval.size(), 0.5);
+      k.right.assign(interval.size(), 0.5);
+    } else {
+      k.left.resize(interval.size());
+      k.right.resize(interval.size());
+      for (std::size_t e = 0; e < interval.size(); ++e) {
+        k.left[e] = 0.5 * interval[e];
+        k.right[e] = interval[e] - k.left[e];
+      }
     }
     k.interval = std::move(interval);
     return k;
