@@ -67,6 +67,7 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   bool quads = true;
   t.from.reserve(nh);
   t.edge.reserve(nh);
+  t.twin.reserve(nh);  // first each halfedge's OpenMesh halfedge, then its twin (below)
   t.face_start.reserve(mesh.n_faces() + 1);
   t.face_start.push_back(0);
   for (auto f : mesh.faces()) {
@@ -82,6 +83,7 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
       om2q[std::size_t(h.idx())] = TopoIndex(t.from.size());
       t.from.push_back(from);
       t.edge.push_back(h.idx() >> 1);
+      t.twin.push_back(h.idx());
       from = mesh.to_vertex_handle(h).idx();
       h = mesh.next_halfedge_handle(h);
       if (++n > Index(nh))
@@ -94,9 +96,7 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
     t.face_start.push_back(TopoIndex(t.from.size()));
   }
   const Index nq = Index(t.from.size());
-  t.twin.resize(std::size_t(nq));
-  for (std::size_t h = 0; h < nh; ++h)
-    if (om2q[h] >= 0) t.twin[om2q[h]] = om2q[h ^ 1];
+  for (TopoIndex& h : t.twin) h = om2q[std::size_t(h ^ 1)];
   t.edge_halfedge.resize(std::size_t(t.edge_count));
   for (Index e = 0; e < t.edge_count; ++e)
     t.edge_halfedge[e] = TopoIndex(om2q[2 * e] >= 0 ? om2q[2 * e] : om2q[2 * e + 1]);
