@@ -2,7 +2,7 @@
 # refusals, and whole meshes with extraordinary vertices against OpenSubdiv and CGAL.
 add_executable(quad_tests quad_regular_test.cpp quad_rules_test.cpp custom_rule_test.cpp
                           even_degree_test.cpp exact_rules_test.cpp
-                          boundary_test.cpp)
+                          boundary_test.cpp tiles_review_test.cpp)
 target_link_libraries(quad_tests PRIVATE nurbsub_quad nurbsub_surface nurbsub_oracle
                       GTest::gtest_main nurbsub_warnings)
 # exact_rules_test builds the internal per-face rules (quad/point_rules.hpp) in rationals.
