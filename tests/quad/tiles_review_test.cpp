@@ -1,8 +1,8 @@
 // The regular tiles of a compact level (src/quad/regular_tiles.hpp) checked against the full
 // stage tables (plan_quad_level(...).stages, applied with apply_stages), which never tile: small
-// and twisted tori whose tiles and halos wrap onto themselves, a thin cylinder capped by EVs,
-// every odd degree the tiles serve, one and two levels, rational points on two threads, and a
-// rule with row overrides and a final stage.
+// and twisted tori whose tiles and halos wrap onto themselves, a thin cylinder capped by EVs, a
+// vertex of valence 2, several components, polygon faces, odd degrees 1 .. 63, one to four
+// levels, rational points on two threads, and a rule with row overrides and a final stage.
 //
 // Tolerance: a tiled point is the same convex combination of the same input points as the
 // tables' row, summed in another order (rows along x then y instead of stage by stage), so the
@@ -42,6 +42,34 @@ Poly twisted_torus(int nu, int nv, int shift, std::uint64_t seed) {
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nv; ++j) m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
   jitter(m, seed, 0.3);
+  return m;
+}
+
+// A torus with quad (i, j) = (a, b, c, d) replaced by (a, b, c, x) and (a, x, c, d): x has
+// valence 2 (a cone of 180 degrees, the strongest turn a quad mesh has; a and c get valence 5),
+// so charts passing close by it can meet themselves turned round.
+Poly torus_with_valence2(int nu, int nv, int i, int j, std::uint64_t seed) {
+  Poly m = torus(nu, nv, seed);
+  std::vector<int> q = m.faces[std::size_t(i * nv + j)];
+  P3 x{0, 0, 0};
+  for (int v : q)
+    for (std::size_t k = 0; k < 3; ++k) x[k] += 0.25 * m.points[std::size_t(v)][k];
+  const int xi = int(m.points.size());
+  m.points.push_back(x);
+  m.faces[std::size_t(i * nv + j)] = {q[0], q[1], q[2], xi};
+  m.faces.push_back({q[0], xi, q[2], q[3]});
+  return m;
+}
+
+// Two meshes side by side as one (vertex and face numbers of b after a's).
+Poly disjoint_union(const Poly& a, Poly b) {
+  Poly m = a;
+  const int off = int(a.points.size());
+  m.points.insert(m.points.end(), b.points.begin(), b.points.end());
+  for (auto& f : b.faces) {
+    for (int& v : f) v += off;
+    m.faces.push_back(f);
+  }
   return m;
 }
 
@@ -87,20 +115,18 @@ Index check_ownership(const PolyTopology& t, int d, const std::string& what) {
 }
 
 // subdivide_quad_mesh against the tables for `levels` levels; ownership checked on each
-// level's input. Returns the number of points owned by tiles at the first level.
-Index compare_with_tables(const Mesh& mesh, int d, std::shared_ptr<const EvRule> rule, int levels,
+// level's input. Returns the number of points owned by tiles at each level.
+std::vector<Index> compare_with_tables(const Mesh& mesh, int d, std::shared_ptr<const EvRule> rule, int levels,
                           int threads, const std::string& what) {
   const QuadOptions opt{.levels = levels, .degree = d, .ev_rule = rule, .threads = threads};
   const auto fast = points_of(subdivide_quad_mesh(mesh, opt));
   std::vector<PolyTopology> tops;
   const auto full = by_tables<P3>(topology_from_mesh(mesh), points_of(mesh), d, *rule, levels, &tops);
   EXPECT_EQ(fast.size(), full.size()) << what;
-  if (fast.size() != full.size()) return 0;
-  Index owned = 0;
-  for (std::size_t l = 0; l < tops.size(); ++l) {
-    const Index o = check_ownership(tops[l], d, what + ", level " + std::to_string(l + 1));
-    if (l == 0) owned = o;
-  }
+  if (fast.size() != full.size()) return std::vector<Index>(std::size_t(levels), 0);
+  std::vector<Index> owned;
+  for (std::size_t l = 0; l < tops.size(); ++l)
+    owned.push_back(check_ownership(tops[l], d, what + ", level " + std::to_string(l + 1)));
   const tiles::Plan plan = tiles::plan(tops[0], d);
   const double tol = 4 * double(levels) * DBL_EPSILON * bbox_diagonal(points_of(mesh));
   for (std::size_t p = 0; p < full.size(); ++p) {
@@ -131,11 +157,13 @@ TEST(TilesReview, SmallTori_EveryOddDegree_OneAndTwoLevels) {
     const std::string tname = "torus(" + std::to_string(c.nu) + ", " + std::to_string(c.nv) + ")";
     for (int d : {1, 3, 5, 7, 9})
       for (int levels : {1, 2}) {
-        const Index owned =
+        const std::vector<Index> owned =
             compare_with_tables(mesh, d, unmodified_rule(), levels, 1, name_of(tname.c_str(), d, levels));
-        // No EV: every point of the level belongs to some tile.
-        const Index N = Index(mesh.n_vertices() + mesh.n_edges() + mesh.n_faces());
-        EXPECT_EQ(owned, N) << name_of(tname.c_str(), d, levels);
+        // No EV: every point of every level belongs to some tile (a level of a torus of F quads
+        // has 4 F refined points, and the next level 4 times as many).
+        const Index F = Index(mesh.n_faces());
+        for (std::size_t l = 0; l < owned.size(); ++l)
+          EXPECT_EQ(owned[l], 4 * F << (2 * l)) << name_of(tname.c_str(), d, levels) << ", level " << l + 1;
       }
   }
 }
@@ -145,12 +173,12 @@ TEST(TilesReview, SmallTori_EveryOddDegree_OneAndTwoLevels) {
 TEST(TilesReview, HighDegrees_OnATorusAndARefinedCube) {
   const Mesh ring = to_mesh(torus(20, 18, 51));
   const Mesh cube4 = subdivide_quad_mesh(to_mesh(cube(52)), {.levels = 4, .degree = 1, .ev_rule = nullptr});
-  for (int d : {11, 13, 15, 17, 21}) {
-    const Index owned = compare_with_tables(ring, d, unmodified_rule(), 1, 1, name_of("torus(20, 18)", d, 1));
+  for (int d = 11; d <= 63; d += 2) {
+    const Index owned = compare_with_tables(ring, d, unmodified_rule(), 1, 1, name_of("torus(20, 18)", d, 1))[0];
     EXPECT_EQ(owned, Index(ring.n_vertices() + ring.n_edges() + ring.n_faces()));
   }
   for (int d : {11, 15}) {
-    const Index owned = compare_with_tables(cube4, d, unmodified_rule(), 1, 1, name_of("cube, 4 levels", d, 1));
+    const Index owned = compare_with_tables(cube4, d, unmodified_rule(), 1, 1, name_of("cube, 4 levels", d, 1))[0];
     EXPECT_GT(owned, 0) << "degree " << d << ": no tile on a refined cube";
   }
 }
@@ -168,7 +196,7 @@ TEST(TilesReview, TwistedTori_LatticeOutOfStep) {
                               ", " + std::to_string(c.shift) + ")";
     for (int d : {1, 3, 7})
       for (int levels : {1, 2}) {
-        const Index owned = compare_with_tables(mesh, d, unmodified_rule(), levels, 1, name_of(tname.c_str(), d, levels));
+        const Index owned = compare_with_tables(mesh, d, unmodified_rule(), levels, 1, name_of(tname.c_str(), d, levels))[0];
         EXPECT_EQ(owned, Index(mesh.n_vertices() + mesh.n_edges() + mesh.n_faces())) << tname;
       }
   }
@@ -180,7 +208,7 @@ TEST(TilesReview, ThinCylinder_CappedByEVs) {
   const Mesh top = to_mesh(spinning_top(3, 30, 71));
   for (int d : {1, 3, 5, 7, 9})
     for (int levels : {1, 2}) {
-      const Index owned = compare_with_tables(top, d, unmodified_rule(), levels, 1, name_of("thin top", d, levels));
+      const Index owned = compare_with_tables(top, d, unmodified_rule(), levels, 1, name_of("thin top", d, levels))[0];
       if (d <= 5) {
         EXPECT_GT(owned, 0) << name_of("thin top", d, levels) << ": no tile";
       }
@@ -268,7 +296,7 @@ TEST(TilesReview, CustomRuleWithFinalStage_LeavesTiledPointsToTheTables) {
   const Mesh top = to_mesh(spinning_top(5, 8, 92));
   for (int d : {1, 3, 5, 7})
     for (int levels : {1, 2}) {
-      const Index owned = compare_with_tables(cube3, d, rule, levels, 1, name_of("cube, every-hook", d, levels));
+      const Index owned = compare_with_tables(cube3, d, rule, levels, 1, name_of("cube, every-hook", d, levels))[0];
       EXPECT_GT(owned, 0) << name_of("cube, every-hook", d, levels) << ": no tile";
       compare_with_tables(top, d, rule, levels, 2, name_of("top, every-hook, 2 threads", d, levels));
     }
@@ -279,6 +307,45 @@ TEST(TilesReview, CustomRuleWithFinalStage_LeavesTiledPointsToTheTables) {
   double most = 0;
   for (std::size_t i = 0; i < with.size(); ++i) most = std::max(most, dist(with[i], without[i]));
   EXPECT_GT(most, 1e-3) << "the rule had no effect";
+}
+
+// A vertex of valence 2 in a torus: tiles near it, whose halos may wrap round it.
+TEST(TilesReview, Valence2Vertex_InATorus) {
+  const Mesh mesh = to_mesh(torus_with_valence2(14, 13, 6, 5, 101));
+  for (int d : {1, 3, 5, 7})
+    for (int levels : {1, 2}) {
+      const Index owned = compare_with_tables(mesh, d, unmodified_rule(), levels, 1, name_of("valence-2 torus", d, levels))[0];
+      EXPECT_GT(owned, 0) << name_of("valence-2 torus", d, levels) << ": no tile";
+    }
+}
+
+// Several components: the lattice is grown again from a free quad of each; one has EVs.
+TEST(TilesReview, TwoComponents) {
+  const Mesh mesh = to_mesh(disjoint_union(torus(19, 18, 111), spinning_top(4, 9, 112)));
+  for (int d : {1, 3, 5})
+    for (int levels : {1, 2}) {
+      const Index owned = compare_with_tables(mesh, d, unmodified_rule(), levels, 1, name_of("torus and top", d, levels))[0];
+      EXPECT_GE(owned, Index(4 * 19 * 18)) << name_of("torus and top", d, levels) << ": the torus is not tiled whole";
+    }
+}
+
+// Faces that are not quads: no tiles on the first level (the plan is empty), tiles from the
+// second level on, whose input the first level's numbering made.
+TEST(TilesReview, PolygonFaces_TiledFromTheSecondLevel) {
+  Poly prism;  // a pentagonal prism: two pentagons, five quads
+  for (int z = 0; z < 2; ++z)
+    for (int k = 0; k < 5; ++k)
+      prism.points.push_back({std::cos(1.3 * k), std::sin(1.3 * k + 0.1 * z), double(z)});
+  prism.faces = {{4, 3, 2, 1, 0}, {5, 6, 7, 8, 9}};
+  for (int k = 0; k < 5; ++k) prism.faces.push_back({k, (k + 1) % 5, 5 + (k + 1) % 5, 5 + k});
+  const Mesh mesh = to_mesh(prism);
+  EXPECT_TRUE(tiles::plan(topology_from_mesh(mesh), 3).tiles.empty());
+  for (int d : {1, 3}) {
+    const std::vector<Index> owned = compare_with_tables(mesh, d, unmodified_rule(), 4, 1, name_of("prism", d, 4));
+    EXPECT_EQ(owned[0], 0);
+    EXPECT_GT(owned[3], 0) << "degree " << d << ": no tile on the fourth level";
+  }
+  compare_with_tables(mesh, 3, catmull_clark_rule(), 4, 2, name_of("prism, catmull-clark, 2 threads", 3, 4));
 }
 
 }  // namespace
