@@ -145,6 +145,47 @@ std::string name_of(const char* mesh, int d, int levels) {
   return std::string(mesh) + ", degree " + std::to_string(d) + ", " + std::to_string(levels) + " level(s)";
 }
 
+// The rows the tiles refine with, against the closed form of uniform B-spline subdivision of
+// odd degree d: the refined point 2 i is sum_o C(d + 1, (d + 1) / 2 + 2 o) / 2^d P(i + o), the
+// refined point 2 i + 1 is sum_o C(d + 1, (d + 1) / 2 + 2 o - 1) / 2^d P(i + o). The halo
+// must hold every old vertex a tiled point's stage rows reach: the last stage reads its 3 x 3
+// refined neighbours, each stage before it one refined step further, so the m + 1 stages
+// (m = (d - 1) / 2 smoothing ones and the refine stage) reach m + 1 refined steps beyond the
+// tile, i.e. floor((m + 1) / 2) old vertices; an EV there changes the rows of the points
+// between (its refined ring is planned one by one). reach is the widest offset of the rows,
+// and must be at least that.
+TEST(TilesReview, UniformRows_AreTheBinomialMask_AndTheHaloCoversTheStages) {
+  for (int d = 1; d <= 63; d += 2) {
+    const tiles::UniformRows ur = tiles::uniform_rows(d);
+    const int h = (d + 1) / 2, m = (d - 1) / 2;
+    // Pascal's triangle row d + 1 in long double: sums of integers below C(64, 32) < 2^63,
+    // exact in its 64-bit mantissa.
+    std::vector<long double> row{1.0L};
+    for (int n = 1; n <= d + 1; ++n) {
+      std::vector<long double> next(std::size_t(n + 1), 1.0L);
+      for (int j = 1; j < n; ++j) next[std::size_t(j)] = row[std::size_t(j - 1)] + row[std::size_t(j)];
+      row = std::move(next);
+    }
+    auto binomial = [&row, d](int j) { return double(row[std::size_t(j)] / std::ldexp(1.0L, d)); };
+    std::vector<int> even, odd;
+    for (int o = -h; o <= h; ++o) {
+      if (h + 2 * o >= 0 && h + 2 * o <= d + 1) even.push_back(o);
+      if (h + 2 * o - 1 >= 0 && h + 2 * o - 1 <= d + 1) odd.push_back(o);
+    }
+    ASSERT_EQ(ur.even_offset, even) << "degree " << d;
+    ASSERT_EQ(ur.odd_offset, odd) << "degree " << d;
+    // The kernel reaches these weights through its own products and sums: to rounding.
+    for (std::size_t k = 0; k < even.size(); ++k)
+      EXPECT_NEAR(ur.even_weight[k], binomial(h + 2 * even[k]), 8 * DBL_EPSILON * binomial(h + 2 * even[k]))
+          << "degree " << d << ", even offset " << even[k];
+    for (std::size_t k = 0; k < odd.size(); ++k)
+      EXPECT_NEAR(ur.odd_weight[k], binomial(h + 2 * odd[k] - 1), 8 * DBL_EPSILON * binomial(h + 2 * odd[k] - 1))
+          << "degree " << d << ", odd offset " << odd[k];
+    EXPECT_GE(ur.reach, (m + 1) / 2) << "degree " << d << ": the halo is narrower than the stages reach";
+    EXPECT_EQ(ur.reach, (d + 1) / 4) << "degree " << d;
+  }
+}
+
 // Tori too small for a 16 x 16 tile, or just that size, or one more: tiles and halos wrap onto
 // themselves (a tile's left and right borders are the same vertices on torus(16, 16)).
 TEST(TilesReview, SmallTori_EveryOddDegree_OneAndTwoLevels) {
