@@ -163,7 +163,7 @@ TEST(QuadRules, UniformKnots_CompactLevel_EqualsTheFullTables) {
       }
       const auto full = points_of(cur);
       ASSERT_EQ(fast.size(), full.size());
-      const double tol = 4 * std::numeric_limits<double>::epsilon() * bbox_diagonal(full);
+      const double tol = 4 * std::numeric_limits<double>::epsilon() * rounding_scale(full);
       double worst = 0;
       for (std::size_t i = 0; i < fast.size(); ++i) worst = std::max(worst, dist(fast[i], full[i]));
       const std::string what = std::to_string(c.poly.faces.size()) + " faces, degree " +
@@ -178,11 +178,15 @@ TEST(QuadRules, UniformKnots_CompactLevel_EqualsTheFullTables) {
 // corner within the stencil's reach of an EV (ring distance by breadth-first search), every
 // refined point is written by at most one tile and exactly those it marks as owned, a torus is
 // tiled whole, a refined cube mostly; and the level's points are the full tables' to rounding
-// where a tile owns them, bit for bit elsewhere.
+// (of the coordinates: a torus far from the origin too) where a tile owns them, bit for bit
+// elsewhere.
 TEST(QuadRules, RegularTiles_StayClearOfEVs_AndGiveTheTablesResult) {
   const Mesh cube3 = subdivide_quad_mesh(to_mesh(cube(31)), {.levels = 3, .degree = 1, .ev_rule = nullptr});
   const Mesh top2 = subdivide_quad_mesh(to_mesh(spinning_top(5, 3, 32)), {.levels = 2, .degree = 1, .ev_rule = nullptr});
   const Mesh ring = to_mesh(torus(12, 10, 33));
+  Poly far_poly = torus(12, 10, 34);  // rounding then scales with the coordinates, not the box
+  for (auto& q : far_poly.points) q[0] += 1e4;
+  const Mesh far_ring = to_mesh(far_poly);
   struct Case {
     const Mesh* mesh;
     const char* name;
@@ -194,7 +198,8 @@ TEST(QuadRules, RegularTiles_StayClearOfEVs_AndGiveTheTablesResult) {
       {&cube3, "cube", 1, unmodified_rule(), 0.8},          {&cube3, "cube", 3, catmull_clark_rule(), 0.6},
       {&cube3, "cube", 5, bounded_curvature_rule(), 0.5},   {&cube3, "cube", 7, unmodified_rule(), 0.3},
       {&top2, "top", 3, bounded_curvature_rule(), 0.3},     {&ring, "torus", 3, unmodified_rule(), 1.0},
-      {&ring, "torus", 9, unmodified_rule(), 1.0}};
+      {&ring, "torus", 9, unmodified_rule(), 1.0},          {&far_ring, "far torus", 3, unmodified_rule(), 1.0},
+      {&far_ring, "far torus", 15, unmodified_rule(), 1.0}};
   for (const Case& c : cases) {
     const std::string what = std::string(c.name) + ", degree " + std::to_string(c.degree);
     const PolyTopology t = topology_from_mesh(*c.mesh);
@@ -242,7 +247,9 @@ TEST(QuadRules, RegularTiles_StayClearOfEVs_AndGiveTheTablesResult) {
     const auto fast = points_of(subdivide_quad_mesh(*c.mesh, opt));
     const auto full = apply_stages<P3>(plan_quad_level(*c.mesh, opt).stages, points_of(*c.mesh));
     ASSERT_EQ(fast.size(), full.size());
-    const double tol = 4 * std::numeric_limits<double>::epsilon() * bbox_diagonal(full);
+    // A convex combination summed in another order: a few ulp of the coordinates, more terms
+    // (higher degree) a few more.
+    const double tol = (c.degree + 1) * std::numeric_limits<double>::epsilon() * rounding_scale(full);
     for (std::size_t p = 0; p < full.size(); ++p) {
       if (plan.owned[p])
         ASSERT_LE(dist(fast[p], full[p]), tol) << what << ", tiled point " << p;

@@ -152,6 +152,16 @@ inline double bbox_diagonal(const std::vector<P3>& pts) {
   return dist(lo, hi);
 }
 
+// The size that rounding errors scale with: the bounding box's diagonal, or the largest
+// coordinate where the mesh lies far from the origin (a sum of n terms in another order
+// differs by a few units in the last place of its terms, not of the box).
+inline double rounding_scale(const std::vector<P3>& pts) {
+  double m = bbox_diagonal(pts);
+  for (const auto& p : pts)
+    for (double c : p) m = std::max(m, std::abs(c));
+  return m;
+}
+
 // Matches every point of `a` to its nearest point of `b`. Succeeds when the sizes agree, the
 // map is a bijection and every distance is within `tol`; returns the largest distance (or
 // +inf with a reason).

@@ -128,7 +128,7 @@ std::vector<Index> compare_with_tables(const Mesh& mesh, int d, std::shared_ptr<
   for (std::size_t l = 0; l < tops.size(); ++l)
     owned.push_back(check_ownership(tops[l], d, what + ", level " + std::to_string(l + 1)));
   const tiles::Plan plan = tiles::plan(tops[0], d);
-  const double tol = 4 * double(levels) * DBL_EPSILON * bbox_diagonal(points_of(mesh));
+  const double tol = 4 * double(levels) * DBL_EPSILON * rounding_scale(points_of(mesh));
   for (std::size_t p = 0; p < full.size(); ++p) {
     if (levels == 1 && (plan.owned.empty() || !plan.owned[p])) {
       EXPECT_EQ(fast[p], full[p]) << what << ", untiled point " << p;
