@@ -750,15 +750,6 @@ std::vector<double> clamped_intervals(const PolyTopology& t, int degree) {
 
 namespace {
 
-// Room for n elements in an empty vector, on huge pages where they are given (memory.hpp): a
-// level's arrays are written in full right after.
-template <class T>
-void make_room(std::vector<T>& v, std::size_t n) {
-  v.clear();
-  v.reserve(n);
-  advise_huge_pages(v.data(), n * sizeof(T));
-}
-
 // Which refined point p is, in the input's words.
 std::string point_name(const PolyTopology& t, Index p) {
   const Index nV = t.vertex_count, nE = t.edge_count;
@@ -870,19 +861,19 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
   }
   const std::size_t nq = std::size_t(4 * quads);
   o.vertex_count = count;
-  make_room(o.from, nq);
-  make_room(o.twin, nq);
-  make_room(o.edge, nq);
+  reserve_huge(o.from, nq);
+  reserve_huge(o.twin, nq);
+  reserve_huge(o.edge, nq);
   o.from.resize(nq);
   o.twin.resize(nq, TopoIndex(-1));  // -1: on the boundary, unless paired
   o.edge.resize(nq);
-  make_room(o.edge_halfedge, nq);  // at most an edge per side; untouched beyond their number
-  make_room(L.output_intervals, nq);
+  reserve_huge(o.edge_halfedge, nq);  // at most an edge per side; untouched beyond their number
+  reserve_huge(L.output_intervals, nq);
   o.valence.assign(std::size_t(count), 0);
   o.vertex_halfedge.assign(std::size_t(count), TopoIndex(-1));
   std::vector<Index> piece0, piece1;
-  make_room(piece0, std::size_t(nH));
-  make_room(piece1, std::size_t(nH));
+  reserve_huge(piece0, std::size_t(nH));
+  reserve_huge(piece1, std::size_t(nH));
   piece0.resize(std::size_t(nH), -1);
   piece1.resize(std::size_t(nH), -1);
   // The knots as EdgeKnots::near and far read them.

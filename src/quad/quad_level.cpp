@@ -858,7 +858,9 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
   // Prvalues, so that the result is built in place: OpenMesh's kernels have no move
   // constructor, and a named mesh returned beside another return statement is copied.
   if (weights.empty()) {
-    std::vector<std::array<double, 3>> pts(mesh.n_vertices());
+    std::vector<std::array<double, 3>> pts;
+    reserve_huge(pts, mesh.n_vertices());
+    pts.resize(mesh.n_vertices());
     for (auto v : mesh.vertices()) {
       const auto& q = mesh.point(v);
       pts[std::size_t(v.idx())] = {q[0], q[1], q[2]};
@@ -866,7 +868,9 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
     if (charted_levels) return subdivide_charted(pr, std::move(pts), opt);
     return subdivide_points(pr, std::move(pts), opt, had_intervals);
   }
-  std::vector<std::array<double, 4>> pts(mesh.n_vertices());
+  std::vector<std::array<double, 4>> pts;
+  reserve_huge(pts, mesh.n_vertices());
+  pts.resize(mesh.n_vertices());
   for (auto v : mesh.vertices()) {
     const auto& q = mesh.point(v);
     const double w = weights[std::size_t(v.idx())];

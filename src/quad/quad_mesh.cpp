@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/kernel/memory.hpp"
 #include "nurbsub/mesh/grid_mesh.hpp"
 
 namespace nurbsub {
@@ -63,11 +64,13 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   t.vertex_count = Index(mesh.n_vertices());
   t.edge_count = Index(mesh.n_edges());
   const std::size_t nh = mesh.n_halfedges();
-  std::vector<TopoIndex> om2q(nh, -1);
+  std::vector<TopoIndex> om2q;
+  reserve_huge(om2q, nh);
+  om2q.assign(nh, -1);
   bool quads = true;
-  t.from.reserve(nh);
-  t.edge.reserve(nh);
-  t.twin.reserve(nh);  // first each halfedge's OpenMesh halfedge, then its twin (below)
+  reserve_huge(t.from, nh);
+  reserve_huge(t.edge, nh);
+  reserve_huge(t.twin, nh);  // first each halfedge's OpenMesh halfedge, then its twin (below)
   t.face_start.reserve(mesh.n_faces() + 1);
   t.face_start.push_back(0);
   for (auto f : mesh.faces()) {
@@ -97,16 +100,19 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   }
   const Index nq = Index(t.from.size());
   for (TopoIndex& h : t.twin) h = om2q[std::size_t(h ^ 1)];
+  reserve_huge(t.edge_halfedge, std::size_t(t.edge_count));
   t.edge_halfedge.resize(std::size_t(t.edge_count));
   for (Index e = 0; e < t.edge_count; ++e)
     t.edge_halfedge[e] = TopoIndex(om2q[2 * e] >= 0 ? om2q[2 * e] : om2q[2 * e + 1]);
   // Valence: every edge counts once at each end. One outgoing halfedge with a face per vertex.
+  reserve_huge(t.valence, std::size_t(t.vertex_count));
   t.valence.assign(std::size_t(t.vertex_count), 0);
   for (Index e = 0; e < t.edge_count; ++e) {
     const HH h(int(2 * e));
     ++t.valence[mesh.from_vertex_handle(h).idx()];
     ++t.valence[mesh.to_vertex_handle(h).idx()];
   }
+  reserve_huge(t.vertex_halfedge, std::size_t(t.vertex_count));
   t.vertex_halfedge.assign(std::size_t(t.vertex_count), -1);
   for (Index q = nq - 1; q >= 0; --q) t.vertex_halfedge[t.from[q]] = TopoIndex(q);
   if (quads) {
@@ -205,6 +211,8 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
   if (!has_ratios && default_ratio == 0.5) {
     // Midpoints everywhere: no strips needed (0.5 h is exact, so both parts are equal).
     EdgeKnots k;
+    reserve_huge(k.left, interval.size());
+    reserve_huge(k.right, interval.size());
     if (!stored) {  // every interval 1
       k.left.assign(interval.size(), 0.5);
       k.right.assign(interval.size(), 0.5);
@@ -344,7 +352,9 @@ void set_weights(Mesh& mesh, const std::vector<double>& per_vertex) {
 
 std::vector<double> edge_intervals(const Mesh& mesh) {
   auto& m = const_cast<Mesh&>(mesh);
-  std::vector<double> out(mesh.n_edges(), 1.0);
+  std::vector<double> out;
+  reserve_huge(out, mesh.n_edges());
+  out.assign(mesh.n_edges(), 1.0);
   if (OpenMesh::hasProperty<EH, double>(m, kQuadIntervalProperty)) {
     auto p = OpenMesh::getProperty<EH, double>(m, kQuadIntervalProperty);
     for (auto e : mesh.edges()) out[e.idx()] = p[e];

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "nurbsub/kernel/level.hpp"
+#include "nurbsub/kernel/memory.hpp"
 
 namespace nurbsub::tiles {
 
@@ -59,10 +60,12 @@ Plan plan(const PolyTopology& t, int degree) {
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count();
   const Walk walk{t};
   // 0: free; 1: in a tile; 2: in no tile (an EV is within reach of any tile holding it).
-  std::vector<char> state(std::size_t(nF), 0);
-  p.quads.reserve(std::size_t(nF));
+  std::vector<char> state;
+  reserve_huge(state, std::size_t(nF));
+  state.assign(std::size_t(nF), 0);
+  reserve_huge(p.quads, std::size_t(nF));
   const double spread = double(kMaxTileSize + 2 * r + 1) / kMaxTileSize;
-  p.vertices.reserve(std::size_t(1.05 * spread * spread * double(nF)) + 64);
+  reserve_huge(p.vertices, std::size_t(1.05 * spread * spread * double(nF)) + 64);
   std::vector<TopoIndex> bottoms, taken;
   std::vector<Index> rows;
   // Gathers the grid of a tile of k x k quads whose lower-left quad has bottom halfedge b0 (its
@@ -175,6 +178,7 @@ Plan plan(const PolyTopology& t, int degree) {
   });
   // Every refined point is owned by one face (see above): the points of tiled faces are the
   // tiles'.
+  reserve_huge(p.owned, std::size_t(nV + nE + nF));
   p.owned.assign(std::size_t(nV + nE + nF), 0);
   for (Index v = 0; v < nV; ++v)
     p.owned[std::size_t(v)] = state[std::size_t(t.face(t.vertex_halfedge[std::size_t(v)]))] == 1;

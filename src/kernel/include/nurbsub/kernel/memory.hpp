@@ -1,6 +1,7 @@
 #pragma once
 // Memory advice for large arrays that are about to be written in full.
 #include <cstddef>
+#include <vector>
 
 namespace nurbsub {
 
@@ -10,6 +11,15 @@ namespace nurbsub {
 // are left alone. Never fails: without the facility, or with the advice turned off, it does
 // nothing.
 void advise_huge_pages(void* p, std::size_t bytes);
+
+// Room for n elements in an empty vector, advised as above: for a large array that is written
+// in full right after (by push_back, assign or resize).
+template <class T>
+void reserve_huge(std::vector<T>& v, std::size_t n) {
+  v.clear();
+  v.reserve(n);
+  advise_huge_pages(v.data(), n * sizeof(T));
+}
 
 // Whether advise_huge_pages gives its advice: on by default, NURBSUB_HUGE_PAGES=0 (or 1) in
 // the environment sets the default, set_huge_pages overrides both. Why it is a choice (figures
