@@ -699,8 +699,9 @@ Mesh topology_connectivity(const PolyTopology& t, int threads) {
 }
 
 // The OpenMesh mesh of refine_topology(t) for a closed t (its callers have checked), its points
-// to be written, built by formula with `threads` threads.
-Mesh refinement_connectivity(const PolyTopology& t, int threads) {
+// to be written, built by formula with `threads` threads; with_intervals: with the edge
+// interval property too, sized (and advised) with the mesh's own arrays, to be filled.
+Mesh refinement_connectivity(const PolyTopology& t, int threads, bool with_intervals = false) {
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
   if (4 * nE + 2 * nH + nV + nE + nF + nH > Index(std::numeric_limits<int>::max()))
     throw InputError("the refined mesh (" + std::to_string(nH) +
@@ -708,6 +709,7 @@ Mesh refinement_connectivity(const PolyTopology& t, int threads) {
   using HH = Mesh::HalfedgeHandle;
   using VH = Mesh::VertexHandle;
   Mesh m;
+  if (with_intervals) OpenMesh::getOrMakeProperty<OpenMesh::EdgeHandle, double>(m, kQuadIntervalProperty);
   size_fresh_mesh(m, std::size_t(nV + nE + nF), std::size_t(2 * nE + nH), std::size_t(nH));
   // OpenMesh halfedge of refined halfedge 4 h + j: edge as refine_topology numbers it, side 0
   // for the edge's canonical halfedge (as mesh_from_topology writes it).
@@ -800,7 +802,8 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
                 bool input_had_intervals) {
   const bool odd = pr.degree % 2 == 1;
   PlannedLevel planned = plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !odd, true);
-  Mesh res = odd ? refinement_connectivity(pr.topology, opt.threads)
+  // (An input with intervals gives an output with them, below.)
+  Mesh res = odd ? refinement_connectivity(pr.topology, opt.threads, input_had_intervals)
                  : topology_connectivity(planned.level.output, opt.threads);
   static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
   double* xyz = res.property(res.points_pph()).data_vector().data()->data();
