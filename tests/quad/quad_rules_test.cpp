@@ -7,6 +7,7 @@
 #include "nurbsub/kernel/errors.hpp"
 #include "quad/regular_tiles.hpp"
 #include "quad_support.hpp"
+#include "tile_checks.hpp"
 
 namespace nurbsub::test {
 namespace {
@@ -137,12 +138,7 @@ TEST(QuadRules, UniformKnots_CompactLevel_EqualsTheFullTables) {
     int degree;
     std::shared_ptr<const EvRule> rule;
   };
-  Poly prism;  // a pentagonal prism: two pentagons, five quads
-  for (int z = 0; z < 2; ++z)
-    for (int k = 0; k < 5; ++k)
-      prism.points.push_back({std::cos(1.3 * k), std::sin(1.3 * k + 0.1 * z), double(z)});
-  prism.faces = {{4, 3, 2, 1, 0}, {5, 6, 7, 8, 9}};
-  for (int k = 0; k < 5; ++k) prism.faces.push_back({k, (k + 1) % 5, 5 + (k + 1) % 5, 5 + k});
+  const Poly prism = pentagonal_prism();  // two pentagons, five quads
   const std::vector<Case> cases = {
       {cube(11), 3, catmull_clark_rule()},        {spinning_top(5, 3, 12), 3, catmull_clark_rule()},
       {spinning_top(3, 4, 13), 3, bounded_curvature_rule()},
@@ -232,15 +228,7 @@ TEST(QuadRules, RegularTiles_StayClearOfEVs_AndGiveTheTablesResult) {
                   plan.rows.reach)
             << what << ": a tile quad is within reach of an EV";
     // Who writes what.
-    std::vector<int> writes(std::size_t(N), 0);
-    std::vector<P3> unit(std::size_t(t.vertex_count), P3{0, 0, 0});
-    auto count = [&writes](Index r, const P3&) { ++writes[std::size_t(r)]; };
-    tiles::apply<P3>(t, plan, unit.data(), 1, count);
-    Index owned = 0;
-    for (Index p = 0; p < N; ++p) {
-      ASSERT_EQ(writes[std::size_t(p)], int(plan.owned[std::size_t(p)])) << what << ", point " << p;
-      owned += plan.owned[std::size_t(p)];
-    }
+    const Index owned = check_ownership(t, c.degree, what);
     EXPECT_GE(double(owned), c.min_owned * double(N)) << what << ": " << owned << " of " << N;
     // The level against the full tables.
     const QuadOptions opt{.levels = 1, .degree = c.degree, .ev_rule = c.rule};

@@ -121,6 +121,17 @@ inline Poly spinning_top(int n, int rings, std::uint64_t seed) {
   return m;
 }
 
+// A pentagonal prism, twisted a little: two pentagons and five quads (faces that are not quads).
+inline Poly pentagonal_prism() {
+  Poly prism;
+  for (int z = 0; z < 2; ++z)
+    for (int k = 0; k < 5; ++k)
+      prism.points.push_back({std::cos(1.3 * k), std::sin(1.3 * k + 0.1 * z), double(z)});
+  prism.faces = {{4, 3, 2, 1, 0}, {5, 6, 7, 8, 9}};
+  for (int k = 0; k < 5; ++k) prism.faces.push_back({k, (k + 1) % 5, 5 + (k + 1) % 5, 5 + k});
+  return prism;
+}
+
 inline Mesh to_mesh(const Poly& p) { return mesh_from_polygons(p.points, p.faces); }
 
 inline std::vector<P3> points_of(const Mesh& m) {

@@ -15,6 +15,7 @@
 
 #include "quad/regular_tiles.hpp"
 #include "quad_support.hpp"
+#include "tile_checks.hpp"
 
 namespace nurbsub::test {
 namespace {
@@ -95,24 +96,6 @@ std::vector<P> by_tables(PolyTopology t, std::vector<P> pts, int d, const EvRule
   return pts;
 }
 
-// Every refined point written by exactly the tiles that Plan::owned says, once; returns the
-// number of owned points.
-Index check_ownership(const PolyTopology& t, int d, const std::string& what) {
-  const tiles::Plan plan = tiles::plan(t, d);
-  const Index N = t.vertex_count + t.edge_count + t.face_count();
-  if (plan.tiles.empty()) return 0;
-  std::vector<int> writes(std::size_t(N), 0);
-  std::vector<P3> zero(std::size_t(t.vertex_count), P3{0, 0, 0});
-  auto count = [&writes](Index r, const P3&) { ++writes[std::size_t(r)]; };
-  tiles::apply<P3>(t, plan, zero.data(), 1, count);
-  Index owned = 0;
-  for (Index p = 0; p < N; ++p) {
-    EXPECT_EQ(writes[std::size_t(p)], int(plan.owned[std::size_t(p)])) << what << ", point " << p;
-    if (writes[std::size_t(p)] != int(plan.owned[std::size_t(p)])) break;
-    owned += plan.owned[std::size_t(p)];
-  }
-  return owned;
-}
 
 // subdivide_quad_mesh against the tables for `levels` levels; ownership checked on each
 // level's input. Returns the number of points owned by tiles at each level.
@@ -373,12 +356,7 @@ TEST(TilesReview, TwoComponents) {
 // Faces that are not quads: no tiles on the first level (the plan is empty), tiles from the
 // second level on, whose input the first level's numbering made.
 TEST(TilesReview, PolygonFaces_TiledFromTheSecondLevel) {
-  Poly prism;  // a pentagonal prism: two pentagons, five quads
-  for (int z = 0; z < 2; ++z)
-    for (int k = 0; k < 5; ++k)
-      prism.points.push_back({std::cos(1.3 * k), std::sin(1.3 * k + 0.1 * z), double(z)});
-  prism.faces = {{4, 3, 2, 1, 0}, {5, 6, 7, 8, 9}};
-  for (int k = 0; k < 5; ++k) prism.faces.push_back({k, (k + 1) % 5, 5 + (k + 1) % 5, 5 + k});
+  const Poly prism = pentagonal_prism();  // two pentagons, five quads
   const Mesh mesh = to_mesh(prism);
   EXPECT_TRUE(tiles::plan(topology_from_mesh(mesh), 3).tiles.empty());
   for (int d : {1, 3}) {
