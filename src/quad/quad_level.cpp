@@ -286,9 +286,10 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
 }
 
 // The sources of a regular refined point p in slot order (see RegularRow): per_face::neighbourhood's
-// lists for a valence-4 point, written straight into an array (this runs for every point of
-// every stage); only the slots in `used` (bit k: slot k) are looked up, as most rows have few
-// terms. The compact-level test checks the two agree, bit for bit in the result.
+// lists for a valence-4 point, written straight into an array (this runs for every point the
+// tiles leave, at every stage); only the slots in `used` (bit k: slot k) are looked up, as most
+// rows have few terms. QuadRules.RegularTiles_* checks the two agree, bit for bit in the
+// result, on the points no tile owns.
 inline void regular_sources(const PolyTopology& t, Index p, int type, unsigned used, Index* src) {
   const Index nV = t.vertex_count, E0 = nV, F0 = nV + t.edge_count;
   src[0] = p;
@@ -418,9 +419,10 @@ std::vector<double> output_intervals(PlannedLevel& pl, Index edges) {
   return std::vector<double>(std::size_t(edges), pl.uniform_part);
 }
 
-// Applies a planned level to `input` (one point per vertex of t) stage by stage; the last
-// stage's rows go to last(row, value), the others to scratch buffers. Rows are split among
-// `threads` threads (each row is written once, so the result does not depend on their number).
+// Applies a planned level to `input` (one point per vertex of t): the tiles' points (a tiled
+// compact level) straight to last(row, value), then stage by stage the other rows, the last
+// stage's to last, the others to scratch buffers. Tiles and rows are split among `threads`
+// threads (each point is written once, so the result does not depend on their number).
 template <class P, class Ops = PointOps<P>, class Sink>
 void apply_level(const PolyTopology& t, const PlannedLevel& pl, std::span<const P> input,
                  int threads, Sink&& last) {
