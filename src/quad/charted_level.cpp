@@ -18,6 +18,7 @@
 #include "nurbsub/kernel/level.hpp"
 #include "nurbsub/kernel/memory.hpp"
 #include "nurbsub/mesh/grid_mesh.hpp"
+#include "grid_steps.hpp"
 #include "parallel.hpp"
 #include "point_rules.hpp"
 
@@ -64,24 +65,6 @@ std::vector<char> boundary_vertices(const PolyTopology& t) {
       b[std::size_t(t.to(h))] = 1;
     }
   return b;
-}
-
-// next and prev, by formula when every face is a quad (the common case, inlined).
-// Steps from a grid cell (a quad, held as one of its halfedges) to its neighbours: along u
-// (across the quad's next / previous side) and along v (across its opposite / own side); -1
-// across the boundary.
-inline Index up_u(const PolyTopology& t, Index h) {
-  const Index x = t.twin[t.next(h)];
-  return x < 0 ? -1 : t.next(x);
-}
-inline Index down_u(const PolyTopology& t, Index h) {
-  const Index x = t.twin[t.prev(h)];
-  return x < 0 ? -1 : t.prev(x);
-}
-inline Index up_v(const PolyTopology& t, Index h) { return t.twin[t.next(t.next(h))]; }
-inline Index down_v(const PolyTopology& t, Index h) {
-  const Index x = t.twin[h];
-  return x < 0 ? -1 : t.next(t.next(x));
 }
 
 // A regular patch of quads around a base quad, read as grid cells (i, j): cell (0, 0) is the

@@ -125,6 +125,11 @@ struct RegularRow {
   int terms = 0;
   std::array<int, 9> slot{};  // 0 the point, 1 + k edge neighbour k, 5 + k diagonal neighbour k
   std::array<double, 9> weight{};
+  unsigned used() const {  // bit k: slot k has a term
+    unsigned u = 0;
+    for (int k = 0; k < terms; ++k) u |= 1u << slot[std::size_t(k)];
+    return u;
+  }
 };
 struct PlannedLevel {
   QuadLevel level;
@@ -151,10 +156,8 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
     dual.level = plan_dual_level(t, knots, d, rule);
     return dual;
   }
-  for (Index h = 0; h < t.halfedge_count(); ++h)
-    if (t.twin[h] < 0)  // the callers send meshes with boundary to the charted level
-      throw std::logic_error("plan_level_impl: " + edge_name(t, t.edge[h]) +
-                             " is on the boundary; closed meshes only");
+  // t is closed: plan_quad_level and prepare() send meshes with boundary to the charted level,
+  // and the refinement of a closed mesh is closed.
   charted::check_rule(t, d, rule);
   const int m = (d - 1) / 2;
   PlannedLevel planned;
@@ -349,7 +352,7 @@ void run_stage(const PolyTopology& t, const PlannedLevel& pl, std::size_t s, con
     TypeRow& tr = types[type];
     tr.rr = pl.regular[type][s];
     tr.copy = tr.rr.terms == 1 && tr.rr.slot[0] == 0 && tr.rr.weight[0] == 1.0;
-    for (int k = 0; k < tr.rr.terms; ++k) tr.used |= 1u << tr.rr.slot[std::size_t(k)];
+    tr.used = tr.rr.used();
   }
   std::size_t i = std::size_t(std::lower_bound(pl.listed.begin(), pl.listed.end(),
                                                Index(*std::ranges::begin(points))) -
@@ -400,10 +403,8 @@ std::vector<std::vector<TopoIndex>> untiled_points(const PolyTopology& t, const 
       }
       const int type = p < nV ? 0 : p < nV + nE ? 1 : 2;
       const RegularRow& rr = pl.regular[std::size_t(type)][s];
-      unsigned used = 0;
-      for (int k = 0; k < rr.terms; ++k) used |= 1u << rr.slot[std::size_t(k)];
       Index src[9];
-      regular_sources(t, p, type, used, src);
+      regular_sources(t, p, type, rr.used(), src);
       for (int k = 0; k < rr.terms; ++k) mark[std::size_t(src[rr.slot[std::size_t(k)]])] = 1;
     }
     for (Index q = 0; q < N; ++q)

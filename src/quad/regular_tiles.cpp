@@ -6,6 +6,7 @@
 
 #include "nurbsub/kernel/level.hpp"
 #include "nurbsub/kernel/memory.hpp"
+#include "grid_steps.hpp"
 
 namespace nurbsub::tiles {
 
@@ -38,27 +39,12 @@ UniformRows uniform_rows(int degree) {
   return ur;
 }
 
-namespace {
-
-// Steps between neighbouring quads of a regular region, by their bottom halfedges (a quad's
-// sides in order: bottom, right, top, left; quads only, so next and prev are arithmetic).
-struct Walk {
-  const PolyTopology& t;
-  Index right(Index b) const { return t.next(t.twin[std::size_t(t.next(b))]); }
-  Index up(Index b) const { return t.twin[std::size_t(t.next(t.next(b)))]; }
-  Index left(Index b) const { return t.prev(t.twin[std::size_t(t.prev(b))]); }
-  Index down(Index b) const { return t.next(t.next(t.twin[std::size_t(b)])); }
-};
-
-}  // namespace
-
 Plan plan(const PolyTopology& t, int degree) {
   Plan p;
   if (!t.all_quads() || degree % 2 == 0) return p;
   p.rows = uniform_rows(degree);
   const Index r = p.rows.reach;
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count();
-  const Walk walk{t};
   // 0: free; 1: in a tile; 2: in no tile (an EV is within reach of any tile holding it).
   std::vector<char> state;
   reserve_huge(state, std::size_t(nF));
@@ -68,6 +54,7 @@ Plan plan(const PolyTopology& t, int degree) {
   reserve_huge(p.vertices, std::size_t(1.05 * spread * spread * double(nF)) + 64);
   std::vector<TopoIndex> bottoms, taken;
   std::vector<Index> rows;
+  // A quad is held as its bottom halfedge; right and up are grid_steps' u and v.
   // Gathers the grid of a tile of k x k quads whose lower-left quad has bottom halfedge b0 (its
   // vertices, halo included, appended to p.vertices; its quads to bottoms) and takes its quads;
   // false, with nothing kept, when a vertex of the grid is not regular or a quad of the tile is
@@ -88,10 +75,10 @@ Plan plan(const PolyTopology& t, int degree) {
     // (independent walks, whose loads overlap). Quad (x, y) gives vertex (x, y); the last
     // column also vertex (x + 1, y), the last row vertex (x, y + 1).
     Index corner = b0;
-    for (Index s = 0; s < r; ++s) corner = walk.down(walk.left(corner));
+    for (Index s = 0; s < r; ++s) corner = down_v(t, down_u(t, corner));
     rows.resize(std::size_t(w - 1));
     rows[0] = corner;
-    for (Index y = 1; y + 1 < w; ++y) rows[std::size_t(y)] = walk.up(rows[std::size_t(y - 1)]);
+    for (Index y = 1; y + 1 < w; ++y) rows[std::size_t(y)] = up_v(t, rows[std::size_t(y - 1)]);
     bool ok = true;
     for (Index x = 0; x + 1 < w && ok; ++x)
       for (Index y = 0; y + 1 < w && ok; ++y) {
@@ -111,7 +98,7 @@ Plan plan(const PolyTopology& t, int degree) {
             bottoms[std::size_t((y - r) * k + x - r)] = TopoIndex(b);
           }
         }
-        if (x + 2 < w) b = walk.right(b);
+        if (x + 2 < w) b = up_u(t, b);
       }
     // In a regular region the walk comes back to b0.
     ok = ok && bottoms.front() == b0;
@@ -150,11 +137,11 @@ Plan plan(const PolyTopology& t, int degree) {
         const Index h = k / 2;
         Index right = b, up = b;
         for (Index s = 0; s < h; ++s) {
-          right = walk.right(right);
-          up = walk.up(up);
+          right = up_u(t, right);
+          up = up_v(t, up);
         }
         Index diagonal = right;
-        for (Index s = 0; s < h; ++s) diagonal = walk.up(diagonal);
+        for (Index s = 0; s < h; ++s) diagonal = up_v(t, diagonal);
         for (Index q : {b, right, up, diagonal}) {
           parts.push_back(TopoIndex(q));
           sizes.push_back(h);
@@ -162,10 +149,10 @@ Plan plan(const PolyTopology& t, int degree) {
       }
       Index right = b0, up = b0, left = b0, down = b0;
       for (Index s = 0; s < kMaxTileSize; ++s) {
-        right = walk.right(right);
-        up = walk.up(up);
-        left = walk.left(left);
-        down = walk.down(down);
+        right = up_u(t, right);
+        up = up_v(t, up);
+        left = down_u(t, left);
+        down = down_v(t, down);
       }
       for (Index q : {right, up, left, down})
         if (state[std::size_t(q / 4)] == 0) cells.push_back(TopoIndex(q));

@@ -38,7 +38,7 @@ UniformRows uniform_rows(int degree);
 struct Tile {
   Index size;          // quads along each side, halo excluded
   Index first_vertex;  // in Plan::vertices
-  Index first_quad;    // in Plan::quads and Plan::owns
+  Index first_quad;    // in Plan::quads
 };
 
 struct Plan {
