@@ -187,6 +187,19 @@ void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::
   m.resize(n_vertices, n_edges, n_faces);
 }
 
+bool halfedge_links_match_openmesh() {
+  static const bool match = [] {
+    Mesh m;
+    m.new_vertex(Mesh::Point(0, 0, 0));
+    m.new_vertex(Mesh::Point(1, 0, 0));
+    const Mesh::HalfedgeHandle h = m.new_edge(Mesh::VertexHandle(0), Mesh::VertexHandle(1));
+    set_halfedge_links(m, h, {11, 12, 13, 14});
+    return m.face_handle(h).idx() == 11 && m.to_vertex_handle(h).idx() == 12 &&
+           m.next_halfedge_handle(h).idx() == 13 && m.prev_halfedge_handle(h).idx() == 14;
+  }();
+  return match;
+}
+
 bool build_manifold_mesh(std::vector<Mesh::Point>& points, const std::vector<Index>& face_starts,
                          const std::vector<int>& corners, Mesh& out) {
   if (face_starts.empty() || points.size() >= std::size_t(INT_MAX) ||

@@ -714,46 +714,48 @@ Mesh refinement_connectivity(const PolyTopology& t, int threads, bool with_inter
   Mesh m;
   if (with_intervals) OpenMesh::getOrMakeProperty<OpenMesh::EdgeHandle, double>(m, kQuadIntervalProperty);
   size_fresh_mesh(m, std::size_t(nV + nE + nF), std::size_t(2 * nE + nH), std::size_t(nH));
-  // OpenMesh halfedge of refined halfedge 4 h + j: edge as refine_topology numbers it, side 0
-  // for the edge's canonical halfedge (as mesh_from_topology writes it).
+  // Refined quad g (one per input halfedge g, at from[g]) has OpenMesh halfedges, in order:
+  // first_half(g) from from[g] to g's edge point, inner(g, 0) on to the face point,
+  // inner(prev(g), 1) on to prev(g)'s edge point, second_half(prev(g)) back to from[g]. Input
+  // edge e is split into refined edges 2 e (OpenMesh halfedges 4 e, 4 e + 1) and 2 e + 1
+  // (4 e + 2, 4 e + 3), 4 e and 4 e + 2 running along its canonical halfedge (side 0, as
+  // mesh_from_topology writes it); input halfedge h gives the inner edge 2 nE + h, from its edge
+  // point to its face's point on side 0.
+  auto first_half = [&](Index h) { return int(4 * t.edge[h] + (t.canonical(h) ? 0 : 3)); };
+  auto second_half = [&](Index h) { return int(4 * t.edge[h] + (t.canonical(h) ? 2 : 1)); };
+  auto inner = [&](Index h, int side) { return int(2 * (2 * nE + h) + side); };
   auto om = [&](Index h, Index j) {
     switch (j) {
-      case 0: return HH(int(t.canonical(h) ? 4 * t.edge[h] : 2 * (2 * t.edge[h] + 1) + 1));
-      case 1: return HH(int(2 * (2 * nE + h)));
-      case 2: return HH(int(2 * (2 * nE + t.prev(h)) + 1));
-      default: {
-        const Index p = t.prev(h);
-        return HH(int(t.canonical(p) ? 2 * (2 * t.edge[p] + 1) : 2 * (2 * t.edge[p]) + 1));
-      }
+      case 0: return HH(first_half(h));
+      case 1: return HH(inner(h, 0));
+      case 2: return HH(inner(t.prev(h), 1));
+      default: return HH(second_half(t.prev(h)));
     }
   };
-  // Every write below belongs to one edge, halfedge, face or vertex of the loop, so the loops
-  // split among threads.
+  if (!halfedge_links_match_openmesh())
+    throw std::logic_error("refinement_connectivity: OpenMesh's halfedge layout is not the expected one");
+  // Every halfedge is written whole, once, in memory order: each loop below writes the elements
+  // of its own edges, halfedges or faces, so the loops split among threads.
   parallel_for(threads, nE, [&](Index begin, Index end) {
     for (Index e = begin; e < end; ++e) {
-      const Index c = t.edge_halfedge[e];
-      const VH ev(int(nV + e));
-      m.set_vertex_handle(HH(int(4 * e)), ev);
-      m.set_vertex_handle(HH(int(4 * e + 1)), VH(int(t.from[c])));
-      m.set_vertex_handle(HH(int(4 * e + 2)), VH(int(t.to(c))));
-      m.set_vertex_handle(HH(int(4 * e + 3)), ev);
+      const Index c = t.edge_halfedge[e], tw = t.twin[c], nc = t.next(c), ntw = t.next(tw);
+      const int ev = int(nV + e);
+      set_halfedge_links(m, HH(int(4 * e)), {int(c), ev, inner(c, 0), second_half(t.prev(c))});
+      set_halfedge_links(m, HH(int(4 * e + 1)), {int(ntw), int(t.from[c]), first_half(ntw), inner(tw, 1)});
+      set_halfedge_links(m, HH(int(4 * e + 2)), {int(nc), int(t.from[nc]), first_half(nc), inner(c, 1)});
+      set_halfedge_links(m, HH(int(4 * e + 3)), {int(tw), ev, inner(tw, 0), second_half(t.prev(tw))});
       // The edge point's outgoing halfedge of lowest refined index, as refine_topology picks it.
-      const Index tw = t.twin[c];
-      const Index lo = std::min({4 * c + 1, 4 * t.next(c) + 3, 4 * tw + 1, 4 * t.next(tw) + 3});
-      m.set_halfedge_handle(VH(int(nV + e)), om(lo >> 2, lo & 3));
+      const Index lo = std::min({4 * c + 1, 4 * nc + 3, 4 * tw + 1, 4 * ntw + 3});
+      m.set_halfedge_handle(VH(ev), om(lo >> 2, lo & 3));
     }
   });
   parallel_for(threads, nH, [&](Index begin, Index end) {
     for (Index h = begin; h < end; ++h) {
-      m.set_vertex_handle(HH(int(2 * (2 * nE + h))), VH(int(nV + nE + t.face(h))));
-      m.set_vertex_handle(HH(int(2 * (2 * nE + h) + 1)), VH(int(nV + t.edge[h])));
-      const auto fh = Mesh::FaceHandle(int(h));
-      const HH hs[4] = {om(h, 0), om(h, 1), om(h, 2), om(h, 3)};
-      for (int j = 0; j < 4; ++j) {
-        m.set_face_handle(hs[j], fh);
-        m.set_next_halfedge_handle(hs[j], hs[(j + 1) & 3]);  // sets the prev link too
-      }
-      m.set_halfedge_handle(fh, hs[3]);  // ends at the face's first corner, as add_face does
+      const Index n = t.next(h);
+      set_halfedge_links(m, HH(inner(h, 0)), {int(h), int(nV + nE + t.face(h)), inner(t.prev(h), 1), first_half(h)});
+      set_halfedge_links(m, HH(inner(h, 1)), {int(n), int(nV + t.edge[h]), second_half(h), inner(n, 0)});
+      // The refined quad's halfedge ends at its first corner, as add_face leaves it.
+      m.set_halfedge_handle(Mesh::FaceHandle(int(h)), HH(second_half(t.prev(h))));
     }
   });
   // Each input vertex's outgoing halfedge of lowest refined index; each face point's.

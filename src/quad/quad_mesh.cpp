@@ -73,6 +73,13 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   reserve_huge(t.twin, nh);  // first each halfedge's OpenMesh halfedge, then its twin (below)
   t.face_start.reserve(mesh.n_faces() + 1);
   t.face_start.push_back(0);
+  // Valence: every edge counts once at each end; read off the faces' halfedges, each counting
+  // at its first vertex, and the boundary halfedges (below) at their last. One outgoing
+  // halfedge with a face per vertex: the first met.
+  reserve_huge(t.valence, std::size_t(t.vertex_count));
+  t.valence.assign(std::size_t(t.vertex_count), 0);
+  reserve_huge(t.vertex_halfedge, std::size_t(t.vertex_count));
+  t.vertex_halfedge.assign(std::size_t(t.vertex_count), -1);
   for (auto f : mesh.faces()) {
     // From the face's first corner as fv_range lists it (the face halfedge ends there), so
     // that a mesh made by mesh_from_topology reads back with the same numbering.
@@ -84,6 +91,7 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
     Index n = 0;
     do {
       om2q[std::size_t(h.idx())] = TopoIndex(t.from.size());
+      if (t.valence[std::size_t(from)]++ == 0) t.vertex_halfedge[std::size_t(from)] = TopoIndex(t.from.size());
       t.from.push_back(from);
       t.edge.push_back(h.idx() >> 1);
       t.twin.push_back(h.idx());
@@ -99,22 +107,15 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
     t.face_start.push_back(TopoIndex(t.from.size()));
   }
   const Index nq = Index(t.from.size());
-  for (TopoIndex& h : t.twin) h = om2q[std::size_t(h ^ 1)];
+  for (Index q = 0; q < nq; ++q) {
+    const TopoIndex om = t.twin[q], tw = om2q[std::size_t(om ^ 1)];
+    t.twin[q] = tw;
+    if (tw < 0) ++t.valence[std::size_t(mesh.to_vertex_handle(HH(int(om))).idx())];
+  }
   reserve_huge(t.edge_halfedge, std::size_t(t.edge_count));
   t.edge_halfedge.resize(std::size_t(t.edge_count));
   for (Index e = 0; e < t.edge_count; ++e)
     t.edge_halfedge[e] = TopoIndex(om2q[2 * e] >= 0 ? om2q[2 * e] : om2q[2 * e + 1]);
-  // Valence: every edge counts once at each end. One outgoing halfedge with a face per vertex.
-  reserve_huge(t.valence, std::size_t(t.vertex_count));
-  t.valence.assign(std::size_t(t.vertex_count), 0);
-  for (Index e = 0; e < t.edge_count; ++e) {
-    const HH h(int(2 * e));
-    ++t.valence[mesh.from_vertex_handle(h).idx()];
-    ++t.valence[mesh.to_vertex_handle(h).idx()];
-  }
-  reserve_huge(t.vertex_halfedge, std::size_t(t.vertex_count));
-  t.vertex_halfedge.assign(std::size_t(t.vertex_count), -1);
-  for (Index q = nq - 1; q >= 0; --q) t.vertex_halfedge[t.from[q]] = TopoIndex(q);
   if (quads) {
     t.face_start.clear();
   } else {

@@ -3,6 +3,7 @@
 // layer): one pass pairs the directed edges, one checks every vertex's fan, one writes
 // OpenMesh's arrays. Much faster than one add_face per face, for the soups it takes. Also the
 // mesh builders' shared helpers: sizing a fresh mesh, silencing OpenMesh's error stream.
+#include <bit>
 #include <cstddef>
 #include <vector>
 
@@ -36,6 +37,22 @@ void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::
 
 bool build_manifold_mesh(std::vector<Mesh::Point>& points, const std::vector<Index>& face_starts,
                          const std::vector<int>& corners, Mesh& out);
+
+// All the links of one halfedge (handle indices, -1 for none), for builders that know every
+// link by formula and write the halfedges in memory order: set_next_halfedge_handle also
+// writes the next halfedge's prev link, which lies elsewhere in a large mesh.
+struct HalfedgeLinks {
+  int face, vertex, next, prev;  // its face, the vertex it points to, the next and previous in its face
+};
+
+// True when OpenMesh stores a halfedge as HalfedgeLinks does (checked through its own accessors,
+// once); set_halfedge_links needs it.
+bool halfedge_links_match_openmesh();
+
+// Writes halfedge h's four links in one store.
+inline void set_halfedge_links(Mesh& m, Mesh::HalfedgeHandle h, const HalfedgeLinks& links) {
+  m.halfedge(h) = std::bit_cast<Mesh::Halfedge>(links);
+}
 
 // OpenMesh's error stream silenced for a scope, its state restored on every exit: OpenMesh
 // reports there what our own messages say better (a failed add_face), or what is no error for
