@@ -80,7 +80,22 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   t.valence.assign(std::size_t(t.vertex_count), 0);
   reserve_huge(t.vertex_halfedge, std::size_t(t.vertex_count));
   t.vertex_halfedge.assign(std::size_t(t.vertex_count), -1);
+  // A face's halfedges are a chain of loads far apart in a large mesh: the links of the faces
+  // a few on are prefetched (16 on its first halfedge, 8 on the next ones, read from there).
+  const int n_faces = int(mesh.n_faces());
+  auto valid = [nh](HH x) { return x.idx() >= 0 && std::size_t(x.idx()) < nh; };
   for (auto f : mesh.faces()) {
+    if (f.idx() + 16 < n_faces) {
+      __builtin_prefetch(&mesh.halfedge(mesh.halfedge_handle(Mesh::FaceHandle(f.idx() + 16))));
+      const HH l = mesh.halfedge_handle(Mesh::FaceHandle(f.idx() + 8));
+      const HH a = valid(l) ? mesh.next_halfedge_handle(l) : l;
+      const HH b = valid(a) ? mesh.next_halfedge_handle(a) : a;
+      if (valid(b)) {
+        __builtin_prefetch(&mesh.halfedge(a));
+        __builtin_prefetch(&mesh.halfedge(b));
+        __builtin_prefetch(&mesh.halfedge(mesh.next_halfedge_handle(b)));
+      }
+    }
     // From the face's first corner as fv_range lists it (the face halfedge ends there), so
     // that a mesh made by mesh_from_topology reads back with the same numbering.
     // A halfedge's first vertex is where the one before it in the face ends.
@@ -123,7 +138,19 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
     for (Index f = 0; f + 1 < Index(t.face_start.size()); ++f)
       for (Index q = t.face_start[f]; q < t.face_start[f + 1]; ++q) t.face_of[q] = TopoIndex(f);
   }
+  // The walks below are chains of loads far apart too: the first steps of the walks 8 to 24
+  // vertices on are prefetched, each from the one prefetched 8 vertices before.
+  auto step_ahead = [&t](Index v, int steps) {
+    Index q = t.vertex_halfedge[v];
+    for (int s = 0; s < steps && q >= 0; ++s) q = t.twin[t.prev(q)];
+    if (q >= 0) __builtin_prefetch(&t.twin[t.prev(q)]);
+  };
   for (Index v = 0; v < t.vertex_count; ++v) {
+    if (v + 24 < t.vertex_count) {
+      step_ahead(v + 24, 0);
+      step_ahead(v + 16, 1);
+      step_ahead(v + 8, 2);
+    }
     if (t.valence[v] == 0)
       throw MeshElementError(MeshElementError::Element::vertex, int(v),
                              "vertex " + std::to_string(v) + " is isolated (in no face)");
