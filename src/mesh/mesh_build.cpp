@@ -4,6 +4,9 @@
 #include <climits>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
+
+#include <OpenMesh/Core/Utils/PropertyManager.hh>
 
 #include "nurbsub/kernel/memory.hpp"
 
@@ -175,7 +178,10 @@ void advise_property_arrays(It begin, It end) {
 
 }  // namespace
 
-void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::size_t n_faces) {
+namespace {
+
+// Reserves and advises the mesh's arrays and those of its properties; leaves one element in each.
+void reserve_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::size_t n_faces) {
   m.reserve(n_vertices, n_edges, n_faces);
   m.resize(1, 1, 1);  // an element in each array, to reach its storage
   advise_huge_pages(&m.vertex(Mesh::VertexHandle(0)), n_vertices * sizeof(Mesh::Vertex));
@@ -184,6 +190,22 @@ void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::
   advise_property_arrays(m.vprops_begin(), m.vprops_end());
   advise_property_arrays(m.eprops_begin(), m.eprops_end());
   advise_property_arrays(m.fprops_begin(), m.fprops_end());
+}
+
+}  // namespace
+
+void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::size_t n_faces) {
+  reserve_fresh_mesh(m, n_vertices, n_edges, n_faces);
+  m.resize(n_vertices, n_edges, n_faces);
+}
+
+void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::size_t n_faces,
+                     const char* name, std::vector<double>&& values) {
+  if (values.size() != n_edges) throw std::logic_error("size_fresh_mesh: one value per edge is needed");
+  reserve_fresh_mesh(m, n_vertices, n_edges, n_faces);
+  // The property at its full size already, so that the resize below leaves it as it is.
+  auto p = OpenMesh::getOrMakeProperty<Mesh::EdgeHandle, double>(m, name);
+  m.property(p.getRawProperty()).data_vector().swap(values);
   m.resize(n_vertices, n_edges, n_faces);
 }
 

@@ -702,9 +702,10 @@ Mesh topology_connectivity(const PolyTopology& t, int threads) {
 }
 
 // The OpenMesh mesh of refine_topology(t) for a closed t (its callers have checked), its points
-// to be written, built by formula with `threads` threads; with_intervals: with the edge
-// interval property too, sized (and advised) with the mesh's own arrays, to be filled.
-Mesh refinement_connectivity(const PolyTopology& t, int threads, bool with_intervals = false) {
+// to be written, built by formula with `threads` threads; with `intervals` (one per refined edge,
+// moved in), its edge interval property too.
+Mesh refinement_connectivity(const PolyTopology& t, int threads,
+                             std::vector<double>* intervals = nullptr) {
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
   if (4 * nE + 2 * nH + nV + nE + nF + nH > Index(std::numeric_limits<int>::max()))
     throw InputError("the refined mesh (" + std::to_string(nH) +
@@ -712,8 +713,13 @@ Mesh refinement_connectivity(const PolyTopology& t, int threads, bool with_inter
   using HH = Mesh::HalfedgeHandle;
   using VH = Mesh::VertexHandle;
   Mesh m;
-  if (with_intervals) OpenMesh::getOrMakeProperty<OpenMesh::EdgeHandle, double>(m, kQuadIntervalProperty);
-  size_fresh_mesh(m, std::size_t(nV + nE + nF), std::size_t(2 * nE + nH), std::size_t(nH));
+  if (intervals) {
+    size_fresh_mesh(m, std::size_t(nV + nE + nF), std::size_t(2 * nE + nH), std::size_t(nH),
+                    kQuadIntervalProperty, std::move(*intervals));
+    OpenMesh::getProperty<OpenMesh::EdgeHandle, double>(m, kQuadIntervalProperty).set_persistent(true);
+  } else {
+    size_fresh_mesh(m, std::size_t(nV + nE + nF), std::size_t(2 * nE + nH), std::size_t(nH));
+  }
   // Refined quad g (one per input halfedge g, at from[g]) has OpenMesh halfedges, in order:
   // first_half(g) from from[g] to g's edge point, inner(g, 0) on to the face point,
   // inner(prev(g), 1) on to prev(g)'s edge point, second_half(prev(g)) back to from[g]. Input
@@ -807,8 +813,25 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
                 bool input_had_intervals) {
   const bool odd = pr.degree % 2 == 1;
   PlannedLevel planned = plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, !odd, true);
-  // (An input with intervals gives an output with them, below.)
-  Mesh res = odd ? refinement_connectivity(pr.topology, opt.threads, input_had_intervals)
+  // The output stores its intervals when they are not all equal, or when the input stored its
+  // own; both builders keep the level's edge numbering. The refinement is built with them.
+  bool equal = planned.compact;
+  if (!equal) {
+    const std::vector<double>& iv = planned.level.output_intervals;
+    equal = std::all_of(iv.begin(), iv.end(), [&](double h) { return h == iv[0]; });
+  }
+  const bool store = !equal || input_had_intervals;
+  std::vector<double> intervals;
+  if (odd && store) {
+    const Index edges = 2 * pr.topology.edge_count + pr.topology.halfedge_count();
+    if (planned.compact) {
+      reserve_huge(intervals, std::size_t(edges));
+      intervals.assign(std::size_t(edges), planned.uniform_part);
+    } else {
+      intervals = output_intervals(planned, edges);
+    }
+  }
+  Mesh res = odd ? refinement_connectivity(pr.topology, opt.threads, store ? &intervals : nullptr)
                  : topology_connectivity(planned.level.output, opt.threads);
   static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
   double* xyz = res.property(res.points_pph()).data_vector().data()->data();
@@ -826,15 +849,12 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
                      w[r] = v[3];
                    });
   }
-  bool equal = planned.compact;
-  if (!equal) {
-    const std::vector<double>& iv = planned.level.output_intervals;
-    equal = std::all_of(iv.begin(), iv.end(), [&](double h) { return h == iv[0]; });
+  if (!odd && store) {
+    if (planned.compact)
+      set_edge_intervals(res, planned.uniform_part);
+    else
+      set_edge_intervals(res, output_intervals(planned, Index(res.n_edges())));
   }
-  if (planned.compact && input_had_intervals)
-    set_edge_intervals(res, planned.uniform_part);
-  else if (!equal || input_had_intervals)  // both builders keep the level's edge numbering
-    set_edge_intervals(res, output_intervals(planned, Index(res.n_edges())));
   set_degree(res, pr.degree);
   if (!weights.empty()) set_weights(res, weights);
   return res;

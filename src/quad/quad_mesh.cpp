@@ -245,11 +245,9 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
       k.left.assign(interval.size(), 0.5);
       k.right.assign(interval.size(), 0.5);
     } else {
-      k.left.resize(interval.size());
-      k.right.resize(interval.size());
-      for (std::size_t e = 0; e < interval.size(); ++e) {
-        k.left[e] = 0.5 * interval[e];
-        k.right[e] = interval[e] - k.left[e];
+      for (const double h : interval) {
+        k.left.push_back(0.5 * h);
+        k.right.push_back(h - 0.5 * h);
       }
     }
     k.interval = std::move(interval);

@@ -34,6 +34,11 @@ namespace nurbsub {
 // asking for huge pages before any of them is first touched: on a large mesh the first touch
 // of its memory is most of the cost of building it.
 void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::size_t n_faces);
+// The same, with the edge property `name` (doubles, made if the mesh has none) holding
+// `values`, one per edge, moved in: written once, where sizing the property with the mesh would
+// first write its default value on every edge.
+void size_fresh_mesh(Mesh& m, std::size_t n_vertices, std::size_t n_edges, std::size_t n_faces,
+                     const char* name, std::vector<double>&& values);
 
 bool build_manifold_mesh(std::vector<Mesh::Point>& points, const std::vector<Index>& face_starts,
                          const std::vector<int>& corners, Mesh& out);
