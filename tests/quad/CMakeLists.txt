@@ -1,7 +1,7 @@
 # The quad layer: regular meshes against the exact oracle and the grid path, rules and
 # refusals, and whole meshes with extraordinary vertices against OpenSubdiv and CGAL.
 add_executable(quad_tests quad_regular_test.cpp quad_rules_test.cpp custom_rule_test.cpp
-                          even_degree_test.cpp exact_rules_test.cpp
+                          even_degree_test.cpp exact_rules_test.cpp level_output_test.cpp
                           boundary_test.cpp tiles_review_test.cpp)
 target_link_libraries(quad_tests PRIVATE nurbsub_quad nurbsub_surface nurbsub_oracle
                       GTest::gtest_main nurbsub_warnings)
