@@ -85,15 +85,19 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   const int n_faces = int(mesh.n_faces());
   auto valid = [nh](HH x) { return x.idx() >= 0 && std::size_t(x.idx()) < nh; };
   for (auto f : mesh.faces()) {
+    // Only handles in range are followed or prefetched: the faces ahead are not checked yet (a
+    // face before them may still end the loop), and OpenMesh's accessors index unchecked.
     if (f.idx() + 16 < n_faces) {
-      __builtin_prefetch(&mesh.halfedge(mesh.halfedge_handle(Mesh::FaceHandle(f.idx() + 16))));
+      const HH ahead = mesh.halfedge_handle(Mesh::FaceHandle(f.idx() + 16));
+      if (valid(ahead)) __builtin_prefetch(&mesh.halfedge(ahead));
       const HH l = mesh.halfedge_handle(Mesh::FaceHandle(f.idx() + 8));
       const HH a = valid(l) ? mesh.next_halfedge_handle(l) : l;
       const HH b = valid(a) ? mesh.next_halfedge_handle(a) : a;
-      if (valid(b)) {
+      const HH c = valid(b) ? mesh.next_halfedge_handle(b) : b;
+      if (valid(c)) {
         __builtin_prefetch(&mesh.halfedge(a));
         __builtin_prefetch(&mesh.halfedge(b));
-        __builtin_prefetch(&mesh.halfedge(mesh.next_halfedge_handle(b)));
+        __builtin_prefetch(&mesh.halfedge(c));
       }
     }
     // From the face's first corner as fv_range lists it (the face halfedge ends there), so
