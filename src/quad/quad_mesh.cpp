@@ -73,9 +73,10 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   reserve_huge(t.twin, nh);  // first each halfedge's OpenMesh halfedge, then its twin (below)
   t.face_start.reserve(mesh.n_faces() + 1);
   t.face_start.push_back(0);
-  // Valence: every edge counts once at each end; read off the faces' halfedges, each counting
-  // at its first vertex, and the boundary halfedges (below) at their last. One outgoing
-  // halfedge with a face per vertex: the first met.
+  // Valence: every edge counts once at each end; read off the halfedges, each counting at its
+  // first vertex: those of the faces here, the boundary ones (below, as the face halfedges with
+  // no twin) where their face twin ends. One outgoing halfedge with a face per vertex: the
+  // first met, the lowest numbered.
   reserve_huge(t.valence, std::size_t(t.vertex_count));
   t.valence.assign(std::size_t(t.vertex_count), 0);
   reserve_huge(t.vertex_halfedge, std::size_t(t.vertex_count));
