@@ -3,9 +3,11 @@
 // the values the knot split gives) in every branch of the last level, and the valences and
 // vertex halfedges of meshes with boundary, polygons and isolated vertices, each against
 // OpenMesh's own accessors and circulators.
+#include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 #include <cstddef>
 #include <limits>
+#include <sstream>
 
 #include "nurbsub/kernel/errors.hpp"
 #include "quad_support.hpp"
@@ -20,6 +22,17 @@ using HH = Mesh::HalfedgeHandle;
 bool has_persistent_intervals(Mesh& m) {
   OpenMesh::EPropHandleT<double> ph;
   return m.get_property_handle(ph, kQuadIntervalProperty) && m.property(ph).persistent();
+}
+
+// Whether m's intervals come back from an .om file written and read by OpenMesh alone.
+bool om_file_keeps_intervals(const Mesh& m) {
+  std::stringstream file(std::ios::in | std::ios::out | std::ios::binary);
+  if (!OpenMesh::IO::write_mesh(m, file, ".om", OpenMesh::IO::Options::Binary)) return false;
+  Mesh back;
+  OpenMesh::IO::Options opt = OpenMesh::IO::Options::Binary;
+  if (!OpenMesh::IO::read_mesh(back, file, ".om", opt)) return false;
+  return OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(back, kQuadIntervalProperty) &&
+         back.n_edges() == m.n_edges() && edge_intervals(back) == edge_intervals(m);
 }
 
 // The interval stored on the edge of `out` between vertices a and b (NaN, and a failure, when
@@ -73,17 +86,20 @@ TEST(QuadLevelOutput, StoredIntervals_ArePersistent_WithTheSplitValues_InEveryBr
     // Compact, with intervals stored: every refined edge has half of them.
     Mesh a = subdivide_quad_mesh(uniform, opt);
     ASSERT_TRUE(has_persistent_intervals(a)) << "degree " << d;
+    EXPECT_TRUE(om_file_keeps_intervals(a)) << "degree " << d;
     for (const double h : edge_intervals(a)) ASSERT_EQ(h, 1.0) << "degree " << d;
     expect_split_intervals(uniform, a, 0.5);
     // Not compact, with intervals stored.
     Mesh b = subdivide_quad_mesh(strips, opt);
     ASSERT_TRUE(has_persistent_intervals(b)) << "degree " << d;
+    EXPECT_TRUE(om_file_keeps_intervals(b)) << "degree " << d;
     expect_split_intervals(strips, b, 0.5);
     // No intervals stored, but a ratio that makes the refined ones unequal.
     QuadOptions skew = opt;
     skew.ratio = 0.25;
     Mesh c = subdivide_quad_mesh(plain, skew);
     ASSERT_TRUE(has_persistent_intervals(c)) << "degree " << d;
+    EXPECT_TRUE(om_file_keeps_intervals(c)) << "degree " << d;
     expect_split_intervals(plain, c, 0.25);
     // No intervals stored and all equal: none in the output either.
     Mesh n = subdivide_quad_mesh(plain, opt);
@@ -95,6 +111,7 @@ TEST(QuadLevelOutput, StoredIntervals_ArePersistent_WithTheSplitValues_InEveryBr
     const QuadOptions opt{.levels = 1, .degree = d, .ev_rule = unmodified_rule()};
     Mesh a = subdivide_quad_mesh(uniform, opt);
     ASSERT_TRUE(has_persistent_intervals(a)) << "degree " << d;
+    EXPECT_TRUE(om_file_keeps_intervals(a)) << "degree " << d;
     ASSERT_EQ(edge_intervals(a).size(), a.n_edges());
     for (const double h : edge_intervals(a)) ASSERT_EQ(h, 1.0) << "degree " << d;
     Mesh n = subdivide_quad_mesh(plain, opt);
