@@ -69,6 +69,24 @@ void expect_split_intervals(const Mesh& in, const Mesh& out, double r) {
     }
 }
 
+// An odd degree output built with its intervals has the links of the mesh written from the
+// refined topology, element for element.
+void expect_links_of_refinement(const Mesh& in, const Mesh& out) {
+  const PolyTopology r = refine_topology(topology_from_mesh(in));
+  const Mesh ref = mesh_from_topology(r, std::vector<std::array<double, 3>>(std::size_t(r.vertex_count), {0.0, 0.0, 0.0}));
+  ASSERT_EQ(out.n_halfedges(), ref.n_halfedges());
+  ASSERT_EQ(out.n_vertices(), ref.n_vertices());
+  ASSERT_EQ(out.n_faces(), ref.n_faces());
+  for (auto h : ref.halfedges()) {
+    ASSERT_EQ(out.to_vertex_handle(h), ref.to_vertex_handle(h)) << h.idx();
+    ASSERT_EQ(out.next_halfedge_handle(h), ref.next_halfedge_handle(h)) << h.idx();
+    ASSERT_EQ(out.prev_halfedge_handle(h), ref.prev_halfedge_handle(h)) << h.idx();
+    ASSERT_EQ(out.face_handle(h), ref.face_handle(h)) << h.idx();
+  }
+  for (auto f : ref.faces()) ASSERT_EQ(out.halfedge_handle(f), ref.halfedge_handle(f)) << f.idx();
+  for (auto v : ref.vertices()) ASSERT_EQ(out.halfedge_handle(v), ref.halfedge_handle(v)) << v.idx();
+}
+
 TEST(QuadLevelOutput, StoredIntervals_ArePersistent_WithTheSplitValues_InEveryBranch) {
   const Mesh plain = to_mesh(spinning_top(5, 3, 41));
   Mesh uniform = plain;  // equal intervals stored: a compact level
@@ -94,6 +112,7 @@ TEST(QuadLevelOutput, StoredIntervals_ArePersistent_WithTheSplitValues_InEveryBr
     ASSERT_TRUE(has_persistent_intervals(b)) << "degree " << d;
     EXPECT_TRUE(om_file_keeps_intervals(b)) << "degree " << d;
     expect_split_intervals(strips, b, 0.5);
+    expect_links_of_refinement(strips, b);
     // No intervals stored, but a ratio that makes the refined ones unequal.
     QuadOptions skew = opt;
     skew.ratio = 0.25;
