@@ -212,5 +212,25 @@ TEST(QuadLevelOutput, TopologyFromMesh_IsolatedVertex_IsNamed) {
   EXPECT_NE(what.find("vertex " + std::to_string(lone.idx()) + " is isolated"), std::string::npos) << what;
 }
 
+TEST(QuadLevelOutput, TopologyFromMesh_VertexOnlyOnAnEdgeWithoutFaces_IsNamedIsolated) {
+  // An edge of no face (links consistent, as an .om file may hold them) counts in no valence:
+  // its ends are in no face, and are named so rather than walked from a halfedge they lack.
+  Mesh m = to_mesh(open_polygon_grid());
+  const VH a = m.add_vertex(Mesh::Point(9, 9, 9)), b = m.add_vertex(Mesh::Point(9, 8, 9));
+  const HH h = m.new_edge(a, b), o = m.opposite_halfedge_handle(h);
+  m.set_next_halfedge_handle(h, o);
+  m.set_next_halfedge_handle(o, h);
+  m.set_halfedge_handle(a, h);
+  m.set_halfedge_handle(b, o);
+  ASSERT_EQ(m.valence(a), 1u);
+  std::string what = "(no error)";
+  try {
+    topology_from_mesh(m);
+  } catch (const InputError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("vertex " + std::to_string(a.idx()) + " is isolated"), std::string::npos) << what;
+}
+
 }  // namespace
 }  // namespace nurbsub::test
