@@ -73,9 +73,10 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   reserve_huge(t.twin, nh);  // first each halfedge's OpenMesh halfedge, then its twin (below)
   t.face_start.reserve(mesh.n_faces() + 1);
   t.face_start.push_back(0);
-  // Valence: every edge counts once at each end; read off the faces' halfedges, each counting
-  // at its first vertex, and the boundary halfedges (below) at their last. One outgoing
-  // halfedge with a face per vertex: the first met.
+  // Valence: every edge counts once at each end; read off the halfedges, each counting at its
+  // first vertex: those of the faces here, the boundary ones (below, as the face halfedges with
+  // no twin) where their face twin ends. One outgoing halfedge with a face per vertex: the
+  // first met, the lowest numbered.
   reserve_huge(t.valence, std::size_t(t.vertex_count));
   t.valence.assign(std::size_t(t.vertex_count), 0);
   reserve_huge(t.vertex_halfedge, std::size_t(t.vertex_count));
@@ -85,15 +86,19 @@ PolyTopology topology_from_mesh(const Mesh& mesh) {
   const int n_faces = int(mesh.n_faces());
   auto valid = [nh](HH x) { return x.idx() >= 0 && std::size_t(x.idx()) < nh; };
   for (auto f : mesh.faces()) {
+    // Only handles in range are followed or prefetched: the faces ahead are not checked yet (a
+    // face before them may still end the loop), and OpenMesh's accessors index unchecked.
     if (f.idx() + 16 < n_faces) {
-      __builtin_prefetch(&mesh.halfedge(mesh.halfedge_handle(Mesh::FaceHandle(f.idx() + 16))));
+      const HH ahead = mesh.halfedge_handle(Mesh::FaceHandle(f.idx() + 16));
+      if (valid(ahead)) __builtin_prefetch(&mesh.halfedge(ahead));
       const HH l = mesh.halfedge_handle(Mesh::FaceHandle(f.idx() + 8));
       const HH a = valid(l) ? mesh.next_halfedge_handle(l) : l;
       const HH b = valid(a) ? mesh.next_halfedge_handle(a) : a;
-      if (valid(b)) {
+      const HH c = valid(b) ? mesh.next_halfedge_handle(b) : b;
+      if (valid(c)) {
         __builtin_prefetch(&mesh.halfedge(a));
         __builtin_prefetch(&mesh.halfedge(b));
-        __builtin_prefetch(&mesh.halfedge(mesh.next_halfedge_handle(b)));
+        __builtin_prefetch(&mesh.halfedge(c));
       }
     }
     // From the face's first corner as fv_range lists it (the face halfedge ends there), so
