@@ -156,8 +156,8 @@ struct OsdVertex {
 void job_quadmesh(Runner& r, int cube_levels, Index torus_n, int threads) {
   const Mesh base = cube_mesh(cube_levels);
   // Five trials (and a warm-up) for every implementation: on a machine whose host takes freed
-  // memory back, single trials of this size stall now and then on fresh huge pages, and the
-  // median of five is not moved by two of them (docs/quad-meshes.md, "Speed").
+  // memory back, single trials of this size stall now and then on fresh huge pages, and with
+  // two of five stalled the median is still one of the other three (docs/quad-meshes.md, "Speed").
   const int trials = 5;
   const std::size_t out_n = base.n_vertices() + base.n_edges() + base.n_faces();
   std::unique_ptr<Mesh> ours;
