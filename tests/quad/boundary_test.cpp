@@ -18,6 +18,7 @@ namespace nurbsub {
 namespace {
 
 using test::bbox_diagonal;
+using test::error_of;
 using test::grid_points;
 using test::match_points;
 using test::MatchResult;
@@ -32,14 +33,6 @@ using test::unit;
   return ::testing::AssertionFailure() << "'" << part << "' not in: " << text;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 // A grid nu x nv, periodic along u (a tube) or not (a rectangle): vertex i * nv + j.
 Poly grid(int nu, int nv, bool tube, std::uint64_t seed) {

@@ -74,17 +74,7 @@ void expect_split_intervals(const Mesh& in, const Mesh& out, double r) {
 void expect_links_of_refinement(const Mesh& in, const Mesh& out) {
   const PolyTopology r = refine_topology(topology_from_mesh(in));
   const Mesh ref = mesh_from_topology(r, std::vector<std::array<double, 3>>(std::size_t(r.vertex_count), {0.0, 0.0, 0.0}));
-  ASSERT_EQ(out.n_halfedges(), ref.n_halfedges());
-  ASSERT_EQ(out.n_vertices(), ref.n_vertices());
-  ASSERT_EQ(out.n_faces(), ref.n_faces());
-  for (auto h : ref.halfedges()) {
-    ASSERT_EQ(out.to_vertex_handle(h), ref.to_vertex_handle(h)) << h.idx();
-    ASSERT_EQ(out.next_halfedge_handle(h), ref.next_halfedge_handle(h)) << h.idx();
-    ASSERT_EQ(out.prev_halfedge_handle(h), ref.prev_halfedge_handle(h)) << h.idx();
-    ASSERT_EQ(out.face_handle(h), ref.face_handle(h)) << h.idx();
-  }
-  for (auto f : ref.faces()) ASSERT_EQ(out.halfedge_handle(f), ref.halfedge_handle(f)) << f.idx();
-  for (auto v : ref.vertices()) ASSERT_EQ(out.halfedge_handle(v), ref.halfedge_handle(v)) << v.idx();
+  expect_same_links(out, ref);
 }
 
 TEST(QuadLevelOutput, StoredIntervals_ArePersistent_WithTheSplitValues_InEveryBranch) {
@@ -203,12 +193,7 @@ TEST(QuadLevelOutput, TopologyFromMesh_IsolatedVertex_IsNamed) {
   Mesh m = to_mesh(open_polygon_grid());
   const VH lone = m.add_vertex(Mesh::Point(9, 9, 9));
   ASSERT_GT(lone.idx(), 24);
-  std::string what = "(no error)";
-  try {
-    topology_from_mesh(m);
-  } catch (const InputError& e) {
-    what = e.what();
-  }
+  const std::string what = error_of([&] { topology_from_mesh(m); });
   EXPECT_NE(what.find("vertex " + std::to_string(lone.idx()) + " is isolated"), std::string::npos) << what;
 }
 
@@ -223,12 +208,7 @@ TEST(QuadLevelOutput, TopologyFromMesh_VertexOnlyOnAnEdgeWithoutFaces_IsNamedIso
   m.set_halfedge_handle(a, h);
   m.set_halfedge_handle(b, o);
   ASSERT_EQ(m.valence(a), 1u);
-  std::string what = "(no error)";
-  try {
-    topology_from_mesh(m);
-  } catch (const InputError& e) {
-    what = e.what();
-  }
+  const std::string what = error_of([&] { topology_from_mesh(m); });
   EXPECT_NE(what.find("vertex " + std::to_string(a.idx()) + " is isolated"), std::string::npos) << what;
 }
 

@@ -304,17 +304,6 @@ TEST(QuadRules, RationalWeights_AreSubdividedHomogeneously) {
 
 // ---- refusals -------------------------------------------------------------------------------
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const UsageError& e) {
-    return std::string("usage: ") + e.what();
-  }
-  return "(no error)";
-}
 
 TEST(QuadRefusals, InconsistentStrip_NamesTheFaceAndBothEdges) {
   Mesh m = to_mesh(torus(5, 6, 1));
@@ -510,16 +499,8 @@ TEST(QuadRules, MeshFromRefinement_EqualsMeshFromRefinedTopology) {
     std::vector<std::array<double, 3>> pts(std::size_t(r.vertex_count));
     for (std::size_t i = 0; i < pts.size(); ++i) pts[i] = {double(i), 0.5 * double(i), 1.0};
     const Mesh a = mesh_from_refinement(t, pts), b = mesh_from_topology(r, pts);
-    ASSERT_EQ(a.n_halfedges(), b.n_halfedges());
-    ASSERT_EQ(a.n_faces(), b.n_faces());
-    for (auto h : a.halfedges()) {
-      ASSERT_EQ(a.to_vertex_handle(h), b.to_vertex_handle(h)) << h.idx();
-      ASSERT_EQ(a.next_halfedge_handle(h), b.next_halfedge_handle(h)) << h.idx();
-      ASSERT_EQ(a.prev_halfedge_handle(h), b.prev_halfedge_handle(h)) << h.idx();
-      ASSERT_EQ(a.face_handle(h), b.face_handle(h)) << h.idx();
-    }
-    for (auto f : a.faces()) ASSERT_EQ(a.halfedge_handle(f), b.halfedge_handle(f));
-    for (auto v : a.vertices()) ASSERT_EQ(a.halfedge_handle(v), b.halfedge_handle(v));
+    expect_same_links(a, b);
+    if (HasFatalFailure()) return;
     // And the refined topology reads back from the mesh.
     const PolyTopology back = topology_from_mesh(a);
     EXPECT_EQ(back.from, r.from);

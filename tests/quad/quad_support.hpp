@@ -1,7 +1,8 @@
 #pragma once
 // Test meshes for the quad layer (closed quad meshes with and without extraordinary vertices,
-// polygon meshes) built from plain face lists, and a nearest-point matcher that compares two
-// point sets without relying on either side's numbering.
+// polygon meshes) built from plain face lists, a nearest-point matcher that compares two
+// point sets without relying on either side's numbering, and the checks the quad tests share
+// (the message of a refusal, two meshes' links element for element).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/quad/quad_level.hpp"
 #include "nurbsub/surface/surface.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
@@ -21,6 +23,36 @@ namespace nurbsub::test {
 
 using P3 = std::array<double, 3>;
 constexpr double kPi = 3.14159265358979323846;
+
+// The message of the InputError (or UsageError, prefixed "usage: ") that f throws;
+// "(no error)" if it throws none.
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const UsageError& e) {
+    return std::string("usage: ") + e.what();
+  }
+  return "(no error)";
+}
+
+// Every link of mesh a (each halfedge's vertex, next, prev and face; each face's and vertex's
+// halfedge) equals mesh b's.
+inline void expect_same_links(const Mesh& a, const Mesh& b) {
+  ASSERT_EQ(a.n_halfedges(), b.n_halfedges());
+  ASSERT_EQ(a.n_vertices(), b.n_vertices());
+  ASSERT_EQ(a.n_faces(), b.n_faces());
+  for (auto h : b.halfedges()) {
+    ASSERT_EQ(a.to_vertex_handle(h), b.to_vertex_handle(h)) << h.idx();
+    ASSERT_EQ(a.next_halfedge_handle(h), b.next_halfedge_handle(h)) << h.idx();
+    ASSERT_EQ(a.prev_halfedge_handle(h), b.prev_halfedge_handle(h)) << h.idx();
+    ASSERT_EQ(a.face_handle(h), b.face_handle(h)) << h.idx();
+  }
+  for (auto f : b.faces()) ASSERT_EQ(a.halfedge_handle(f), b.halfedge_handle(f)) << f.idx();
+  for (auto v : b.vertices()) ASSERT_EQ(a.halfedge_handle(v), b.halfedge_handle(v)) << v.idx();
+}
 
 struct Poly {
   std::vector<P3> points;
