@@ -1,4 +1,4 @@
-// The subdivision matrix read off the quad path by position (EXTRAORDINARY.md Section 3).
+// The subdivision matrix read off the quad path by position (docs/spec/quad-meshes.md §3).
 #include "nurbsub/analysis/subdivision_matrix.hpp"
 
 #include <Eigen/Eigenvalues>

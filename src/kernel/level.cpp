@@ -253,7 +253,7 @@ OpenLevel figure3(const Direction& dir, const Split& sp, Variant v) {
   return r;
 }
 
-// ---- Selective insertion (ALGORITHM.md appendix): zero-length intervals get no knot ----------
+// ---- Selective insertion (docs/spec/curves.md §6): zero-length intervals get no knot ----------
 
 struct SelectiveMerge {
   Merged u;

@@ -781,8 +781,8 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
   if (d % 2 == 0)
     throw InputError("degree " + std::to_string(d) + (open ? " on a mesh with boundary" : " with zero intervals") +
                      ": the quad-mesh path has even degree only by the uniform dual scheme on "
-                     "closed meshes; its rules at a boundary are not published (EXTRAORDINARY.md "
-                     "Section 5, see docs/quad-meshes.md); use an odd degree");
+                     "closed meshes; its rules at a boundary are not published (see "
+                     "docs/spec/quad-meshes.md, section 5); use an odd degree");
   if (d < 1 || d > kMaxDegree)
     throw InputError("degree " + std::to_string(d) + " is out of range (1 .. " +
                      std::to_string(kMaxDegree) + ")");

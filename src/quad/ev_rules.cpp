@@ -49,7 +49,7 @@ constexpr std::array<Table1Row, 5> kTable1{{
 // Table 2: zeta for degrees 3, 5, ..., 13.
 constexpr std::array<double, 6> kZeta{0.0013, 0.0813, 0.1915, 0.3537, 0.5732, 0.8550};
 
-// The valence-3 final stage (EXTRAORDINARY.md Section 2.8): v' = theta v + (1 - theta)(1 -
+// The valence-3 final stage (docs/spec/quad-meshes.md §2.8): v' = theta v + (1 - theta)(1 -
 // zeta)/3 sum e_i + (1 - theta) zeta/3 sum f_i. f_i: the vertices that were diagonal to v before
 // the step, at their new positions. With the refined mesh's diagonal neighbours (the face
 // points) instead, mu0 stays off lambda^2 (0.1415 against 0.1364 at d = 3); with these it equals

@@ -1,5 +1,5 @@
 #pragma once
-// The per-face rules of one refined point (EXTRAORDINARY.md Section 2), written once for any
+// The per-face rules of one refined point (docs/spec/quad-meshes.md §2), written once for any
 // scalar type: the planner builds its tables in double; the tests build the same rows in exact
 // rational arithmetic and compare.
 //

@@ -1,4 +1,4 @@
-// One level of the per-face rules (EXTRAORDINARY.md Section 2) as weight tables: the rows of
+// One level of the per-face rules (docs/spec/quad-meshes.md §2) as weight tables: the rows of
 // each refined point come from point_rules.hpp (written once for any scalar type); regular
 // points with uniform knots share their type's rows, planned once. The level is applied stage
 // by stage, the last stage straight into the output mesh.
@@ -54,8 +54,8 @@ std::string edge_name(const PolyTopology& t, Index e) {
 
 namespace {
 
-// Even degree: the uniform dual scheme of Zorin-Schroeder and Stam (EXTRAORDINARY.md Section
-// 4): linear subdivision, then d - 1 centroid averages, alternating to the dual mesh and back;
+// Even degree: the uniform dual scheme of Zorin-Schroeder and Stam (docs/spec/quad-meshes.md
+// §4): linear subdivision, then d - 1 centroid averages, alternating to the dual mesh and back;
 // an odd number of them, so the output lives on the dual of the refined mesh.
 QuadLevel plan_dual_level(const PolyTopology& t, const EdgeKnots& knots, int d,
                           const EvRule& rule) {

@@ -1,5 +1,5 @@
 // The subdivision matrix and its eigen-structure against closed forms and published values
-// (EXTRAORDINARY.md Section 3), and against the quad path it is read from.
+// (docs/spec/quad-meshes.md §3), and against the quad path it is read from.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -130,7 +130,7 @@ TEST(AnalysisMatrix, BoundedCurvatureTablesGiveLambdaSquared) {
     }
 }
 
-// The unmodified per-face rules at n = 5, d = 5: lambda 0.555160 (EXTRAORDINARY.md Section 4,
+// The unmodified per-face rules at n = 5, d = 5: lambda 0.555160 (docs/spec/quad-meshes.md §4,
 // against 0.560247 for the uniform primal scheme), and no bounded curvature.
 TEST(AnalysisMatrix, UnmodifiedIsNotBoundedCurvature) {
   const EvSpectrum sp = ev_spectrum(matrix(5, 5, unmodified_rule()));

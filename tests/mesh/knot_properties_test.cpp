@@ -1,4 +1,4 @@
-// Knot data as OpenMesh properties: the layout of ALGORITHM.md, surface -> mesh -> surface
+// Knot data as OpenMesh properties: the layout of docs/spec/curves.md §7, surface -> mesh -> surface
 // identity, defaults for plain grids, strip consistency checks.
 #include <bit>
 #include <cmath>

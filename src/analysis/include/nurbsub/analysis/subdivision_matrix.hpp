@@ -2,8 +2,8 @@
 // The subdivision matrix around an isolated extraordinary vertex (odd degree) or extraordinary
 // face (even degree, the uniform dual scheme), read off the quad path (plan_quad_level) by
 // position on a closed sector mesh, with the invariance of the neighbourhood checked; its
-// Fourier blocks, eigen-structure (lambda, mu0, mu2) and limit stencils. EXTRAORDINARY.md
-// Section 3 is the background; docs/analysis.md defines every quantity precisely.
+// Fourier blocks, eigen-structure (lambda, mu0, mu2) and limit stencils. docs/spec/quad-meshes.md
+// §3 is the background; docs/analysis.md defines every quantity precisely.
 #include <Eigen/Dense>
 #include <array>
 #include <complex>

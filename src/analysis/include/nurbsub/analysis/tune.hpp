@@ -1,6 +1,6 @@
 #pragma once
 // Multiplier tuning for the bounded-curvature rule (Cashman et al. 2009 Section 7.1,
-// EXTRAORDINARY.md Section 3): alpha, beta, gamma (and zeta at valence 3) with
+// docs/spec/quad-meshes.md §3): alpha, beta, gamma (and zeta at valence 3) with
 // lambda^2 = mu0 = mu2 for an odd degree and a valence. Blocks k >= 1 do not depend on alpha
 // (nor on zeta), so mu2 = lambda^2 is solved first in (beta, gamma), with beta = gamma (the
 // default criterion) or with the caller's gamma; then mu0 = lambda^2 in alpha (valence 3: alpha

@@ -52,7 +52,7 @@ struct LevelPlan {
   Index output_points() const { return output.point_count(); }
 };
 
-// Plans one level. `preserve` uses the selective-insertion rules (ALGORITHM.md appendix),
+// Plans one level. `preserve` uses the selective-insertion rules (docs/spec/curves.md §6),
 // `grow` and `filter` Figure 3 and the chosen variant. Throws InputError on bad knots or options.
 LevelPlan plan_level(const Direction& dir, const LevelOptions& opt = {});
 

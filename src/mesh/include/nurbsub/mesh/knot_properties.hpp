@@ -1,6 +1,6 @@
 #pragma once
-// Knot data of a grid surface as OpenMesh properties, following ALGORITHM.md ("Knot intervals
-// on a mesh"). With d = 2m + 1 or d = 2m and n points in a direction:
+// Knot data of a grid surface as OpenMesh properties, following docs/spec/curves.md §7
+// (knot intervals on a grid). With d = 2m + 1 or d = 2m and n points in a direction:
 // - odd degree: every edge of that direction carries its interval in the EDGE property
 //   "nurbsub:interval" (double); the edge from point i to i + 1 carries full-vector interval
 //   c = i + m + 1 (open) or c = i (periodic). Edges of an even-degree direction hold NaN there.

@@ -78,7 +78,7 @@ std::shared_ptr<const EvRule> catmull_clark_rule();
 // the table are refused.
 std::shared_ptr<const EvRule> bounded_curvature_rule();
 
-// Caller-given bounded-curvature multipliers (EXTRAORDINARY.md Section 2.7-2.8) for one
+// Caller-given bounded-curvature multipliers (docs/spec/quad-meshes.md §2.7-2.8) for one
 // valence: alpha (target the EV itself), beta (edge neighbour), gamma (diagonal), in every stage
 // of the level; zeta (valence 3 only) turns on the final stage v' = theta v + (1 - theta)(1 -
 // zeta)/3 sum e_i + (1 - theta) zeta/3 sum f_i. NaN zeta: no final stage.

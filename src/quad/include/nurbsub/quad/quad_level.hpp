@@ -1,7 +1,7 @@
 #pragma once
 // One level of non-uniform refine-and-smooth on a polygon mesh with extraordinary
-// vertices (Cashman, Augsdoerfer, Dodgson, Sabin 2009, as restated in EXTRAORDINARY.md
-// Section 2): linear subdivision, then per stage and per refined point a normalised sum of
+// vertices (Cashman, Augsdoerfer, Dodgson, Sabin 2009, as restated in docs/spec/quad-meshes.md
+// §2): linear subdivision, then per stage and per refined point a normalised sum of
 // per-quad contributions whose weights come from knot windows walked around the mesh. The
 // stages are weight tables (Stage) built from topology and knots alone, applied to any point
 // type with apply_stages.
@@ -37,7 +37,7 @@ struct QuadLevel {
 
 // Plans one level. Odd degree: the per-face rules with the EV rule's multipliers; the output
 // is refine_topology(input). Even degree: uniform knots only, by the dual scheme (linear
-// subdivision, then d - 1 centroid averages; EXTRAORDINARY.md Section 4), the output on the
+// subdivision, then d - 1 centroid averages; docs/spec/quad-meshes.md §4), the output on the
 // dual of the refined mesh (n-gon faces around extraordinary vertices); the EV rule is only
 // asked to check(). Non-uniform even degree is refused: not published (Section 5). A mesh with
 // boundary or a zero interval (odd degree only) gets one stage of whole rows and an output
