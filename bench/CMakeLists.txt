@@ -15,7 +15,7 @@ add_executable(nurbsub-bench main.cpp runner.cpp data.cpp kernel.cpp cc_match.cp
                              quadmesh.cpp)
 target_include_directories(nurbsub-bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR} ${NURBSUB_OSD_INCLUDE_DIR})
 # validate/plain_checks.hpp (internal): the CGAL validation path, timed beside validate_mesh.
-target_include_directories(nurbsub-bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(nurbsub-bench PRIVATE nurbsub_test_support)
 target_link_libraries(nurbsub-bench PRIVATE
   nurbsub_surface nurbsub_formats nurbsub_quad nurbsub_validate OpenMeshCore OpenMeshTools CGAL::CGAL
   TKG3d TKGeomBase TKMath TKernel ${NURBSUB_OSD_LIBRARY} nurbsub_warnings)

@@ -75,3 +75,8 @@ add_subdirectory(formats)
 add_subdirectory(validate)
 add_subdirectory(analysis)
 add_subdirectory(pipeline)
+
+# The one way for the tests and the benchmark to reach the layers' internal headers, included as
+# "LAYER/NAME.hpp" (tests/layering refuses them elsewhere). Neither installed nor exported.
+add_library(nurbsub_test_support INTERFACE)
+target_include_directories(nurbsub_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,7 +4,7 @@ add_executable(formats_tests json_model_test.cpp obj_freeform_test.cpp atomic_fi
                              samples_test.cpp mesh_files_test.cpp mesh_om_test.cpp parser_errors_test.cpp
                              text_read_test.cpp quad_knots_test.cpp)
 # Some tests reach the layer's internal text reader (formats/mesh_text.hpp).
-target_include_directories(formats_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(formats_tests PRIVATE nurbsub_test_support)
 target_link_libraries(formats_tests PRIVATE nurbsub_formats nurbsub_sample_meshes OpenMeshCore
                       nlohmann_json::nlohmann_json GTest::gtest_main nurbsub_warnings)
 target_compile_definitions(formats_tests PRIVATE NURBSUB_DATA_DIR="${NURBSUB_DATA_DIR}"

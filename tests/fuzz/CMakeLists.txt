@@ -27,5 +27,5 @@ foreach(t ${fuzz_targets})
              COMMAND fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
   endif()
   target_link_libraries(fuzz_${t} PRIVATE ${fuzz_${t}_libs})
-  target_include_directories(fuzz_${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)  # internal text readers
+  target_link_libraries(fuzz_${t} PRIVATE nurbsub_test_support)  # internal text readers
 endforeach()

@@ -9,7 +9,7 @@ target_link_libraries(make_sample_meshes PRIVATE nurbsub_sample_meshes nurbsub_w
 add_executable(mesh_tests grid_recovery_test.cpp knot_properties_test.cpp mesh_build_test.cpp
                           sample_test.cpp sample_data_test.cpp)
 # mesh_build_test reads face lists with the formats layer's internal text reader.
-target_include_directories(mesh_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(mesh_tests PRIVATE nurbsub_test_support)
 target_link_libraries(mesh_tests PRIVATE nurbsub_mesh nurbsub_sample_meshes OpenMeshCore
                       nlohmann_json::nlohmann_json GTest::gtest_main nurbsub_warnings)
 target_compile_definitions(mesh_tests PRIVATE NURBSUB_DATA_DIR="${NURBSUB_DATA_DIR}")

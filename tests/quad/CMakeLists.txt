@@ -6,7 +6,7 @@ add_executable(quad_tests quad_regular_test.cpp quad_rules_test.cpp custom_rule_
 target_link_libraries(quad_tests PRIVATE nurbsub_quad nurbsub_surface nurbsub_oracle
                       GTest::gtest_main nurbsub_warnings)
 # exact_rules_test builds the internal per-face rules (quad/point_rules.hpp) in rationals.
-target_include_directories(quad_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(quad_tests PRIVATE nurbsub_test_support)
 gtest_discover_tests(quad_tests DISCOVERY_TIMEOUT 60)
 
 find_path(NURBSUB_QUAD_OSD_INCLUDE_DIR NAMES opensubdiv/far/topologyRefiner.h)
