@@ -88,7 +88,7 @@ long long slashed_index(std::string_view tok, const std::string& name, int line)
 }
 
 // OBJ gives no counts, and growing the arrays by doubling copies them into fresh memory each
-// time (measured: a sixth of the time to parse a large file). Instead, once the first `kSample`
+// time, a large part of parsing a large file. Instead, once the first `kSample`
 // vertices (or faces) are in, room is reserved for as many as the rest of the text holds at the
 // average length of their lines. An estimate only: beyond it the arrays grow as usual, and room
 // that is not used is never touched (it costs address space, not memory). So that it cannot

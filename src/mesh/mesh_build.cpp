@@ -237,8 +237,7 @@ bool build_manifold_mesh(std::vector<Mesh::Point>& points, const std::vector<Ind
   // No huge pages here, for these arrays or the mesh's (unlike size_fresh_mesh): a file is
   // read in a process of its own as a rule, whose memory is fresh to the machine, and on a
   // virtual machine whose host takes back freed memory (as the benchmark machine's does), fresh
-  // huge pages are much dearer to touch than small ones (measured there: 2 s against 0.4 s a
-  // GB; it made reading a 390 MB OFF file take 5 s instead of 1.8).
+  // huge pages are much dearer to touch than small ones (docs/performance.md, "Huge pages").
   auto lists = std::make_unique_for_overwrite<ListRange[]>(nv + 1);
   std::fill(lists.get(), lists.get() + nv + 1, ListRange{0, 0});
   std::vector<int> scratch;

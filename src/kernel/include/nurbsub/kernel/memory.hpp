@@ -22,12 +22,12 @@ void reserve_huge(std::vector<T>& v, std::size_t n) {
 }
 
 // Whether advise_huge_pages gives its advice: on by default, NURBSUB_HUGE_PAGES=0 (or 1) in
-// the environment sets the default, set_huge_pages overrides both. Why it is a choice (figures
-// in docs/performance.md): in a process that frees and reuses large arrays, huge pages make
-// their first touch several times cheaper (the mesh-to-mesh level at 1024^2: 262 ms instead of
-// 369 ms); but on a virtual machine that hands freed memory back to its host, huge pages fresh
-// from the system cost about 2 s per GB to touch against 0.4 s for ordinary pages, so a
-// one-shot process is faster without them (the CLI turns them off unless asked).
+// the environment sets the default, set_huge_pages overrides both. Why it is a choice
+// (docs/performance.md, "Huge pages on this machine"): in a process that frees and reuses large
+// arrays, huge pages make their first touch several times cheaper; but on a virtual machine that
+// hands freed memory back to its host, huge pages fresh from the system are several times dearer
+// to touch than ordinary pages, so a one-shot process is faster without them (the CLI turns them
+// off unless asked).
 void set_huge_pages(bool on);
 bool huge_pages();
 
