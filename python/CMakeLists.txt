@@ -4,12 +4,12 @@
 # The module links only the layers it binds (no validate: no CGAL Polygon_mesh_processing, so
 # the module is not under the GPL).
 pybind11_add_module(nurbsub_python MODULE
-  src/module.cpp src/arrays.cpp src/curve.cpp src/surface.cpp src/mesh.cpp src/documents.cpp)
+  src/module.cpp src/arrays.cpp src/curve.cpp src/surface.cpp src/mesh.cpp src/mesh_files.cpp src/documents.cpp)
 set(NURBSUB_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/nurbsub)
 set_target_properties(nurbsub_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${NURBSUB_PYTHON_PACKAGE_DIR})
-target_link_libraries(nurbsub_python PRIVATE nurbsub_formats nurbsub_mesh nurbsub_quad nurbsub_warnings)
+target_link_libraries(nurbsub_python PRIVATE nurbsub_resources nurbsub_formats nurbsub_mesh nurbsub_quad nurbsub_warnings)
 target_compile_definitions(nurbsub_python PRIVATE NURBSUB_PYTHON_VERSION="${PROJECT_VERSION}")
 
 set(package_files __init__.py _core.pyi py.typed)

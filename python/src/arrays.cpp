@@ -56,7 +56,11 @@ InArray<double> in_float64(py::handle obj, const std::string& what, int ndim) {
   int given_ndim = -1;
   try {
     given_ndim = np.attr("ndim")(obj).cast<int>();
-    arr = np.attr("ascontiguousarray")(obj, py::arg("dtype") = np.attr("float64"));
+    py::object raw = np.attr("asarray")(obj);
+    if (std::string(py::str(raw.attr("dtype").attr("kind"))) == "c")
+      throw py::type_error(what + ": complex numbers are not accepted (got an array of dtype " +
+                           std::string(py::str(raw.attr("dtype"))) + ")");
+    arr = np.attr("ascontiguousarray")(raw, py::arg("dtype") = np.attr("float64"));
   } catch (py::error_already_set& e) {
     throw py::value_error(what + ": not convertible to an array of numbers (" + std::string(e.what()) + ")");
   }

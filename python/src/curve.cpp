@@ -9,6 +9,7 @@
 #include "nurbsub/formats/model.hpp"
 #include "nurbsub/kernel/evaluate.hpp"
 #include "nurbsub/kernel/level.hpp"
+#include "nurbsub/resources/resources.hpp"
 
 namespace nurbsub::python {
 
@@ -63,6 +64,26 @@ LevelOptions level_options(double ratio, const std::string& multiplicity, const 
   o.multiplicity = multiplicity_from_string(multiplicity);
   o.variant = variant_from_string(variant);
   return o;
+}
+
+std::optional<double> max_points_value(const py::object& max_points) {
+  if (max_points.is_none()) return std::nullopt;
+  if (!py::isinstance<py::int_>(max_points) && !py::isinstance<py::float_>(max_points))
+    throw py::type_error("max_points: expected None or a number of control points, got " +
+                         std::string(py::str(py::type::of(max_points).attr("__name__"))));
+  const double n = max_points.cast<double>();
+  if (!(n > 0) || !std::isfinite(n))
+    throw py::value_error("max_points: expected a positive number of control points, got " +
+                          std::string(py::repr(max_points)));
+  return n;
+}
+
+void check_model_size(const Curve& c, int levels, const std::optional<double>& max_points) {
+  check_resources(Document{Format::json, c, "curve"}, levels, max_points, {}, std::nullopt, kMaxPointsName);
+}
+
+void check_model_size(const Surface& s, int levels, const std::optional<double>& max_points) {
+  check_resources(Document{Format::json, s, "surface"}, levels, max_points, {}, std::nullopt, kMaxPointsName);
 }
 
 namespace {
@@ -142,8 +163,9 @@ Raises ValueError with the library's message for inconsistent data.)")
       .def(
           "subdivide",
           [](const Curve& c, int levels, double ratio, const std::string& multiplicity,
-             const std::string& variant) {
+             const std::string& variant, const py::object& max_points) {
             if (levels < 0) throw py::value_error("levels must be 0 or more, got " + std::to_string(levels));
+            check_model_size(c, levels, max_points_value(max_points));
             SubdivideOptions opt;
             opt.levels = levels;
             opt.level = level_options(ratio, multiplicity, variant);
@@ -151,13 +173,15 @@ Raises ValueError with the library's message for inconsistent data.)")
             return subdivide(c, opt);
           },
           py::arg("levels") = 1, py::arg("ratio") = 0.5, py::arg("multiplicity") = "preserve",
-          py::arg("variant") = "three-point",
+          py::arg("variant") = "three-point", py::kw_only(), py::arg("max_points") = py::none(),
           R"(The curve after `levels` levels of refine-and-smooth subdivision (a new Curve).
 
 Each level inserts a knot into every interval at `ratio` (in (0, 1)) of its length, so the new
 control polygon describes the same curve. multiplicity: "preserve" (zero-length intervals get no
 knot), "grow" (the paper's plain algorithm) or "filter". variant: "three-point", "two-point",
-"in-place" or "two-stage" (the same result, different stage structures).)")
+"in-place" or "two-stage" (the same result, different stage structures). max_points: the
+limit on the result's control points, as the CLI's --max-points (None: what fits in the memory
+available); a job above it raises MemoryError naming the estimate, before any work.)")
       .def(
           "evaluate",
           [](const Curve& c, const py::object& params) {

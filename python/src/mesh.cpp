@@ -1,9 +1,12 @@
-// nurbsub.subdivide_mesh: a mesh given as arrays, knot intervals per strip of edges. A
-// structured grid (a rectangle, a tube, a torus) takes the mesh layer's grid path
-// (recover_grid, set_knot_data, subdivide_mesh); any other closed polygon mesh the quad layer's
-// path (subdivide_quad_mesh) with its extraordinary-vertex rule, as the CLI does.
+// nurbsub.subdivide_mesh: a mesh given as arrays, knot intervals per strip of edges. The arrays
+// are checked by the mesh builder the JSON mesh reader uses (mesh_from_polygons) before any other
+// OpenMesh call, the job by the pipeline's resource check (check_resources), and the path chosen
+// as the CLI chooses it (mesh_path): a structured grid (a rectangle, a tube, a torus) takes the
+// mesh layer's grid path (set_knot_data, subdivide_mesh); any other polygon mesh the quad layer's
+// path (subdivide_quad_mesh) with its extraordinary-vertex rule.
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -14,6 +17,7 @@
 #include "nurbsub/mesh/mesh_build.hpp"
 #include "nurbsub/quad/quad_level.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
+#include "nurbsub/resources/resources.hpp"
 
 namespace nurbsub::python {
 
@@ -43,22 +47,6 @@ Index step(Index p, Index q, Index n, bool periodic) {
   return -1;
 }
 
-std::unique_ptr<Mesh> build_mesh(const InArray<double>& pts, const std::vector<std::vector<int>>& faces) {
-  auto mesh = std::make_unique<Mesh>();
-  const Index nv = Index(pts.shape[0]);
-  for (Index k = 0; k < nv; ++k) mesh->add_vertex(Mesh::Point(pts.data[3 * k], pts.data[3 * k + 1], pts.data[3 * k + 2]));
-  QuietOpenMeshErrors quiet;  // our message names the face
-  std::vector<Mesh::VertexHandle> corners(4);
-  for (std::size_t f = 0; f < faces.size(); ++f) {
-    for (std::size_t c = 0; c < 4; ++c) corners[c] = Mesh::VertexHandle(faces[f][c]);
-    if (!mesh->add_face(corners).is_valid())
-      throw InputError("face " + std::to_string(f) +
-                       ": cannot be added (a repeated vertex, a non-manifold edge or an orientation "
-                       "that disagrees with its neighbours)");
-  }
-  return mesh;
-}
-
 // Row r (i, j, h) of an `intervals` array (rows of 3 checked by the caller), i and j checked to
 // be vertex indices; `where` names the row for messages.
 struct IntervalRow {
@@ -75,25 +63,17 @@ IntervalRow interval_row(const InArray<double>& rows, py::ssize_t r, std::size_t
   return {int(fi), int(fj), h, std::move(row)};
 }
 
-// Whether a quad mesh looks like one structured grid: every inner vertex of valence 4, every
-// boundary vertex of at most 3 (recover_grid has the last word).
-bool grid_like(const Mesh& m) {
-  for (auto v : m.vertices())
-    if (m.is_boundary(v) ? m.valence(v) > 3 : m.valence(v) != 4) return false;
-  return true;
-}
-
 // Faces as given: an (m, k) integer array, or a sequence of index sequences of any lengths
-// (which numpy cannot make one rectangular array of).
-std::vector<std::vector<int>> face_lists(const py::object& faces, Index n_points) {
+// (which numpy cannot make one rectangular array of). Only converted here: mesh_from_polygons
+// checks them.
+std::vector<std::vector<int>> face_lists(const py::object& faces) {
   std::vector<std::vector<int>> out;
   auto add = [&](const std::int64_t* c, py::ssize_t k) {
     std::vector<int> f;
     for (py::ssize_t j = 0; j < k; ++j) {
-      if (c[j] < 0 || c[j] >= n_points)
+      if (c[j] < std::numeric_limits<int>::min() || c[j] > std::numeric_limits<int>::max())
         throw InputError("face " + std::to_string(out.size()) + ": vertex index " +
-                         std::to_string(c[j]) + " is out of range (" + std::to_string(n_points) +
-                         " points)");
+                         std::to_string(c[j]) + " is out of range");
       f.push_back(int(c[j]));
     }
     out.push_back(std::move(f));
@@ -105,10 +85,12 @@ std::vector<std::vector<int>> face_lists(const py::object& faces, Index n_points
     rect.reset();  // ragged: face by face below
   }
   if (rect) {
-    const py::ssize_t k = rect->size() > 0 ? rect->shape[1] : 0;
-    for (py::ssize_t f = 0; k > 0 && f < rect->shape[0]; ++f) add(rect->data + k * f, k);
+    const py::ssize_t k = rect->shape[1];
+    for (py::ssize_t f = 0; f < rect->shape[0]; ++f) add(rect->data + k * f, k);
     return out;
   }
+  if (!py::isinstance<py::sequence>(faces) || py::isinstance<py::str>(faces))
+    throw py::type_error("faces: expected an (m, k) integer array or a sequence of index sequences");
   for (py::handle f : faces) {
     const InArray<std::int64_t> c = in_int64(f, "faces[" + std::to_string(out.size()) + "]", 1);
     add(c.data, c.shape[0]);
@@ -116,48 +98,111 @@ std::vector<std::vector<int>> face_lists(const py::object& faces, Index n_points
   return out;
 }
 
-// The quad-mesh path: any closed polygon mesh, strip intervals by edge, the EV rule by name.
-py::tuple subdivide_quad_py(const InArray<double>& pts, const std::vector<std::vector<int>>& faces,
-                            const py::object& intervals, int degree, int levels,
-                            const py::object& ev_rule, double ratio, const std::string& multiplicity) {
+}  // namespace
+
+MeshPtr mesh_from_arrays(const py::object& points, const py::object& faces) {
+  const InArray<double> pts = in_float64(points, "points", 2);
+  if (pts.shape[1] != 3)
+    throw py::value_error("points: expected shape (n, 3), got (" + std::to_string(pts.shape[0]) +
+                          ", " + std::to_string(pts.shape[1]) + ")");
+  std::vector<std::array<double, 3>> p(std::size_t(pts.shape[0]));
+  for (std::size_t k = 0; k < p.size(); ++k) p[k] = {pts.data[3 * k], pts.data[3 * k + 1], pts.data[3 * k + 2]};
+  const std::vector<std::vector<int>> polygons = face_lists(faces);
+  return MeshPtr(new Mesh(mesh_from_polygons(p, polygons)));  // in place: OpenMesh meshes do not move
+}
+
+void set_interval_rows(Mesh& mesh, const py::object& intervals) {
+  if (intervals.is_none()) return;
+  const InArray<double> rows = in_float64(intervals, "intervals", 2);
+  if (rows.shape[1] != 3 && rows.shape[0] > 0) throw py::value_error("intervals: expected rows (i, j, h)");
+  const PolyTopology t = topology_from_mesh(mesh);
+  const Strips strips = find_strips(t);
+  std::vector<double> per_strip(std::size_t(strips.count), 1.0);
+  std::vector<py::ssize_t> set_by(std::size_t(strips.count), -1);
+  for (py::ssize_t r = 0; r < rows.shape[0]; ++r) {
+    const auto [i, j, h, row] = interval_row(rows, r, mesh.n_vertices());
+    const auto he = mesh.find_halfedge(Mesh::VertexHandle(i), Mesh::VertexHandle(j));
+    if (!he.is_valid())
+      throw py::value_error(row + ": vertices " + std::to_string(i) + " and " + std::to_string(j) +
+                            " share no edge");
+    const Index st = strips.of_edge[std::size_t(mesh.edge_handle(he).idx())];
+    if (set_by[std::size_t(st)] >= 0 && !(per_strip[std::size_t(st)] == h))
+      throw py::value_error(row + ": the strip through edge (" + std::to_string(i) + ", " +
+                            std::to_string(j) + ") already has interval " +
+                            std::to_string(per_strip[std::size_t(st)]) + " (row " +
+                            std::to_string(set_by[std::size_t(st)]) + ")");
+    per_strip[std::size_t(st)] = h;
+    set_by[std::size_t(st)] = r;
+  }
+  std::vector<double> per_edge(mesh.n_edges());
+  for (std::size_t e = 0; e < per_edge.size(); ++e) per_edge[e] = per_strip[std::size_t(strips.of_edge[e])];
+  set_edge_intervals(mesh, per_edge);
+}
+
+py::object face_arrays(const Mesh& mesh) {
+  bool same = mesh.n_faces() > 0;
+  const std::size_t k = same ? mesh.valence(Mesh::FaceHandle(0)) : 0;
+  for (auto fh : mesh.faces()) same = same && mesh.valence(fh) == k;
+  if (same) {
+    std::vector<std::int64_t> f;
+    f.reserve(mesh.n_faces() * k);
+    for (auto fh : mesh.faces())
+      for (auto vh : mesh.fv_range(fh)) f.push_back(vh.idx());
+    return owned_array(std::move(f), {py::ssize_t(mesh.n_faces()), py::ssize_t(k)});
+  }
+  py::list l;
+  for (auto fh : mesh.faces()) {
+    std::vector<std::int64_t> f;
+    for (auto vh : mesh.fv_range(fh)) f.push_back(vh.idx());
+    const py::ssize_t n = py::ssize_t(f.size());
+    l.append(owned_array(std::move(f), {n}));
+  }
+  return l;
+}
+
+py::object strip_rows(const Mesh& mesh) {
+  const PolyTopology t = topology_from_mesh(mesh);
+  const Strips strips = find_strips(t);
+  const std::vector<double> iv = edge_intervals(mesh);
+  std::vector<double> rows;
+  for (Index st = 0; st < strips.count; ++st) {
+    const Index e = strips.first_edge[std::size_t(st)], h = t.edge_halfedge[std::size_t(e)];
+    rows.insert(rows.end(), {double(t.from[std::size_t(h)]), double(t.to(h)), iv[std::size_t(e)]});
+  }
+  const py::ssize_t nrows = py::ssize_t(rows.size() / 3);
+  return owned_array(std::move(rows), {nrows, 3});
+}
+
+std::shared_ptr<const EvRule> ev_rule_arg(const py::object& ev_rule) {
+  if (ev_rule.is_none()) return nullptr;
+  if (!py::isinstance<py::str>(ev_rule))
+    throw py::type_error("ev_rule: expected None or one of 'unmodified', 'catmull-clark', "
+                         "'bounded-curvature', got " +
+                         std::string(py::str(py::type::of(ev_rule).attr("__name__"))) + " " +
+                         std::string(py::repr(ev_rule)));
+  return ev_rule_from_string(ev_rule.cast<std::string>());
+}
+
+namespace {
+
+// The quad-mesh path: any polygon mesh, strip intervals by edge, the EV rule by name.
+py::tuple subdivide_quad_py(Document& doc, const py::object& intervals, int degree, int levels,
+                            const py::object& ev_rule, double ratio, const std::string& multiplicity,
+                            const std::optional<double>& max_points) {
   if (multiplicity != "preserve")
     throw py::value_error("multiplicity: the quad-mesh path (meshes that are not structured grids) "
                           "has no zero intervals, so only 'preserve' applies");
-  std::vector<std::array<double, 3>> points(std::size_t(pts.shape[0]));
-  for (std::size_t k = 0; k < points.size(); ++k)
-    points[k] = {pts.data[3 * k], pts.data[3 * k + 1], pts.data[3 * k + 2]};
-  Mesh mesh = mesh_from_polygons(points, faces);
-  if (!intervals.is_none()) {
-    InArray<double> rows = in_float64(intervals, "intervals", 2);
-    if (rows.size() > 0 && rows.shape[1] != 3) throw py::value_error("intervals: expected rows (i, j, h)");
-    const PolyTopology t = topology_from_mesh(mesh);
-    const Strips strips = find_strips(t);
-    std::vector<double> per_strip(std::size_t(strips.count), 1.0);
-    std::vector<py::ssize_t> set_by(std::size_t(strips.count), -1);
-    for (py::ssize_t r = 0; r < (rows.size() > 0 ? rows.shape[0] : 0); ++r) {
-      const auto [i, j, h, row] = interval_row(rows, r, mesh.n_vertices());
-      const auto he = mesh.find_halfedge(Mesh::VertexHandle(i), Mesh::VertexHandle(j));
-      if (!he.is_valid())
-        throw py::value_error(row + ": vertices " + std::to_string(i) + " and " + std::to_string(j) +
-                              " share no edge");
-      const Index st = strips.of_edge[std::size_t(mesh.edge_handle(he).idx())];
-      if (set_by[std::size_t(st)] >= 0 && !(per_strip[std::size_t(st)] == h))
-        throw py::value_error(row + ": the strip through edge (" + std::to_string(i) +
-                              ", " + std::to_string(j) + ") already has interval " +
-                              std::to_string(per_strip[std::size_t(st)]) + " (row " +
-                              std::to_string(set_by[std::size_t(st)]) + ")");
-      per_strip[std::size_t(st)] = h;
-      set_by[std::size_t(st)] = r;
-    }
-    std::vector<double> per_edge(mesh.n_edges());
-    for (std::size_t e = 0; e < per_edge.size(); ++e) per_edge[e] = per_strip[std::size_t(strips.of_edge[e])];
-    set_edge_intervals(mesh, per_edge);
-  }
+  Mesh& mesh = *std::get<MeshPtr>(doc.content);
+  set_interval_rows(mesh, intervals);
   QuadOptions opt;
   opt.levels = levels;
   opt.degree = degree;
   opt.ratio = ratio;
-  if (!ev_rule.is_none()) opt.ev_rule = ev_rule_from_string(py::cast<std::string>(ev_rule));
+  opt.ev_rule = ev_rule_arg(ev_rule);
+  check_quad_input(doc);
+  MeshDefaults defaults;
+  defaults.degree_u = defaults.degree_v = degree;
+  check_resources(doc, levels, max_points, defaults, MeshPath::quad, kMaxPointsName);
   std::shared_ptr<Mesh> out;
   {
     py::gil_scoped_release release;
@@ -165,75 +210,15 @@ py::tuple subdivide_quad_py(const InArray<double>& pts, const std::vector<std::v
   }
   // Faces: an (M, 4) array when every face is a quad (odd degree), else a list of arrays (the
   // even-degree dual scheme has an n-gon around each extraordinary vertex of valence n).
-  bool quads = true;
-  for (auto fh : out->faces()) quads = quads && out->valence(fh) == 4;
-  py::object face_out;
-  if (quads) {
-    std::vector<std::int64_t> f;
-    f.reserve(out->n_faces() * 4);
-    for (auto fh : out->faces())
-      for (auto vh : out->fv_range(fh)) f.push_back(vh.idx());
-    face_out = owned_array(std::move(f), {py::ssize_t(out->n_faces()), 4});
-  } else {
-    py::list l;
-    for (auto fh : out->faces()) {
-      std::vector<std::int64_t> f;
-      for (auto vh : out->fv_range(fh)) f.push_back(vh.idx());
-      const py::ssize_t n = py::ssize_t(f.size());
-      l.append(owned_array(std::move(f), {n}));
-    }
-    face_out = std::move(l);
-  }
-  // One row per strip: its edge of lowest index and the strip's interval.
-  const PolyTopology t = topology_from_mesh(*out);
-  const Strips strips = find_strips(t);
-  const std::vector<double> iv = edge_intervals(*out);
-  std::vector<double> rows;
-  for (Index st = 0; st < strips.count; ++st) {
-    const Index e = strips.first_edge[std::size_t(st)], h = t.edge_halfedge[std::size_t(e)];
-    rows.insert(rows.end(), {double(t.from[std::size_t(h)]), double(t.to(h)), iv[std::size_t(e)]});
-  }
-  const py::ssize_t nrows = py::ssize_t(rows.size() / 3), np_ = py::ssize_t(out->n_vertices());
+  // Intervals: one row per strip, its edge of lowest index and the strip's interval.
+  py::object faces = face_arrays(*out), rows = strip_rows(*out);
+  const py::ssize_t np_ = py::ssize_t(out->n_vertices());
   const double* data = out->points()[0].data();
-  return py::make_tuple(shared_array(out, data, {np_, 3}, false), face_out,
-                        owned_array(std::move(rows), {nrows, 3}));
+  return py::make_tuple(shared_array(out, data, {np_, 3}, false), faces, rows);
 }
 
-py::tuple subdivide_mesh_py(const py::object& points, const py::object& faces, const py::object& intervals,
-                            int degree, int levels, const py::object& ev_rule, double ratio,
-                            const std::string& multiplicity) {
-  if (levels < 0) throw py::value_error("levels must be 0 or more, got " + std::to_string(levels));
-  if (degree < 1 || degree > kMaxDegree)
-    throw py::value_error("degree " + std::to_string(degree) + " is outside 1.." + std::to_string(kMaxDegree));
-  InArray<double> pts = in_float64(points, "points", 2);
-  if (pts.shape[1] != 3) throw py::value_error("points: expected shape (n, 3)");
-  if (!ev_rule.is_none()) (void)ev_rule_from_string(py::cast<std::string>(ev_rule));  // a known name
-  // A structured grid of quads takes the grid path, anything else the quad-mesh path.
-  std::unique_ptr<Mesh> mesh;
-  std::optional<GridTopology> found;
-  const std::vector<std::vector<int>> polygons = face_lists(faces, Index(pts.shape[0]));
-  bool quads = !polygons.empty();
-  for (const auto& f : polygons) quads = quads && f.size() == 4;
-  if (quads) {
-    try {
-      mesh = build_mesh(pts, polygons);
-    } catch (const InputError&) {
-      mesh.reset();  // mesh_from_polygons, on the quad-mesh path, names the fault precisely
-    }
-    if (mesh && grid_like(*mesh)) {
-      try {
-        found = recover_grid(*mesh, std::nullopt, LinkCheck::trusted);
-      } catch (const InputError&) {
-        // An open quad mesh that is not one grid: the grid path's message says why (the quad
-        // path does not take boundaries). A closed one goes to the quad path.
-        for (auto e : mesh->edges())
-          if (mesh->is_boundary(e)) throw;
-      }
-    }
-  }
-  if (!found)
-    return subdivide_quad_py(pts, polygons, intervals, degree, levels, ev_rule, ratio, multiplicity);
-  const GridTopology& grid = *found;
+// The grid path: the rows' intervals on the grid's full vectors.
+void set_grid_intervals(Mesh& mesh, const GridTopology& grid, const py::object& intervals, int degree) {
   // The defaults of a mesh without knot data: uniform, clamped open sides.
   Direction u = Direction::uniform(degree, grid.nu, grid.periodic_u, true);
   Direction v = Direction::uniform(degree, grid.nv, grid.periodic_v, true);
@@ -244,10 +229,10 @@ py::tuple subdivide_mesh_py(const py::object& points, const py::object& faces, c
     if (rows.size() > 0 && degree % 2 == 0)
       throw py::value_error("intervals: edge intervals are for odd degrees; an even-degree grid keeps "
                             "its intervals on vertex rows, which this function does not take yet");
-    const NodeIndex at(grid, mesh->n_vertices());
+    const NodeIndex at(grid, mesh.n_vertices());
     std::map<std::pair<int, Index>, double> set;  // (direction, strip) -> interval
     for (py::ssize_t r = 0; r < (rows.size() > 0 ? rows.shape[0] : 0); ++r) {
-      const auto [fi, fj, h, row] = interval_row(rows, r, mesh->n_vertices());
+      const auto [fi, fj, h, row] = interval_row(rows, r, mesh.n_vertices());
       auto [pi, pj] = at.of[std::size_t(fi)];
       auto [qi, qj] = at.of[std::size_t(fj)];
       Index a = -1;
@@ -268,17 +253,37 @@ py::tuple subdivide_mesh_py(const py::object& points, const py::object& faces, c
   }
   validate(u, "intervals along u");
   validate(v, "intervals along v");
-  set_knot_data(*mesh, grid, u, v, {});
+  set_knot_data(mesh, grid, u, v, {});
+}
 
+py::tuple subdivide_mesh_py(const py::object& points, const py::object& faces, const py::object& intervals,
+                            int degree, int levels, const py::object& ev_rule, double ratio,
+                            const std::string& multiplicity, const py::object& max_points_arg) {
+  if (levels < 0) throw py::value_error("levels must be 0 or more, got " + std::to_string(levels));
+  if (degree < 1 || degree > kMaxDegree)
+    throw py::value_error("degree " + std::to_string(degree) + " is outside 1.." + std::to_string(kMaxDegree));
+  (void)ev_rule_arg(ev_rule);  // a known name, before any work
+  const std::optional<double> max_points = max_points_value(max_points_arg);
+  const LevelOptions level = level_options(ratio, multiplicity, "three-point");
+  // The CLI's checks of a face list (the JSON mesh reader's), before any other OpenMesh call.
+  Document doc{Format::om, mesh_from_arrays(points, faces), "subdivide_mesh"};
+  // A structured grid of quads takes the grid path, anything else the quad-mesh path.
+  if (mesh_path(doc) == MeshPath::quad)
+    return subdivide_quad_py(doc, intervals, degree, levels, ev_rule, ratio, multiplicity, max_points);
+  Mesh& mesh = *std::get<MeshPtr>(doc.content);
+  const GridTopology grid = *doc.grid;
+  set_grid_intervals(mesh, grid, intervals, degree);
+  doc.grid.reset();  // as the knot data stores it
   SubdivideOptions opt;
   opt.levels = levels;
-  opt.level = level_options(ratio, multiplicity, "three-point");
+  opt.level = level;
   MeshDefaults defaults;
   defaults.degree_u = defaults.degree_v = degree;
+  check_resources(doc, levels, max_points, defaults, MeshPath::grid, kMaxPointsName);
   std::shared_ptr<Mesh> out;
   {
     py::gil_scoped_release release;
-    out = std::make_shared<Mesh>(subdivide_mesh(*mesh, opt, defaults));
+    out = std::make_shared<Mesh>(subdivide_mesh(mesh, opt, defaults));
   }
 
   // Faces, corners in the mesh's order.
@@ -311,7 +316,7 @@ void bind_mesh(py::module_& m) {
   m.def("subdivide_mesh", &subdivide_mesh_py, py::arg("points"), py::arg("faces"),
         py::arg("intervals") = py::none(), py::arg("degree") = 3, py::arg("levels") = 1,
         py::arg("ev_rule") = py::none(), py::kw_only(), py::arg("ratio") = 0.5,
-        py::arg("multiplicity") = "preserve",
+        py::arg("multiplicity") = "preserve", py::arg("max_points") = py::none(),
         R"(Subdivides a mesh given as arrays; returns (points, faces, intervals).
 
 points: (n, 3) vertex positions; faces: (m, k) vertex indices of each face, or a list of index

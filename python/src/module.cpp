@@ -40,4 +40,5 @@ PYBIND11_MODULE(_core, m) {
   nurbsub::python::bind_surface(m);
   nurbsub::python::bind_mesh(m);
   nurbsub::python::bind_documents(m);
+  nurbsub::python::bind_mesh_files(m);
 }

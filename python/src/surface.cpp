@@ -164,9 +164,10 @@ Raises ValueError with the library's message for inconsistent data.)")
       .def(
           "subdivide",
           [](const Surface& s, int levels, double ratio, const std::string& multiplicity,
-             const std::string& variant, int threads) {
+             const std::string& variant, int threads, const py::object& max_points) {
             if (levels < 0) throw py::value_error("levels must be 0 or more, got " + std::to_string(levels));
             if (threads < 1) throw py::value_error("threads must be 1 or more");
+            check_model_size(s, levels, max_points_value(max_points));
             SubdivideOptions opt;
             opt.levels = levels;
             opt.threads = threads;
@@ -175,9 +176,11 @@ Raises ValueError with the library's message for inconsistent data.)")
             return subdivide(s, opt);
           },
           py::arg("levels") = 1, py::arg("ratio") = 0.5, py::arg("multiplicity") = "preserve",
-          py::arg("variant") = "three-point", py::arg("threads") = 1,
+          py::arg("variant") = "three-point", py::arg("threads") = 1, py::kw_only(),
+          py::arg("max_points") = py::none(),
           "The surface after `levels` levels of subdivision in both directions (see "
-          "Curve.subdivide); `threads` > 1 shares the work, with the same result bit for bit.")
+          "Curve.subdivide, also for max_points); `threads` > 1 shares the work, with the same "
+          "result bit for bit.")
       .def("evaluate", &evaluate_surface, py::arg("u"), py::arg("v"),
            "Points of the exact surface at parameters (u, v), broadcast together: shape S gives "
            "S + (dim,). Open directions: inside the domain; periodic ones wrap around.")

@@ -9,6 +9,15 @@
 namespace nurbsub {
 
 void validate(const Curve& c, const std::string& what, bool check_multiplicity) {
+  const int d = c.knots.degree;
+  if (!c.knots.periodic && d >= 1 && c.points.count >= d + 1 &&
+      c.knots.point_count() != c.points.count) {
+    // Named by the points given: the knots' own count of points may be none at all.
+    std::ostringstream m;
+    m << what << ": " << c.points.count << " control points of degree " << d << " need "
+      << c.points.count + d + 1 << " knots, got " << c.knots.intervals.size() + 1;
+    throw InputError(m.str());
+  }
   validate(c.knots, what, check_multiplicity);
   const Index n = c.knots.point_count();
   if (c.points.count != n) {
@@ -24,7 +33,8 @@ void validate(const Curve& c, const std::string& what, bool check_multiplicity) 
     for (int k = 0; k < c.points.dim; ++k)
       if (!std::isfinite(c.points.point(i)[k])) {
         std::ostringstream m;
-        m << what << ": point " << i << " has a non-finite coordinate";
+        m << what << ": point " << i << " has a non-finite coordinate (coordinate " << k << ": "
+          << c.points.point(i)[k] << ")";
         throw InputError(m.str());
       }
   if (!c.weights.empty()) {

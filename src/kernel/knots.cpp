@@ -86,7 +86,7 @@ void validate(const Direction& dir, const std::string& what, bool check_multipli
     }
     if (h[i] < 0) {
       std::ostringstream m;
-      m << what << ": knots decrease at interval " << i << " (length " << h[i] << ")";
+      m << what << ": interval " << i << " is negative (" << h[i] << "): knots must not decrease";
       throw InputError(m.str());
     }
   }

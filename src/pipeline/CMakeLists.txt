@@ -4,4 +4,4 @@
 # callers share it.
 nurbsub_layer(pipeline
   SOURCES job.cpp
-  PUBLIC_DEPS nurbsub_formats nurbsub_validate nurbsub_quad)
+  PUBLIC_DEPS nurbsub_resources nurbsub_formats nurbsub_validate nurbsub_quad)

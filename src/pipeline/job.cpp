@@ -1,7 +1,5 @@
 #include "nurbsub/pipeline/job.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,22 +15,6 @@
 namespace nurbsub {
 
 namespace {
-
-double available_memory_bytes() {
-  const long pages = sysconf(_SC_AVPHYS_PAGES), page = sysconf(_SC_PAGESIZE);
-  return pages > 0 && page > 0 ? double(pages) * double(page) : 8e9;
-}
-
-// OpenMesh holds about 200 bytes per vertex of a quad mesh (points, connectivity, status and the
-// knot properties); the kernels keep about three arrays of homogeneous points besides.
-constexpr double kMeshBytesPerVertex = 200;
-
-// The quad-mesh path's scratch besides the meshes, per output point: a closed mesh's planned
-// levels keep two stage buffers of homogeneous points and the level's flat 32-bit topology
-// (about 100 bytes); a level with boundary or zero intervals (the charted level) plans whole
-// rows (a bound: the 400,000-point cup of docs/quad-meshes.md peaks at 216 MB in all).
-constexpr double kQuadBytesPerPoint = 100;
-constexpr double kChartedBytesPerPoint = 600;
 
 ValidationError failed_validation(const std::string& source, const ValidationReport& r) {
   return ValidationError("the subdivided mesh of " + source + " failed validation:\n" + r.summary());
@@ -186,68 +168,6 @@ JobResult mesh_job(Document in, const JobOptions& opt, MeshPath path) {
   return r;
 }
 
-// `degree`: of the quad-mesh path (odd: F + chi points, even: the dual's F); 0 when unknown
-// (then the larger).
-ResourceEstimate estimate(const Document& input, int levels, std::optional<MeshPath> path, int degree) {
-  ResourceEstimate e;
-  const double growth = std::ldexp(1.0, levels);
-  if (input.is_curve()) {
-    const Curve& c = std::get<Curve>(input.content);
-    e.points = double(c.points.count + c.knots.degree) * growth;
-    e.bytes = e.points * 8 * (c.points.dim + 1) * 3;
-  } else if (input.is_surface()) {
-    const Surface& s = std::get<Surface>(input.content);
-    e.points = double(s.points.nu + s.u.degree) * double(s.points.nv + s.v.degree) * growth * growth;
-    e.bytes = e.points * (8 * (s.points.dim + 1) * 3 + kMeshBytesPerVertex);
-  } else if ((path ? *path : mesh_path(input.mesh())) == MeshPath::quad) {
-    // The first level makes a quad of every corner of every face (as many as the halfedges
-    // with a face), each later one four of every quad; a closed quad mesh has F + chi vertices
-    // (V - E + F = chi and E = 2 F); the even-degree dual mesh has one per quad of the last
-    // refinement, as many as the odd degree's faces.
-    // With a boundary of B edges a quad mesh has F + chi + B / 2 vertices (4 F = 2 E - B), B
-    // doubling each level: an upper bound there, as strips of interval 0 are not split.
-    const Mesh& m = input.mesh();
-    double corners = 0, boundary = 0;
-    for (auto f : m.faces()) corners += double(m.valence(f));
-    for (auto edge : m.edges()) boundary += m.is_boundary(edge) ? 1.0 : 0.0;
-    const double chi = double(euler_characteristic(m));
-    const double faces = levels == 0 ? double(m.n_faces()) : corners * std::ldexp(1.0, 2 * (levels - 1));
-    const double odd = faces + chi + boundary * std::ldexp(1.0, levels) / 2, even = faces;
-    e.points = levels == 0 ? double(m.n_vertices())
-               : degree == 0 ? std::max(odd, even)
-                             : degree % 2 == 1 ? odd : even;
-    const std::vector<double> intervals = edge_intervals(m);
-    const bool charted = boundary > 0 || std::find(intervals.begin(), intervals.end(), 0.0) != intervals.end();
-    e.bytes = e.points * (8 * 3 + kMeshBytesPerVertex + (charted ? kChartedBytesPerPoint : kQuadBytesPerPoint)) +
-              double(m.n_vertices()) * kMeshBytesPerVertex;
-  } else {
-    // Each level splits every quad into four: about four times the vertices.
-    const Mesh& m = input.mesh();
-    e.points = double(m.n_vertices() + m.n_faces() + m.n_edges()) * growth * growth / 4 +
-               double(m.n_vertices());
-    e.bytes = e.points * (8 * 3 + kMeshBytesPerVertex) + double(m.n_vertices()) * kMeshBytesPerVertex;
-  }
-  return e;
-}
-
-void check(const Document& input, const JobOptions& opt, std::optional<MeshPath> path) {
-  if (opt.levels < 0) throw UsageError("the number of levels must be 0 or more");
-  const int degree =
-      path == MeshPath::quad ? quad_degree(input.mesh(), opt.defaults) : 0;
-  const ResourceEstimate e = estimate(input, opt.levels, path, degree);
-  const double memory = available_memory_bytes();
-  const double bytes_per_point = e.points > 0 ? e.bytes / e.points : 1;
-  const double limit = opt.max_points ? *opt.max_points : memory / bytes_per_point;
-  if (e.points <= limit) return;
-  std::ostringstream msg;
-  msg.precision(3);
-  msg << opt.levels << " level" << (opt.levels == 1 ? "" : "s") << " would make about " << e.points
-      << " control points (about " << e.bytes / 1e9 << " GB), above the limit of " << limit << " points";
-  if (!opt.max_points) msg << " set from the available memory (" << memory / 1e9 << " GB)";
-  msg << "; use --max-points to change it";
-  throw ResourceError(msg.str());
-}
-
 }  // namespace
 
 ValidationOptions grid_expectations(const Surface& s) {
@@ -310,100 +230,14 @@ const ValidationReport& PendingValidation::wait() {
   return *report_;
 }
 
-namespace {
-
-// mesh_path; `grid`, when given, receives the grid of a mesh without knot data that is one.
-MeshPath path_of(const Mesh& m, std::shared_ptr<const GridTopology>* grid) {
-  switch (knot_kind(m)) {
-    case KnotKind::grid:
-      return MeshPath::grid;
-    case KnotKind::quad:
-      return MeshPath::quad;
-    case KnotKind::none:
-      break;
-  }
-  // Without knot data: a grid has quads only, valence 4 inside and at most 3 on the boundary
-  // (one pass through the halfedge arrays, in memory order), and is one structured grid, which
-  // recover_grid decides (a closed mesh of valence 4 can be a torus whose rows do not close).
-  std::vector<std::uint8_t> sides(m.n_faces(), 0), edges(m.n_vertices(), 0), open(m.n_vertices(), 0);
-  for (std::size_t h = 0; h < m.n_halfedges(); ++h) {
-    const Mesh::HalfedgeHandle hh{int(h)};
-    const auto f = m.face_handle(hh);
-    const auto v = std::size_t(m.to_vertex_handle(hh).idx());
-    if (f.is_valid()) {
-      auto& n = sides[std::size_t(f.idx())];
-      if (++n > 4) return MeshPath::quad;
-    } else {
-      open[v] = 1;
-    }
-    if (++edges[v] > 4) return MeshPath::quad;  // (each edge counts once at each end)
-  }
-  for (std::uint8_t n : sides)
-    if (n != 4) return MeshPath::quad;
-  for (std::size_t v = 0; v < edges.size(); ++v)
-    if (open[v] ? edges[v] > 3 : edges[v] != 4) return MeshPath::quad;
-  try {
-    GridTopology g = recover_grid(m);
-    if (grid) *grid = std::make_shared<const GridTopology>(std::move(g));
-  } catch (const InputError&) {
-    return MeshPath::quad;
-  }
-  return MeshPath::grid;
-}
-
-}  // namespace
-
-MeshPath mesh_path(const Mesh& m) { return path_of(m, nullptr); }
-
-MeshPath mesh_path(Document& doc) {
-  if (doc.grid) return MeshPath::grid;
-  return path_of(doc.mesh(), &doc.grid);
-}
-
-void check_quad_input(const Document& input) {
-  const Mesh& m = input.mesh();
-  // An extraordinary vertex on the boundary (a boundary vertex of a quad mesh is regular with
-  // 3 edges, or 2 at a corner): named before any work. Extraordinary vertices near the
-  // boundary are refused by the level itself, which knows how far its stencils reach.
-  for (auto v : m.vertices())
-    if (m.is_boundary(v) && m.valence(v) > 3) {
-      std::ostringstream msg;
-      msg << input.source << ": vertex " << v.idx() << " is extraordinary (" << m.valence(v)
-          << " edges) and on the boundary: extraordinary vertices on a boundary are not "
-             "covered by the published rules (see docs/quad-meshes.md)";
-      if (knot_kind(m) == KnotKind::none) {
-        try {
-          (void)recover_grid(m);
-        } catch (const InputError& g) {
-          msg << "; nor is the mesh a structured grid (" << located(input, g).what() << ")";
-        }
-      }
-      throw InputError(msg.str());
-    }
-}
-
-int quad_degree(const Mesh& mesh, const MeshDefaults& defaults) {
-  if (const std::optional<int> d = stored_degree(mesh)) return *d;
-  if (defaults.degree_u != defaults.degree_v)
-    throw UsageError("a mesh that is not a grid has one degree, not " + std::to_string(defaults.degree_u) +
-                     " x " + std::to_string(defaults.degree_v) + " (use --degree)");
-  return defaults.degree_u;
-}
-
-ResourceEstimate estimate_resources(const Document& input, int levels) {
-  // A mesh for the quad-mesh path: its own degree, else the default 3.
-  const bool quad = input.is_mesh() && mesh_path(input.mesh()) == MeshPath::quad;
-  return estimate(input, levels, std::nullopt, quad ? quad_degree(input.mesh(), MeshDefaults{}) : 0);
-}
-
 void check_resources(const Document& input, const JobOptions& opt) {
-  check(input, opt, input.is_mesh() ? std::optional<MeshPath>(mesh_path(input.mesh())) : std::nullopt);
+  check_resources(input, opt.levels, opt.max_points, opt.defaults);
 }
 
 JobResult run_job(Document input, const JobOptions& opt) {
   const std::optional<MeshPath> path =
       input.is_mesh() ? std::optional<MeshPath>(mesh_path(input)) : std::nullopt;
-  check(input, opt, path);
+  check_resources(input, opt.levels, opt.max_points, opt.defaults, path);
   if (input.is_curve()) return curve_job(std::move(input), opt);
   if (input.is_surface()) return surface_job(std::move(input), opt);
   return mesh_job(std::move(input), opt, *path);

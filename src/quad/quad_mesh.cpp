@@ -3,6 +3,7 @@
 #include "nurbsub/quad/quad_mesh.hpp"
 
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -431,8 +432,16 @@ Mesh mesh_from_polygons(const std::vector<std::array<double, 3>>& points,
   auto vname = [](int a, int b) {
     return "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
   };
+  for (std::size_t k = 0; k < points.size(); ++k)
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(points[k][std::size_t(c)]))
+        throw MeshElementError(MeshElementError::Element::vertex, int(k),
+                               "vertex " + std::to_string(k) + ": coordinate " + std::to_string(c) +
+                                   " (" + num(points[k][std::size_t(c)]) + ") is not finite");
   // Directed uses of every undirected edge: (face, runs from the smaller index).
   std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>> uses;
+  // Each face's sorted vertices, to find a face given twice (either way round).
+  std::map<std::vector<int>, std::size_t> by_vertices;
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const auto& c = faces[f];
     const std::string fn = "face " + std::to_string(f);
@@ -444,6 +453,12 @@ Mesh mesh_from_polygons(const std::vector<std::array<double, 3>>& points,
         if (c[i] == c[j])
           throw InputError(fn + " repeats vertex " + std::to_string(c[i]));
     }
+    std::vector<int> sorted = c;
+    std::sort(sorted.begin(), sorted.end());
+    if (auto [it, fresh] = by_vertices.emplace(std::move(sorted), f); !fresh)
+      throw MeshElementError(MeshElementError::Element::face, int(f),
+                             fn + " duplicates face " + std::to_string(it->second) +
+                                 " (the same vertices)");
     for (std::size_t i = 0; i < c.size(); ++i) {
       const int a = c[i], b = c[(i + 1) % c.size()];
       uses[{std::min(a, b), std::max(a, b)}].push_back({int(f), a < b});

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "nurbsub/formats/documents.hpp"
+#include "nurbsub/resources/resources.hpp"
 #include "nurbsub/kernel/level.hpp"
 #include "nurbsub/quad/ev_rule.hpp"
 #include "nurbsub/validate/validate_mesh.hpp"
@@ -85,40 +86,12 @@ struct JobResult {
   std::shared_ptr<PendingValidation> pending;  // with validate_beside: the validation under way
 };
 
-struct ResourceEstimate {
-  double points = 0;  // control points of the output
-  double bytes = 0;   // memory of the job at its peak, about
-};
-
-// What the job will need, from the input's size alone (a mesh for the quad-mesh path at its own
-// degree, else 3).
-ResourceEstimate estimate_resources(const Document& input, int levels);
-
-// Throws ResourceError, before anything is allocated, when the output would exceed
-// `opt.max_points` (or the available memory); the message says how to change the limit.
-void check_resources(const Document& input, const JobOptions& opt);
-
 // What the topology of a mesh promises every subdivision of it: closed exactly where it is
 // closed, the same Euler characteristic and number of boundary loops.
 ValidationOptions topology_expectations(const Mesh& input);
 
-// The path a mesh takes. grid: it has grid knot data, or no knot data and is a structured grid
-// (recover_grid); quad: everything else (quad knot data, extraordinary vertices, faces that are
-// not quads), through subdivide_quad_mesh.
-enum class MeshPath { grid, quad };
-MeshPath mesh_path(const Mesh& mesh);
-// The same for a document, using its grid when it has one (Document::grid) and keeping the grid
-// it recovers for a mesh without knot data, so that the job does not recover it again.
-MeshPath mesh_path(Document& doc);
-
-// Refuses, before any work, a mesh the quad-mesh path cannot take for a reason the pipeline
-// knows better than the quad layer: a boundary (the message names the edge and, for a mesh
-// without knot data, why it is not a grid either), with the document's source and lines.
-void check_quad_input(const Document& input);
-
-// The degree of the quad-mesh path for a mesh: its stored degree, else the defaults' (which
-// must be one degree: UsageError otherwise).
-int quad_degree(const Mesh& mesh, const MeshDefaults& defaults);
+// check_resources for a job's options.
+void check_resources(const Document& input, const JobOptions& opt);
 
 // validate_mesh; with `quads` false a face that is not a quad is a note, not a failure (polygon
 // meshes, and the even-degree dual scheme, which makes an n-gon around each extraordinary

@@ -87,7 +87,8 @@ std::vector<double> vertex_weights(const Mesh& mesh);
 void remove_quad_knot_data(Mesh& mesh);
 
 // Builds a mesh from plain polygons (vertex indices, 0-based), checking what OpenMesh's
-// add_face would silently drop or reject: an index out of range, a repeated corner, an edge
+// add_face would silently drop or reject: a coordinate that is not finite, an index out of
+// range, a repeated corner, a face given twice (the same vertices, either way round), an edge
 // used by more than two faces (non-manifold edge), two faces running the same way along an
 // edge (named, with a note when the surface is not orientable at all), a vertex whose faces
 // form more than one fan (non-manifold vertex). Throws InputError naming the face, edge
