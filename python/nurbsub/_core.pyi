@@ -1,6 +1,6 @@
 # Type hints for nurbsub._core (the compiled module); nurbsub re-exports all of it.
 from os import PathLike
-from typing import List, Optional, Sequence, Tuple, Union
+from typing import List, Optional, Sequence, Tuple, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -38,7 +38,9 @@ class Curve:
     @property
     def domain(self) -> Tuple[float, float]: ...
     def subdivide(self, levels: int = 1, ratio: float = 0.5, multiplicity: str = "preserve",
-                  variant: str = "three-point") -> "Curve": ...
+                  variant: str = "three-point", *, max_points: Optional[float] = None) -> "Curve":
+        """MemoryError, before any work, when the result would exceed max_points control points
+        (None: what fits in the available memory, as the CLI's default)."""
     def evaluate(self, params: ArrayLike) -> FloatArray:
         """Shape params.shape + (dim,)."""
 
@@ -79,7 +81,8 @@ class Surface:
     @property
     def domain_v(self) -> Tuple[float, float]: ...
     def subdivide(self, levels: int = 1, ratio: float = 0.5, multiplicity: str = "preserve",
-                  variant: str = "three-point", threads: int = 1) -> "Surface": ...
+                  variant: str = "three-point", threads: int = 1, *,
+                  max_points: Optional[float] = None) -> "Surface": ...
     def evaluate(self, u: ArrayLike, v: ArrayLike) -> FloatArray:
         """u and v broadcast together to shape S; returns S + (dim,)."""
 
@@ -96,7 +99,22 @@ def write(model: Union[Curve, Surface], path: Path, *, freeform: Optional[bool] 
 def subdivide_mesh(points: ArrayLike, faces: Union[ArrayLike, Sequence[Sequence[int]]],
                    intervals: Optional[ArrayLike] = None,
                    degree: int = 3, levels: int = 1, ev_rule: Optional[str] = None, *,
-                   ratio: float = 0.5, multiplicity: str = "preserve"
+                   ratio: float = 0.5, multiplicity: str = "preserve",
+                   max_points: Optional[float] = None
                    ) -> Tuple[FloatArray, Union[npt.NDArray[np.int64], List[npt.NDArray[np.int64]]], FloatArray]:
     """Returns (points (N, 3) read-only view, faces ((M, 4) int64, or a list of index arrays when
     not every face is a quad), intervals (K, 3) rows (i, j, h), one per strip)."""
+
+IntArray = npt.NDArray[np.int64]
+
+class MeshData(TypedDict):
+    """A polygon mesh with its knot data, as read_mesh returns and write_mesh takes it."""
+    points: FloatArray                        # (n, 3)
+    faces: Union[IntArray, List[IntArray]]    # (m, k), or one index array per face
+    intervals: Optional[FloatArray]           # (K, 3) rows (i, j, h), one per strip; None: none stored
+    degree: Optional[int]                     # None: none stored
+
+def read_mesh(path: Path) -> MeshData: ...
+
+def write_mesh(path: Path, mesh: MeshData) -> None:
+    """points and faces required; intervals and degree optional."""
