@@ -9,7 +9,9 @@ set(fuzz_off_mesh_libs nurbsub_formats)
 set(fuzz_om_mesh_libs nurbsub_formats)
 set(fuzz_ply_mesh_libs nurbsub_formats)
 set(fuzz_step_libs nurbsub_formats)
-set(fuzz_targets kernel json_model charted_level obj_freeform obj_mesh off_mesh om_mesh ply_mesh)
+set(fuzz_python_entry_libs nurbsub_resources)
+set(fuzz_targets kernel json_model charted_level obj_freeform obj_mesh off_mesh om_mesh ply_mesh
+    python_entry)
 if(NURBSUB_WITH_OCCT)
   list(APPEND fuzz_targets step)  # STEP needs OCCT
 endif()
