@@ -320,13 +320,17 @@ void bind_mesh(py::module_& m) {
         R"(Subdivides a mesh given as arrays; returns (points, faces, intervals).
 
 points: (n, 3) vertex positions; faces: (m, k) vertex indices of each face, or a list of index
-lists of any lengths, consistently oriented. A structured quad grid (a rectangle, a tube or a
-torus) takes the grid path; any other closed polygon mesh (extraordinary vertices, faces that
-are not quads) the quad-mesh path, whose first level makes every face a quad. intervals: rows
-(i, j, h), each giving the strip of edges through the edge between vertices i and j the knot
-interval h (odd degrees; strips not named: uniform, 1, grids with clamped open sides).
-ev_rule: the rule at extraordinary vertices ("unmodified", "catmull-clark",
-"bounded-curvature"; default catmull-clark at degree 3, unmodified otherwise).
+lists of any lengths, consistently oriented; both checked as the CLI checks a file's face list
+(ValueError naming the face, edge or vertex). A structured quad grid (a rectangle, a tube or a
+torus) takes the grid path; any other polygon mesh (extraordinary vertices, faces that are not
+quads, closed or with a boundary) the quad-mesh path, whose first level makes every face a quad.
+intervals: rows (i, j, h), each giving the strip of edges through the edge between vertices i
+and j the knot interval h (odd degrees on grids; strips not named: 1; none given: uniform, grids
+with clamped open sides). ev_rule: the rule at extraordinary vertices ("unmodified",
+"catmull-clark", "bounded-curvature"; default catmull-clark at degree 3, unmodified otherwise).
+ratio and multiplicity as for Curve.subdivide (the quad-mesh path takes "preserve" only).
+max_points: the limit on the result's control points, as the CLI's --max-points (None: what
+fits in the memory available); a job above it raises MemoryError before any work.
 
 Returns the new points ((N, 3), a read-only view of the new mesh's own storage), faces ((M, 4)
 int64, or a list of index arrays when not every face is a quad) and intervals (one row

@@ -124,3 +124,16 @@ def test_read_mesh_refuses_what_it_cannot_carry(tmp_path):
     with pytest.raises(ValueError, match="grid surface's knot data.*nurbsub.read"):
         nurbsub.read_mesh(out)
     assert isinstance(nurbsub.read(out), nurbsub.Surface)
+
+
+@pytest.mark.parametrize("name", ["cup-5.obj", "top-6.obj"])
+def test_open_and_closed_meshes_subdivide_as_in_the_cli(tmp_path, name):
+    # cup-5: a boundary loop and a pole of valence 5; top-6: closed, valence 6.
+    m = nurbsub.read_mesh(DATA / name)
+    out = tmp_path / "out.om"
+    run_cli("subdivide", DATA / name, "-o", out, "--levels", "2")
+    cli = nurbsub.read_mesh(out)
+    pts, faces, _ = nurbsub.subdivide_mesh(m["points"], m["faces"], m["intervals"],
+                                           degree=m["degree"] or 3, levels=2)
+    assert cli["points"].tobytes() == np.ascontiguousarray(pts).tobytes()
+    assert faces_list(cli["faces"]) == faces_list(faces)
