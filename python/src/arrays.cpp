@@ -75,6 +75,9 @@ InArray<std::int64_t> in_int64(py::handle obj, const std::string& what, int ndim
   const std::string kind = py::str(raw.attr("dtype").attr("kind"));
   // An empty list has dtype float64: accept it as an empty index array.
   const bool empty = py::int_(raw.attr("size")).cast<py::ssize_t>() == 0;
+  if (kind == "c")
+    throw py::type_error(what + ": complex numbers are not accepted (got an array of dtype " +
+                         std::string(py::str(raw.attr("dtype"))) + ")");
   if (kind != "i" && kind != "u" && !empty)
     throw py::value_error(what + ": expected integer indices, got an array of dtype " +
                           std::string(py::str(raw.attr("dtype"))));

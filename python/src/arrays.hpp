@@ -30,7 +30,8 @@ struct InArray {
 };
 
 // `obj` as a C-contiguous float64 array of `ndim` dimensions (any if ndim < 0). Throws
-// ValueError naming `what` when it cannot be converted or has another number of dimensions.
+// ValueError naming `what` when it cannot be converted or has another number of dimensions,
+// TypeError for complex numbers (never cast to real).
 InArray<double> in_float64(py::handle obj, const std::string& what, int ndim);
 // The same for integer data (int64); floats and booleans are refused, not truncated.
 InArray<std::int64_t> in_int64(py::handle obj, const std::string& what, int ndim);

@@ -78,12 +78,26 @@ std::optional<double> max_points_value(const py::object& max_points) {
   return n;
 }
 
+// The estimate reads a model's sizes and knots only: the document gets them without a copy of the
+// points (which would be an allocation as large as the input).
 void check_model_size(const Curve& c, int levels, const std::optional<double>& max_points) {
-  check_resources(Document{Format::json, c, "curve"}, levels, max_points, {}, std::nullopt, kMaxPointsName);
+  Curve sizes;
+  sizes.knots = c.knots;
+  sizes.points.count = c.points.count;
+  sizes.points.dim = c.points.dim;
+  check_resources(Document{Format::json, std::move(sizes), "curve"}, levels, max_points, {},
+                  std::nullopt, kMaxPointsName);
 }
 
 void check_model_size(const Surface& s, int levels, const std::optional<double>& max_points) {
-  check_resources(Document{Format::json, s, "surface"}, levels, max_points, {}, std::nullopt, kMaxPointsName);
+  Surface sizes;
+  sizes.u = s.u;
+  sizes.v = s.v;
+  sizes.points.nu = s.points.nu;
+  sizes.points.nv = s.points.nv;
+  sizes.points.dim = s.points.dim;
+  check_resources(Document{Format::json, std::move(sizes), "surface"}, levels, max_points, {},
+                  std::nullopt, kMaxPointsName);
 }
 
 namespace {

@@ -260,6 +260,8 @@ def test_messages_name_what_was_given():
         nurbsub.subdivide_mesh(CUBE_POINTS + 1j, CUBE_FACES)
     with pytest.raises(TypeError, match="points: complex numbers are not accepted"):
         nurbsub.Curve(3, np.zeros((5, 2), dtype=complex))
+    with pytest.raises(TypeError, match="faces: complex numbers"):
+        nurbsub.subdivide_mesh(CUBE_POINTS, CUBE_FACES + 0j)
     with pytest.raises(TypeError, match="intervals: complex numbers"):
         nurbsub.Curve(3, np.zeros((5, 2)), intervals=np.ones(8, dtype=complex))
     with pytest.raises(ValueError, match=r"interval 4 is negative \(-1\)"):
