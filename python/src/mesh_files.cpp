@@ -116,9 +116,11 @@ surface's knot data: use nurbsub.read; rational weights; stored knot ratios).)")
 chooses it: .obj, .off, .ply, .om or .json (the JSON mesh model). `mesh` is a dict as read_mesh
 returns: "points" and "faces" (required; checked as the CLI checks a face list), "intervals"
 (rows (i, j, h): the strip through edge (i, j) gets h, other strips 1; None or absent: no
-intervals stored) and "degree" (None or absent: none stored). The CLI subdivides the file as
-subdivide_mesh subdivides the same arrays. Written atomically: a temporary file renamed into
-place.)");
+intervals stored) and "degree" (None or absent: none stored), written as quad-mesh knot data:
+the CLI subdivides the file as subdivide_mesh subdivides the same arrays, except for a structured
+grid written with intervals or a degree, which the CLI then takes through the quad-mesh path
+(write a grid's knots as a Surface with write()). Written atomically: a temporary file renamed
+into place.)");
 }
 
 }  // namespace nurbsub::python

@@ -137,3 +137,16 @@ def test_open_and_closed_meshes_subdivide_as_in_the_cli(tmp_path, name):
                                            degree=m["degree"] or 3, levels=2)
     assert cli["points"].tobytes() == np.ascontiguousarray(pts).tobytes()
     assert faces_list(cli["faces"]) == faces_list(faces)
+
+
+def test_a_grid_without_knot_data_subdivides_as_in_python(tmp_path):
+    nu, nv = 5, 6
+    pts = np.array([[i, j, 0.1 * i * j] for i in range(nu) for j in range(nv)], dtype=float)
+    faces = [[i * nv + j, (i + 1) * nv + j, (i + 1) * nv + j + 1, i * nv + j + 1]
+             for i in range(nu - 1) for j in range(nv - 1)]
+    nurbsub.write_mesh(tmp_path / "grid.obj", {"points": pts, "faces": faces})
+    run_cli("subdivide", tmp_path / "grid.obj", "-o", tmp_path / "out.json")
+    cli = nurbsub.read(tmp_path / "out.json").points.reshape(-1, 3)  # the grid path's Surface
+    ours, _, _ = nurbsub.subdivide_mesh(pts, faces)
+    key = lambda a: a[np.lexsort(a.T[::-1])]
+    assert key(cli).tobytes() == key(np.array(ours)).tobytes()
