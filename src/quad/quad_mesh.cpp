@@ -426,20 +426,23 @@ void remove_quad_knot_data(Mesh& mesh) {
   if (mesh.get_property_handle(vp, kQuadWeightProperty)) mesh.remove_property(vp);
 }
 
-Mesh mesh_from_polygons(const std::vector<std::array<double, 3>>& points,
-                        const std::vector<std::vector<int>>& faces) {
+namespace {
+
+// Directed uses of every undirected edge (smaller index first): (face, runs from the smaller index).
+using EdgeUses = std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>>;
+
+// mesh_from_polygons' checks of the points and of each face on its own (and of faces given
+// twice); the edges' uses for the checks across faces.
+EdgeUses checked_faces(const std::vector<std::array<double, 3>>& points,
+                       const std::vector<std::vector<int>>& faces) {
   const int nv = int(points.size());
-  auto vname = [](int a, int b) {
-    return "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
-  };
   for (std::size_t k = 0; k < points.size(); ++k)
     for (int c = 0; c < 3; ++c)
       if (!std::isfinite(points[k][std::size_t(c)]))
         throw MeshElementError(MeshElementError::Element::vertex, int(k),
                                "vertex " + std::to_string(k) + ": coordinate " + std::to_string(c) +
                                    " (" + num(points[k][std::size_t(c)]) + ") is not finite");
-  // Directed uses of every undirected edge: (face, runs from the smaller index).
-  std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>> uses;
+  EdgeUses uses;
   // Each face's sorted vertices, to find a face given twice (either way round).
   std::map<std::vector<int>, std::size_t> by_vertices;
   for (std::size_t f = 0; f < faces.size(); ++f) {
@@ -464,6 +467,19 @@ Mesh mesh_from_polygons(const std::vector<std::array<double, 3>>& points,
       uses[{std::min(a, b), std::max(a, b)}].push_back({int(f), a < b});
     }
   }
+  return uses;
+}
+
+}  // namespace
+
+Mesh mesh_from_polygons(const std::vector<std::array<double, 3>>& points,
+                        const std::vector<std::vector<int>>& faces) {
+  const int nv = int(points.size());
+  auto vname = [](int a, int b) {
+    return "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+  };
+  // Directed uses of every undirected edge: (face, runs from the smaller index).
+  const EdgeUses uses = checked_faces(points, faces);
   // Orientability: faces as nodes, an edge used twice asks for opposite senses; a parity
   // 2-colouring fails exactly when the surface is not orientable.
   const int nf = int(faces.size());
