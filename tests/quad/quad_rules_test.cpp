@@ -2,6 +2,7 @@
 // symmetry under reversing or rotating the faces, the level as one matrix, and every refusal
 // with its message.
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
+#include <limits>
 #include <map>
 
 #include "nurbsub/kernel/errors.hpp"
@@ -352,6 +353,20 @@ TEST(QuadRefusals, NonManifoldEdgeAndVertex_AreNamed) {
   EXPECT_TRUE(HasSubstr(error_of([&] { mesh_from_polygons(pts, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}); }), "edge (0, 1) is shared by 3 faces (non-manifold edge)"));
   // Two fans at vertex 0: triangles 0 1 2 and 0 3 4.
   EXPECT_TRUE(HasSubstr(error_of([&] { mesh_from_polygons(pts, {{0, 1, 2}, {0, 3, 4}}); }), "vertex 0 is not manifold"));
+}
+
+TEST(QuadRefusals, DuplicateFaceAndNonFinitePoint_AreNamed) {
+  // A closed cube with one face given again, either way round: both faces named (before, an
+  // edge "shared by 3 faces"). The JSON mesh reader and the Python module build through here.
+  std::vector<P3> pts{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  std::vector<std::vector<int>> cube{{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  for (const std::vector<int>& again : {std::vector<int>{6, 5, 1, 2}, std::vector<int>{2, 6, 5, 1}}) {
+    auto faces = cube;
+    faces.push_back(again);
+    EXPECT_EQ(error_of([&] { mesh_from_polygons(pts, faces); }), "face 6 duplicates face 3 (the same vertices)");
+  }
+  pts[5][2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(error_of([&] { mesh_from_polygons(pts, cube); }), "vertex 5: coordinate 2 (nan) is not finite");
 }
 
 TEST(QuadRefusals, NonOrientableSurface_IsNamed) {
