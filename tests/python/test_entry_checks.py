@@ -219,7 +219,7 @@ def test_the_cli_refuses_the_same_job_with_the_same_estimate(tmp_path):
     assert str(e.value).split(";")[0] in r.stderr
 
 
-def test_non_finite_input_is_refused_naming_the_element():
+def test_non_finite_input_is_refused_naming_the_element(tmp_path):
     p = CUBE_POINTS.copy()
     p[5, 2] = np.nan
     with pytest.raises(ValueError, match=r"vertex 5: coordinate 2 \(nan\) is not finite"):
@@ -230,8 +230,8 @@ def test_non_finite_input_is_refused_naming_the_element():
     with pytest.raises(ValueError, match=r"vertex 7: coordinate 0 \(inf\) is not finite"):
         nurbsub.subdivide_mesh(grid_p, grid_f)
     with pytest.raises(ValueError, match=r"vertex 5: coordinate 2 \(nan\) is not finite"):
-        nurbsub.write_mesh("never-written.obj", {"points": p, "faces": CUBE_FACES})
-    assert not os.path.exists("never-written.obj")
+        nurbsub.write_mesh(tmp_path / "never-written.obj", {"points": p, "faces": CUBE_FACES})
+    assert list(tmp_path.iterdir()) == []
     with pytest.raises(ValueError, match=r"interval .*nan.* is not finite"):
         nurbsub.subdivide_mesh(CUBE_POINTS, CUBE_FACES, intervals=[[0, 1, np.nan]])
     c = np.random.default_rng(3).normal(size=(5, 2))
