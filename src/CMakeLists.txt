@@ -74,6 +74,7 @@ add_subdirectory(quad)
 add_subdirectory(formats)
 add_subdirectory(validate)
 add_subdirectory(analysis)
+add_subdirectory(resources)
 add_subdirectory(pipeline)
 
 # The one way for the tests and the benchmark to reach the layers' internal headers, included as

@@ -3,6 +3,7 @@
 #include "nurbsub/quad/quad_mesh.hpp"
 
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -425,14 +426,25 @@ void remove_quad_knot_data(Mesh& mesh) {
   if (mesh.get_property_handle(vp, kQuadWeightProperty)) mesh.remove_property(vp);
 }
 
-Mesh mesh_from_polygons(const std::vector<std::array<double, 3>>& points,
-                        const std::vector<std::vector<int>>& faces) {
+namespace {
+
+// Directed uses of every undirected edge (smaller index first): (face, runs from the smaller index).
+using EdgeUses = std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>>;
+
+// mesh_from_polygons' checks of the points and of each face on its own (and of faces given
+// twice); the edges' uses for the checks across faces.
+EdgeUses checked_faces(const std::vector<std::array<double, 3>>& points,
+                       const std::vector<std::vector<int>>& faces) {
   const int nv = int(points.size());
-  auto vname = [](int a, int b) {
-    return "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
-  };
-  // Directed uses of every undirected edge: (face, runs from the smaller index).
-  std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>> uses;
+  for (std::size_t k = 0; k < points.size(); ++k)
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(points[k][std::size_t(c)]))
+        throw MeshElementError(MeshElementError::Element::vertex, int(k),
+                               "vertex " + std::to_string(k) + ": coordinate " + std::to_string(c) +
+                                   " (" + num(points[k][std::size_t(c)]) + ") is not finite");
+  EdgeUses uses;
+  // Each face's sorted vertices, to find a face given twice (either way round).
+  std::map<std::vector<int>, std::size_t> by_vertices;
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const auto& c = faces[f];
     const std::string fn = "face " + std::to_string(f);
@@ -444,11 +456,30 @@ Mesh mesh_from_polygons(const std::vector<std::array<double, 3>>& points,
         if (c[i] == c[j])
           throw InputError(fn + " repeats vertex " + std::to_string(c[i]));
     }
+    std::vector<int> sorted = c;
+    std::sort(sorted.begin(), sorted.end());
+    if (auto [it, fresh] = by_vertices.emplace(std::move(sorted), f); !fresh)
+      throw MeshElementError(MeshElementError::Element::face, int(f),
+                             fn + " duplicates face " + std::to_string(it->second) +
+                                 " (the same vertices)");
     for (std::size_t i = 0; i < c.size(); ++i) {
       const int a = c[i], b = c[(i + 1) % c.size()];
       uses[{std::min(a, b), std::max(a, b)}].push_back({int(f), a < b});
     }
   }
+  return uses;
+}
+
+}  // namespace
+
+Mesh mesh_from_polygons(const std::vector<std::array<double, 3>>& points,
+                        const std::vector<std::vector<int>>& faces) {
+  const int nv = int(points.size());
+  auto vname = [](int a, int b) {
+    return "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+  };
+  // Directed uses of every undirected edge: (face, runs from the smaller index).
+  const EdgeUses uses = checked_faces(points, faces);
   // Orientability: faces as nodes, an edge used twice asks for opposite senses; a parity
   // 2-colouring fails exactly when the surface is not orientable.
   const int nf = int(faces.size());
