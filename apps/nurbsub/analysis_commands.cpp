@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "messages.hpp"
 #include "nurbsub/analysis/characteristic_map.hpp"
 #include "nurbsub/analysis/subdivision_matrix.hpp"
 #include "nurbsub/analysis/text.hpp"
@@ -86,6 +87,7 @@ int run_tune(const TuneArgs& a) {
        "// kNoZeta except at valence 3. Every entry's characteristic map (its B-spline patches,\n"
        "// characteristic_map_patches) was checked regular and injective, and lambda^2 - mu0,\n"
        "// lambda^2 - mu2 are listed relative to lambda^2.\n";
+  const bool terminal = stderr_is_terminal();
   for (int d = 3; d <= a.max_degree; d += 2)
     for (int n = 3; n <= a.max_valence; ++n) {
       if (n == 4) continue;
@@ -116,9 +118,9 @@ int run_tune(const TuneArgs& a) {
       o << "{" << d << ", " << n << ", " << num17(vm.alpha) << ", " << num17(vm.beta) << ", " << num17(vm.gamma)
         << ", " << num17(n == 3 ? vm.zeta : std::nan("")) << ", " << (pub ? "true" : "false") << "}," << res
         << "\n";
-      std::fprintf(stderr, "\rdegree %d valence %d  ", d, n);
+      if (terminal) show_progress("degree " + std::to_string(d) + " valence " + std::to_string(n));
     }
-  std::fprintf(stderr, "\n");
+  end_progress();
   write_output("-", o.str());
   return 0;
 }

@@ -1,7 +1,5 @@
 #include "commands.hpp"
 
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +23,7 @@
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "nurbsub/quad/topology.hpp"
 #include "nurbsub/validate/validate_mesh.hpp"
+#include "messages.hpp"
 
 namespace nurbsub::cli {
 
@@ -32,19 +31,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
-
 // Phase times for --timings ("read", "subdivide", "validate", "write": nurbsub-bench reads these
 // names) and, on a terminal, a progress line over every phase.
 class Phases {
  public:
   explicit Phases(bool progress) : progress_(progress) {}
-  ~Phases() { clear_line(); }
+  ~Phases() { end_progress(); }
   void begin(const std::string& what) {
-    if (!progress_) return;
-    std::fprintf(stderr, "\r\033[K%s", what.c_str());
-    std::fflush(stderr);
-    shown_ = true;
+    if (progress_) show_progress(what);
   }
   void end(const std::string& name) {
     const auto now = Clock::now();
@@ -60,38 +54,37 @@ class Phases {
   // Each phase, then the wall time since the program started them (phases that ran beside
   // others are not summed twice).
   void print() {
-    clear_line();
     std::vector<std::string> seen;
+    char line[160];
     for (const auto& n : order_) {
       if (std::find(seen.begin(), seen.end(), n) != seen.end()) continue;
       seen.push_back(n);
-      std::fprintf(stderr, "%-10s %9.3f s\n", n.c_str(), times_[n]);
+      std::snprintf(line, sizeof line, "%-10s %9.3f s", n.c_str(), times_[n]);
+      print_line(line);
     }
-    std::fprintf(stderr, "%-10s %9.3f s\n", "total", std::chrono::duration<double>(Clock::now() - first_).count());
+    std::snprintf(line, sizeof line, "%-10s %9.3f s", "total", std::chrono::duration<double>(Clock::now() - first_).count());
+    print_line(line);
     // The resident-set high-water mark of this process image (VmHWM: unlike ru_maxrss, it does
     // not include the memory of the parent that started the program).
     if (std::FILE* f = std::fopen("/proc/self/status", "r")) {
-      char line[256];
+      char text[256];
       long kb = -1;
-      while (std::fgets(line, sizeof line, f))
-        if (std::sscanf(line, "VmHWM: %ld kB", &kb) == 1) break;
+      while (std::fgets(text, sizeof text, f))
+        if (std::sscanf(text, "VmHWM: %ld kB", &kb) == 1) break;
       std::fclose(f);
-      if (kb >= 0) std::fprintf(stderr, "%-10s %9.1f MB\n", "peak", double(kb) * 1024 / 1e6);
+      if (kb >= 0) {
+        std::snprintf(line, sizeof line, "%-10s %9.1f MB", "peak", double(kb) * 1024 / 1e6);
+        print_line(line);
+      }
     }
   }
 
  private:
-  void clear_line() {
-    if (shown_) std::fprintf(stderr, "\r\033[K");
-    shown_ = false;
-  }
-  bool progress_, shown_ = false;
+  bool progress_;
   Clock::time_point first_ = Clock::now(), start_ = first_;
   std::map<std::string, double> times_;
   std::vector<std::string> order_;
 };
-
-void note(const std::string& text) { std::fprintf(stderr, "nurbsub: note: %s\n", text.c_str()); }
 
 void refuse_overwriting_input(const Files& f) {
   std::error_code ec;
@@ -112,9 +105,30 @@ WriteOptions write_options(const Files& f) {
   w.format = f.format;
   w.freeform = f.freeform;
   w.polygon_mesh = f.polygon_mesh;
+  w.ply_ascii = f.ply_ascii;
   w.picture = f.picture;
   w.png_width = f.png_width;
   return w;
+}
+
+// What the default knots do at the sides of a grid mesh without knot data: its periodic
+// directions have none, its open ones are clamped. Empty if the mesh is not a grid.
+std::string default_sides(const Document& doc) {
+  GridTopology g;
+  if (doc.grid) {
+    g = *doc.grid;
+  } else {
+    try {
+      g = recover_grid(doc.mesh(), stored_orientation(doc.mesh()));
+    } catch (const InputError&) {
+      return {};
+    }
+  }
+  if (g.periodic_u && g.periodic_v) return "periodic in u and v (a closed grid: no open sides)";
+  if (g.periodic_u || g.periodic_v)
+    return std::string("periodic in ") + (g.periodic_u ? "u" : "v") + ", clamped open sides in " +
+           (g.periodic_u ? "v" : "u");
+  return "clamped open sides";
 }
 
 // The degrees for a mesh without knot data. --degree for an input that carries its own knots is
@@ -149,10 +163,12 @@ MeshDefaults mesh_defaults(const Document& doc, const DegreeArgs& d, bool announ
     throw UsageError(doc.source + " carries its own knot data (" +
                      (doc.is_mesh() ? std::string("degrees included") : std::string("a ") + content_name(doc) + " model") +
                      "): --degree, --degree-u and --degree-v are for meshes without knot data");
-  if (announce && !own_knots)
+  if (announce && !own_knots) {
+    const std::string sides = default_sides(doc);
     note(doc.source + " has no knot data: uniform intervals, degree " + std::to_string(m.degree_u) +
          (m.degree_u == m.degree_v ? "" : " x " + std::to_string(m.degree_v)) +
-         (given ? "" : " (the default; --degree to change)") + ", clamped open sides");
+         (given ? "" : " (the default; --degree to change)") + (sides.empty() ? "" : ", " + sides));
+  }
   return m;
 }
 
@@ -455,9 +471,11 @@ int run_info(const Files& f, const DegreeArgs& d) {
   const bool own = has_knot_data(mesh);
   if (own)
     std::printf("knots: from the file\n");
-  else
-    std::printf("knots: none in the file; defaults: uniform intervals, degree %d x %d, clamped open sides\n",
-                defaults.degree_u, defaults.degree_v);
+  else {
+    const std::string sides = default_sides(doc);
+    std::printf("knots: none in the file; defaults: uniform intervals, degree %d x %d%s\n", defaults.degree_u,
+                defaults.degree_v, sides.empty() ? "" : (", " + sides).c_str());
+  }
   GridTopology g;
   try {
     g = recover_grid(mesh, stored_orientation(mesh));

@@ -20,6 +20,7 @@ struct Files {
   bool force = false;                       // the output may overwrite the input
   bool freeform = false;                    // --freeform
   bool polygon_mesh = false;                // --polygon-mesh
+  bool ply_ascii = false;                   // --ply-ascii
   int entity = 0;                           // --entity: of a STEP or IGES input (0: automatic)
   NetPictureOptions picture;                // --isolines, --plain-faces: .svg/.png of a surface or mesh
   int png_width = 1600;                     // --png-width

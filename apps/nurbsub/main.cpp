@@ -2,12 +2,16 @@
 // meshes. Exit codes: 0 success, 1 internal error, 2 usage, 3 bad input, 4 validation failed,
 // 5 file I/O, 6 resource limit.
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <new>
 #include <string>
 
 #include "commands.hpp"
+#include "messages.hpp"
 #include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/memory.hpp"
@@ -18,15 +22,59 @@ using namespace nurbsub::cli;
 
 namespace {
 
+// Validators that state the allowed values in words: CLI11's Range prints its bounds with "%f"
+// (DBL_MAX as 310 digits, 0 as 0.000000). CLI11 puts the option's name in front of the message.
+std::optional<double> parse_number(const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(x)) return std::nullopt;
+  return x;
+}
+
+// A whole number from lo to hi.
+CLI::Validator whole_number(long lo, long hi) {
+  const std::string range = std::to_string(lo) + " to " + std::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        const std::optional<double> x = parse_number(text);
+        if (x && *x == std::floor(*x) && *x >= double(lo) && *x <= double(hi)) return {};
+        return "must be a whole number from " + range + ", got " + text;
+      },
+      "from " + range);
+}
+
+// A number greater than 0.
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::optional<double> x = parse_number(text);
+        if (x && *x > 0) return {};
+        return "must be a number greater than 0, got " + text;
+      },
+      "greater than 0");
+}
+
+// A number strictly between 0 and 1.
+CLI::Validator fraction() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::optional<double> x = parse_number(text);
+        if (x && *x > 0 && *x < 1) return {};
+        return "must be a number between 0 and 1 (both excluded), got " + text;
+      },
+      "between 0 and 1");
+}
+
 void add_degree_options(CLI::App* cmd, DegreeArgs& d) {
   cmd->add_option_function<int>(
          "--degree", [&d](int x) { d.u = d.v = x; },
          "Degree in both directions, for meshes without knot data (default 3)")
-      ->check(CLI::Range(1, kMaxDegree));
+      ->check(whole_number(1, kMaxDegree));
   cmd->add_option_function<int>("--degree-u", [&d](int x) { d.u = x; }, "Degree along u, for meshes without knot data")
-      ->check(CLI::Range(1, kMaxDegree));
+      ->check(whole_number(1, kMaxDegree));
   cmd->add_option_function<int>("--degree-v", [&d](int x) { d.v = x; }, "Degree along v, for meshes without knot data")
-      ->check(CLI::Range(1, kMaxDegree));
+      ->check(whole_number(1, kMaxDegree));
 }
 
 const char* kFormats = "json, obj, off, om, ply, svg, png, step or iges";
@@ -43,7 +91,7 @@ void add_format_options(CLI::App* cmd, Files& f, bool output) {
   cmd->add_option("--entity", f.entity,
                   "STEP or IGES input: the curve or surface entity to read, as `nurbsub info` numbers them "
                   "(default: the file's only B-spline surface, else its only B-spline curve)")
-      ->check(CLI::Range(1, 1 << 30));
+      ->check(whole_number(1, 1 << 30));
 }
 
 // Pictures (.svg, .png) of surfaces and meshes.
@@ -51,15 +99,16 @@ void add_picture_options(CLI::App* cmd, Files& f) {
   cmd->add_option("--isolines", f.picture.isolines,
                   "Picture of a surface or mesh: draw this many isolines of the exact surface per direction "
                   "over every level (default 0)")
-      ->check(CLI::Range(0, 1000));
+      ->check(whole_number(0, 1000));
   cmd->add_flag("--plain-faces", [&f](std::int64_t) { f.picture.colour_by_interval = false; },
                 "Picture of a surface or mesh: grey faces instead of colours by knot-interval area");
   cmd->add_option("--png-width", f.png_width, "Width of a .png picture in pixels (default 1600)")
-      ->check(CLI::Range(16, 16384));
+      ->check(whole_number(16, 16384));
 }
 
 void add_obj_options(CLI::App* cmd, Files& f) {
   cmd->add_flag("--freeform", f.freeform, "A mesh to .obj: write its grid surface as OBJ free-form geometry");
+  cmd->add_flag("--ply-ascii", f.ply_ascii, "A mesh to .ply: write ASCII instead of binary little-endian");
   cmd->add_flag("--polygon-mesh", f.polygon_mesh,
                 "A surface model to .obj: write its control net as a polygon mesh (default: OBJ free-form)");
 }
@@ -84,18 +133,9 @@ int main(int argc, char** argv) {
   s->add_option("-o,--output", sub.files.output,
                 "Output file; format by extension (.json, .obj, .off, .om, .ply, .svg, .png, .step/.stp, .iges/.igs; - for standard output)")
       ->required();
-  s->add_option("-l,--levels", sub.levels, "Number of levels (default 1)")->check(CLI::Range(0, 30));
+  s->add_option("-l,--levels", sub.levels, "Number of levels (default 1)")->check(whole_number(0, 30));
   s->add_option("-r,--ratio", sub.level.ratio, "Where the new knot sits in each interval, in (0, 1) (default 0.5)")
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            try {
-              double r = std::stod(text);
-              if (r > 0 && r < 1) return {};
-            } catch (const std::exception&) {
-            }
-            return "the ratio must be a number inside (0, 1), got " + text;
-          },
-          "RATIO in (0, 1)"));
+      ->check(fraction());
   s->add_option("-m,--multiplicity", multiplicity, "Multiple knots: preserve (default), grow or filter")
       ->check(CLI::IsMember({"preserve", "grow", "filter"}));
   s->add_option("--variant", variant, "Algorithm variant: three-point (default), two-point, in-place, two-stage")
@@ -105,10 +145,10 @@ int main(int argc, char** argv) {
   s->add_flag("--timings", sub.timings, "Print the time of each phase on stderr");
   s->add_option("-j,--threads", sub.threads,
                 "Threads for the levels of a surface or a mesh that is not a grid (default 1; the result is the same for any number)")
-      ->check(CLI::Range(1, 256));
+      ->check(whole_number(1, 256));
   s->add_option_function<double>("--max-points", [&sub](double n) { sub.max_points = n; },
                                  "Refuse jobs above this many output control points (default: from available memory)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   s->add_option_function<std::string>(
       "--ev-rule", [&sub](const std::string& x) { sub.ev_rule = x; },
       "Meshes that are not grids: the rule at extraordinary vertices, unmodified, catmull-clark or "
@@ -152,7 +192,8 @@ int main(int argc, char** argv) {
       ->required();
   e->add_option("--samples", ev.samples,
                 "Number of points: one for a curve, one or two (along u and v) for a surface (default 33)")
-      ->expected(1, 2);
+      ->expected(1, 2)
+      ->check(whole_number(2, 1000000));
   add_format_options(e, ev.files, true);
   add_degree_options(e, ev.degree);
 
@@ -178,15 +219,15 @@ int main(int argc, char** argv) {
                                                "eigenvalues, lambda, mu0, mu2, limit stencil, characteristic map");
   an_cmd->add_option("--degree", an.degree, "Degree (odd: the per-face rules; even: the uniform dual scheme)")
       ->required()
-      ->check(CLI::Range(2, kMaxDegree));
+      ->check(whole_number(2, kMaxDegree));
   an_cmd->add_option("--valence", an.valence, "Valence of the extraordinary vertex (3 .. 64)")
       ->required()
-      ->check(CLI::Range(3, 64));
+      ->check(whole_number(3, 64));
   an_cmd->add_option_function<std::string>("--ev-rule", [&an](const std::string& x) { an.ev_rule = x; },
                                            "Rule at the EV: unmodified, catmull-clark, bounded-curvature "
                                            "(default: catmull-clark at degree 3, unmodified otherwise)");
   an_cmd->add_option("--rings", an.rings, "Rings of the neighbourhood (default: the smallest invariant one)")
-      ->check(CLI::Range(1, 16));
+      ->check(whole_number(1, 16));
   an_cmd->add_flag("--json", an.json, "Print one JSON object on standard output");
   an_cmd->add_option_function<std::string>("--matrix", [&an](const std::string& x) { an.matrix = x; },
                                            "Write the matrix in MatrixMarket form (.mtx)");
@@ -197,17 +238,17 @@ int main(int argc, char** argv) {
   TuneArgs tu;
   auto* tu_cmd = app.add_subcommand("tune", "Bounded-curvature multipliers alpha, beta, gamma (zeta at valence 3) "
                                             "giving lambda^2 = mu0 = mu2");
-  tu_cmd->add_option("--degree", tu.degree, "Odd degree")->check(CLI::Range(3, kMaxDegree));
-  tu_cmd->add_option("--valence", tu.valence, "Valence (3 .. 64)")->check(CLI::Range(3, 64));
+  tu_cmd->add_option("--degree", tu.degree, "Odd degree")->check(whole_number(3, kMaxDegree));
+  tu_cmd->add_option("--valence", tu.valence, "Valence (3 .. 64)")->check(whole_number(3, 64));
   tu_cmd->add_option_function<double>("--gamma", [&tu](double g) { tu.gamma = g; },
                                       "Fix gamma (default: the criterion beta = gamma)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   tu_cmd->add_flag("--json", tu.json, "Print one JSON object on standard output");
   tu_cmd->add_flag("--table", tu.table,
                    "Print the multiplier table for odd degrees 3 .. --max-degree and valences 3 .. "
                    "--max-valence as C++ source (src/quad/bounded_curvature_table.inc)");
-  tu_cmd->add_option("--max-degree", tu.max_degree, "--table: largest degree (default 15)")->check(CLI::Range(3, 63));
-  tu_cmd->add_option("--max-valence", tu.max_valence, "--table: largest valence (default 30)")->check(CLI::Range(3, 64));
+  tu_cmd->add_option("--max-degree", tu.max_degree, "--table: largest degree (default 15)")->check(whole_number(3, 63));
+  tu_cmd->add_option("--max-valence", tu.max_valence, "--table: largest valence (default 30)")->check(whole_number(3, 64));
 
   // A mistyped subcommand: say which word was not recognised (CLI11 would call it an
   // unexpected positional argument).
@@ -218,8 +259,7 @@ int main(int argc, char** argv) {
     if (!known) {
       std::string names;
       for (const auto* sc : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sc->get_name();
-      std::fprintf(stderr, "nurbsub: error: unknown subcommand '%s' (the subcommands are %s; see nurbsub --help)\n",
-                   word.c_str(), names.c_str());
+      print_error("unknown subcommand '" + word + "' (the subcommands are " + names + "; see nurbsub --help)");
       return int(ErrorKind::usage);
     }
   }
@@ -264,13 +304,13 @@ int main(int argc, char** argv) {
       return run_knots(kn);
     }
   } catch (const Error& err) {
-    std::fprintf(stderr, "nurbsub: error: %s\n", err.what());
+    print_error(err.what());
     return err.exit_code();
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "nurbsub: error: out of memory\n");
+    print_error("out of memory");
     return int(ErrorKind::resource);
   } catch (const std::exception& err) {
-    std::fprintf(stderr, "nurbsub: internal error: %s\n", err.what());
+    print_line(std::string("nurbsub: internal error: ") + err.what());
     return 1;
   }
   return 0;

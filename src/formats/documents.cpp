@@ -63,8 +63,13 @@ const FormatInfo* find_format(const std::string& path, const std::optional<std::
     key = lower(*name);
     if (!key.empty() && key[0] == '.') key.erase(0, 1);
   } else if (path == "-") {
-    throw UsageError(std::string("standard ") + direction + " needs --format (json, obj, off, om, ply" +
-                     (std::strcmp(direction, "output") == 0 ? ", svg, png, step, iges)" : ")"));
+    // The formats that can be read, or written, there: all of them.
+    const bool output = std::strcmp(direction, "output") == 0;
+    std::string names;
+    for (const FormatInfo& f : kFormats)
+      if ((output || f.readable) && names.find(f.name) == std::string::npos)
+        names += (names.empty() ? "" : ", ") + std::string(f.name);
+    throw UsageError(std::string("standard ") + direction + " needs --format (" + names + ")");
   } else {
     key = extension(path);
     if (!key.empty()) key.erase(0, 1);
@@ -147,8 +152,44 @@ const char* content_name(const Document& d) {
   return d.is_curve() ? "curve" : d.is_surface() ? "surface" : "mesh";
 }
 
+namespace {
+
+// An error of the same class with another message.
+[[noreturn]] void rethrow_as(ErrorKind kind, const std::string& what) {
+  switch (kind) {
+    case ErrorKind::usage: throw UsageError(what);
+    case ErrorKind::input: throw InputError(what);
+    case ErrorKind::validation: throw ValidationError(what);
+    case ErrorKind::io: throw IoError(what);
+    case ErrorKind::resource: throw ResourceError(what);
+  }
+  throw Error(kind, what);
+}
+
+// `read(path)` for a reader that reads by name (OCCT's, the .om reader): given standard input
+// ("-"), on a temporary copy of it, its messages naming <stdin> instead of the copy.
+template <class Read>
+auto read_by_name(const std::string& path, const char* extension, Read read) {
+  if (path != "-") return read(path);
+  const FileBytes in(path);
+  const TemporaryCopy copy(in.text(), extension);
+  try {
+    return read(copy.path());
+  } catch (const Error& e) {
+    std::string what = e.what();
+    for (std::size_t at = what.find(copy.path()); at != std::string::npos; at = what.find(copy.path(), at))
+      what.replace(at, copy.path().size(), "<stdin>");
+    rethrow_as(e.kind(), what);
+  }
+}
+
+}  // namespace
+
 Document read_document(const std::string& path, const ReadOptions& opt) {
   const std::string name = display_name(path);
+  std::error_code ec;
+  if (path != "-" && std::filesystem::is_directory(path, ec))
+    throw IoError("cannot read " + path + ": it is a directory, not a file");
   const FormatInfo* f = find_format(path, opt.format, "input");
   if (!f || !f->readable) {
     if (path != "-" && !opt.format && !std::filesystem::exists(path)) throw IoError(path + ": no such file");
@@ -158,15 +199,12 @@ Document read_document(const std::string& path, const ReadOptions& opt) {
   if (opt.entity != 0 && f->format != Format::step && f->format != Format::iges)
     throw UsageError(name + ": --entity chooses an entity of a STEP or IGES file, not of " + to_string(f->format));
   if (f->format == Format::step || f->format == Format::iges) {
-    // OCCT's readers read files by name.
-    if (path == "-") throw UsageError(std::string("<stdin>: ") + f->description + " is read from a file, not from standard input");
-    Model m = read_cad_model(path, opt.entity, cad_of(f->format));
+    Model m = read_by_name(path, f->extension, [&](const std::string& p) { return read_cad_model(p, opt.entity, cad_of(f->format)); });
     if (is_curve(m)) return {f->format, std::move(std::get<Curve>(m)), name};
     return {f->format, std::move(std::get<Surface>(m)), name};
   }
   if (f->format == Format::om) {
-    if (path == "-") throw UsageError("<stdin>: .om is read from a file, not from standard input");
-    return {Format::om, MeshPtr(new Mesh(read_mesh(path))), name};
+    return {Format::om, MeshPtr(new Mesh(read_by_name(path, ".om", [](const std::string& p) { return read_mesh(p); }))), name};
   }
   const FileBytes file(path);
   const std::string_view bytes = file.text();
@@ -203,6 +241,7 @@ Document read_document(const std::string& path, const ReadOptions& opt) {
 }
 
 Format output_format(const std::string& path, const Document& doc, const WriteOptions& opt) {
+  check_output_path(path);  // a directory is refused before the work, not after it
   const FormatInfo* f = find_format(path, opt.format, "output");
   const std::string name = path == "-" ? "<stdout>" : path;
   const std::string can = names_that_write(doc.is_curve(), doc.is_surface(), doc.is_mesh());
@@ -286,15 +325,20 @@ void write_document(const std::string& path, const Document& doc, const WriteOpt
     case Format::off:
     case Format::om:
     case Format::ply:
+    {
+      // PLY is binary unless `ply_ascii` asks for text.
+      const auto write = [&](std::FILE* f, const Mesh& mesh, const GridTopology* grid) {
+        if (format == Format::ply && opt.ply_ascii) return write_mesh_ply(f, mesh, false, grid);
+        write_mesh(f, mesh_format_of(format), mesh, grid);
+      };
       if (doc.is_mesh()) {
-        write_output(path, [&](std::FILE* f) { write_mesh(f, mesh_format_of(format), doc.mesh(), doc.grid.get()); },
-                     opt.before_commit);
+        write_output(path, [&](std::FILE* f) { write(f, doc.mesh(), doc.grid.get()); }, opt.before_commit);
       } else {
         const Mesh mesh = surface_to_mesh(std::get<Surface>(doc.content));
-        write_output(path, [&](std::FILE* f) { write_mesh(f, mesh_format_of(format), mesh); },
-                     opt.before_commit);
+        write_output(path, [&](std::FILE* f) { write(f, mesh, nullptr); }, opt.before_commit);
       }
       return;
+    }
   }
 }
 

@@ -12,12 +12,14 @@
 #include <cstdint>
 #include <cstring>
 #include <iterator>
+#include <limits>
 #include <optional>
 #include <sstream>
 
 #include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
 #include "nurbsub/formats/mesh_om.hpp"
+#include "area_colour.hpp"
 #include "out_buffer.hpp"
 
 namespace nurbsub {
@@ -99,25 +101,6 @@ void write_mesh_off(std::FILE* f, const Mesh& m, const GridTopology* grid) {
   out.flush();
 }
 
-namespace {
-
-// A colour for a face of parameter area `area` (the largest being `largest`): zero-length strips
-// (multiple knots) in magenta, the rest from dark blue (small) through green to yellow (largest),
-// on a logarithmic scale over three decades.
-std::array<unsigned char, 3> area_colour(double area, double largest) {
-  if (!(area > 0) || !(largest > 0)) return {255, 0, 255};
-  const double t = std::clamp(1.0 + std::log10(area / largest) / 3.0, 0.0, 1.0);
-  constexpr double stops[4][3] = {{40, 30, 120}, {30, 130, 140}, {90, 190, 80}, {250, 230, 40}};
-  const double x = t * 3;
-  const int i = std::min(int(x), 2);
-  const double f = x - i;
-  std::array<unsigned char, 3> c;
-  for (int k = 0; k < 3; ++k) c[std::size_t(k)] = static_cast<unsigned char>(std::lround(stops[i][k] * (1 - f) + stops[i + 1][k] * f));
-  return c;
-}
-
-}  // namespace
-
 void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary, const GridTopology* grid) {
   require_compact(m);
   for (auto face : m.faces())
@@ -145,7 +128,10 @@ void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary, const GridTopology
   KnotAreas areas = knot_areas(m);
   if (areas.face.empty()) areas.face = quad_face_areas(m);  // quad knot data: per strip
   const bool face_quality = !areas.face.empty(), vertex_quality = !areas.vertex.empty();
-  const double largest = face_quality ? *std::max_element(areas.face.begin(), areas.face.end()) : 0.0;
+  // Face colours: area_colour between the smallest and largest nonzero areas, as in pictures.
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;
+  for (double a : areas.face)
+    if (a > 0) lo = std::min(lo, a), hi = std::max(hi, a);
   out.text("element vertex ");
   out.integer(static_cast<long long>(m.n_vertices()));
   out.text("\nproperty double x\nproperty double y\nproperty double z\n");
@@ -174,7 +160,7 @@ void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary, const GridTopology
   }
   for (auto face : m.faces()) {
     const std::size_t k = std::size_t(face.idx());
-    const std::array<unsigned char, 3> rgb = face_quality ? area_colour(areas.face[k], largest)
+    const std::array<unsigned char, 3> rgb = face_quality ? area_colour(areas.face[k], lo, hi)
                                                           : std::array<unsigned char, 3>{};
     if (binary) {
       out.little_endian(static_cast<unsigned char>(m.valence(face)));

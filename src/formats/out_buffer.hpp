@@ -13,7 +13,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/formats/atomic_file.hpp"
 
 namespace nurbsub {
 
@@ -66,7 +66,7 @@ class OutBuffer {
   }
   void write(const char* data, std::size_t n) {
     if (n != 0 && std::fwrite(data, 1, n, file_) != n)
-      throw IoError(std::string("writing a mesh failed: ") + std::strerror(errno));
+      throw StreamWriteError(errno);  // the caller that gave the stream names the file
   }
 
   std::FILE* file_;

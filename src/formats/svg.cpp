@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "area_colour.hpp"
 #include "drawing.hpp"
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/evaluate.hpp"
@@ -280,23 +281,7 @@ std::vector<double> strip_intervals(const Direction& d) {
   return h;
 }
 
-// Light to dark (viridis, reversed): small areas light.
-constexpr std::array<const char*, 6> kRamp = {"#fde725", "#7ad151", "#22a884", "#2a788e", "#414487", "#440154"};
-constexpr const char* kZero = "#e41a1c";  // a zero-length strip: no colour of the ramp
 constexpr const char* kPlain = "#dcdcdc";
-
-std::string ramp(double t) {
-  t = std::clamp(t, 0.0, 1.0) * double(kRamp.size() - 1);
-  const std::size_t i = std::min(std::size_t(t), kRamp.size() - 2);
-  const double f = t - double(i);
-  double a[3], b[3];
-  drawing::parse_colour(kRamp[i], a);
-  drawing::parse_colour(kRamp[i + 1], b);
-  char buf[8];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", int(std::lround(255 * (a[0] + f * (b[0] - a[0])))),
-                int(std::lround(255 * (a[1] + f * (b[1] - a[1])))), int(std::lround(255 * (a[2] + f * (b[2] - a[2])))));
-  return buf;
-}
 
 std::string number(double x) {
   char buf[32];
@@ -370,11 +355,8 @@ Scene surface_scene(const std::vector<Surface>& levels, const NetPictureOptions&
   bool any_zero = false;
   const auto colour = [&](double area) -> std::string {
     if (!opt.colour_by_interval) return kPlain;
-    if (!(area > 0)) {
-      any_zero = true;
-      return kZero;
-    }
-    return ramp(hi > lo ? std::log(area / lo) / std::log(hi / lo) : 0.0);
+    any_zero = any_zero || !(area > 0);
+    return hex_colour(area_colour(area, lo, hi));
   };
 
   Scene scene;
@@ -455,12 +437,12 @@ Scene surface_scene(const std::vector<Surface>& levels, const NetPictureOptions&
   };
   if (opt.colour_by_interval && hi > 0) {
     text("knot-interval area h_u x h_v: " + number(lo));
-    for (int i = 0; i <= 6; ++i) swatch(ramp(i / 6.0));
+    for (int i = 0; i <= 6; ++i) swatch(hex_colour(ramp_colour(i / 6.0)));
     x += 8;
     text(number(hi) + " (log scale)");
   }
   if (opt.colour_by_interval && any_zero) {
-    swatch(kZero);
+    swatch(hex_colour(zero_area_colour()));
     x += 4;
     text("zero-length strip");
   }

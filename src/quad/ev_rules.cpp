@@ -91,11 +91,17 @@ class BoundedCurvature final : public EvRule {
       max_d = std::max(max_d, e.degree);
       max_n = std::max(max_n, e.valence);
     }
+    bool degree_listed = false;
+    for (const auto& e : kBoundedCurvatureTable) degree_listed = degree_listed || e.degree == degree;
     std::ostringstream m;
-    m << "the bounded-curvature rule has multipliers for odd degrees 3 .. " << max_d << " and valences 3 .. "
-      << max_n << " (Cashman et al. 2009 Table 1 where published, tuned elsewhere; docs/analysis.md): degree "
-      << degree << " at a vertex or face of valence " << valence
-      << " is outside the table (`nurbsub tune` computes multipliers for it)";
+    m << "the bounded-curvature rule has no multipliers for degree " << degree << " at a vertex or face of valence "
+      << valence << ": "
+      << (!degree_listed ? (degree % 2 == 0 ? "it is for odd degrees; " : "degree " + std::to_string(degree) +
+                                                                              " is beyond the table; ")
+                         : "valence " + std::to_string(valence) + " is not in the table; ")
+      << "the table covers odd degrees 3 .. " << max_d << " and valences 3 .. " << max_n
+      << " (Cashman et al. 2009 Table 1 where published, tuned elsewhere; docs/analysis.md; `nurbsub tune` computes "
+         "multipliers for other odd degrees and valences)";
     throw InputError(m.str());
   }
   double multiplier(const EvTerm& t) const override {

@@ -306,5 +306,6 @@ def test_ply_quality_and_colour_show_the_knot_areas_in_meshlab(run, tmp_path):
     assert quality == sorted(a for a in areas for _ in range(2))  # MeshLab splits each quad in two
     colours = mesh.face_color_matrix()
     zero = [i for i, q in enumerate(mesh.face_scalar_array()) if q == 0]
-    assert zero and all(tuple(colours[i][:3]) == (1.0, 0.0, 1.0) for i in zero)
+    red = (0xe4 / 255, 0x1a / 255, 0x1c / 255)  # zero-length strips (area_colour.hpp, docs/formats-mesh.md)
+    assert zero and all(tuple(colours[i][:3]) == pytest.approx(red, abs=1e-6) for i in zero)
     assert len({tuple(c) for c in colours}) > 3

@@ -2,15 +2,20 @@
 // name the path.
 #include "nurbsub/formats/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <filesystem>
 #include <stdexcept>
+#include <thread>
 
 #include "nurbsub/kernel/errors.hpp"
+#include <cstring>
 
 namespace nurbsub {
 namespace {
@@ -76,10 +81,162 @@ TEST_F(AtomicFile, MissingDirectory_ThrowsIoErrorNamingPath) {
   EXPECT_TRUE(entries().empty());
 }
 
-TEST_F(AtomicFile, TargetIsDirectory_RenameFailsAndTemporaryRemoved) {
+TEST_F(AtomicFile, TargetIsDirectory_RefusedAsADirectoryAndNothingMade) {
   fs::create_directory(dir_ / "sub");
-  EXPECT_THROW(write_file_atomic(path("sub"), "x"), IoError);
+  write_file_atomic(path("sub/keep"), "mine");
+  for (const std::string& target : {path("sub"), path("sub/")}) {
+    try {
+      write_file_atomic(target, "x");
+      FAIL() << "no error";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("cannot write " + target + ": it is a directory"), std::string::npos)
+          << e.what();
+    }
+    EXPECT_THROW(check_output_path(target), IoError);
+  }
   EXPECT_EQ(entries(), std::vector<std::string>{"sub"});
+  EXPECT_EQ(read_file(path("sub/keep")), "mine");
+  EXPECT_NO_THROW(check_output_path(path("new.obj")));
+  EXPECT_NO_THROW(check_output_path("-"));
+}
+
+// A chain of links, an absolute one to a relative one: the links stay, the final target gets
+// the content and keeps its mode, and the temporary was beside it.
+TEST_F(AtomicFile, SymlinkChain_FollowedToItsTargetAndLinksKept) {
+  write_file_atomic(path("target.txt"), "old");
+  ASSERT_EQ(::chmod(path("target.txt").c_str(), 0640), 0);
+  fs::create_symlink("target.txt", dir_ / "l1");
+  fs::create_symlink(dir_ / "l1", dir_ / "l2");
+  write_file_atomic(path("l2"), "new");
+  EXPECT_TRUE(fs::is_symlink(dir_ / "l2"));
+  EXPECT_TRUE(fs::is_symlink(dir_ / "l1"));
+  EXPECT_EQ(fs::read_symlink(dir_ / "l1"), "target.txt");
+  EXPECT_EQ(read_file(path("target.txt")), "new");
+  struct stat st;
+  ASSERT_EQ(::stat(path("target.txt").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0640u);
+  EXPECT_EQ(entries(), (std::vector<std::string>{"l1", "l2", "target.txt"}));
+}
+
+// A relative link is relative to its own directory, not to the working directory.
+TEST_F(AtomicFile, RelativeSymlinkInAnotherDirectory_ResolvedFromThatDirectory) {
+  fs::create_directory(dir_ / "data");
+  fs::create_directory(dir_ / "links");
+  fs::create_symlink("../data/out.txt", dir_ / "links" / "out.txt");
+  write_file_atomic(path("links/out.txt"), [](std::FILE* f) { std::fputs("through the link", f); });
+  EXPECT_EQ(read_file(path("data/out.txt")), "through the link");
+  EXPECT_TRUE(fs::is_symlink(dir_ / "links" / "out.txt"));
+  EXPECT_EQ(fs::directory_iterator(dir_ / "data")->path().filename(), "out.txt");
+}
+
+TEST_F(AtomicFile, SymlinkLoop_IsAnIoErrorNamingTheLink) {
+  fs::create_symlink("b", dir_ / "a");
+  fs::create_symlink("a", dir_ / "b");
+  try {
+    write_file_atomic(path("a"), "x");
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(path("a")), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(entries(), (std::vector<std::string>{"a", "b"}));
+}
+
+// A FIFO is written through to its reader, as the content is produced, and stays a FIFO.
+TEST_F(AtomicFile, Fifo_WrittenThroughAndKept) {
+  ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0600), 0);
+  std::string got;
+  std::thread reader([&] {
+    const int fd = ::open(path("fifo").c_str(), O_RDONLY);
+    char buf[4096];
+    for (ssize_t n; fd >= 0 && (n = ::read(fd, buf, sizeof buf)) > 0;) got.append(buf, std::size_t(n));
+    if (fd >= 0) ::close(fd);
+  });
+  int calls = 0;
+  write_file_atomic(
+      path("fifo"), [](std::FILE* f) { for (int i = 0; i < 100000; ++i) std::fprintf(f, "%d\n", i); },
+      [&] { ++calls; });
+  reader.join();
+  EXPECT_EQ(calls, 1);  // before anything is written: a FIFO cannot be taken back
+  EXPECT_EQ(std::count(got.begin(), got.end(), '\n'), 100000);
+  EXPECT_EQ(got.substr(0, 4), "0\n1\n");
+  struct stat st;
+  ASSERT_EQ(::lstat(path("fifo").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  EXPECT_EQ(entries(), std::vector<std::string>{"fifo"});
+}
+
+// A reader that goes away: EPIPE, a write error naming the FIFO (not a SIGPIPE).
+TEST_F(AtomicFile, FifoWhoseReaderLeaves_IsAWriteErrorNamingIt) {
+  ASSERT_EQ(::mkfifo(path("fifo").c_str(), 0600), 0);
+  std::thread reader([&] {
+    const int fd = ::open(path("fifo").c_str(), O_RDONLY);
+    char buf[16];
+    if (fd >= 0) {
+      (void)::read(fd, buf, sizeof buf);
+      ::close(fd);
+    }
+  });
+  try {
+    write_file_atomic(path("fifo"), [](std::FILE* f) {
+      for (int i = 0; i < 10000000; ++i)
+        if (std::fprintf(f, "%d\n", i) < 0) throw StreamWriteError(errno);
+    });
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write " + path("fifo") + ": Broken pipe"), std::string::npos)
+        << e.what();
+  }
+  reader.join();
+  EXPECT_EQ(entries(), std::vector<std::string>{"fifo"});
+}
+
+// A character device (made here with /dev/full's numbers) is written through, never replaced;
+// its error names it.
+TEST_F(AtomicFile, CharacterDevice_WrittenThroughAndItsErrorNamed) {
+  if (::mknod(path("null").c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0 ||
+      ::mknod(path("full").c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0)
+    GTEST_SKIP() << "mknod of a character device is not permitted here: " << std::strerror(errno);
+  write_file_atomic(path("null"), "discarded");
+  write_file_atomic(path("null"), [](std::FILE* f) { std::fputs("discarded", f); });
+  for (bool stream : {false, true}) {
+    try {
+      if (stream)
+        write_file_atomic(path("full"), [](std::FILE* f) { std::fputs("no room", f); });
+      else
+        write_file_atomic(path("full"), "no room");
+      FAIL() << "no error";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("cannot write " + path("full") + ": No space left on device"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  struct stat st;
+  ASSERT_EQ(::lstat(path("null").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+  EXPECT_EQ(entries(), (std::vector<std::string>{"full", "null"}));
+}
+
+// A writer's failed write (StreamWriteError) comes out as IoError naming the path.
+TEST_F(AtomicFile, StreamWriteError_BecomesAnIoErrorNamingThePath) {
+  try {
+    write_file_atomic(path("out.obj"), [](std::FILE*) { throw StreamWriteError(ENOSPC); });
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write " + path("out.obj") + ": No space left on device");
+  }
+  EXPECT_TRUE(entries().empty());
+}
+
+TEST_F(AtomicFile, TemporaryCopy_HoldsTheBytesUntilDestroyed) {
+  std::string name;
+  {
+    const TemporaryCopy copy(std::string("OM\0bytes", 8), ".om");
+    name = copy.path();
+    EXPECT_EQ(name.substr(name.size() - 3), ".om");
+    EXPECT_EQ(read_file(name), std::string("OM\0bytes", 8));
+  }
+  EXPECT_FALSE(fs::exists(name));
 }
 
 TEST_F(AtomicFile, ThrowingCallback_TargetUntouchedAndNoTemporary) {

@@ -4,11 +4,20 @@
 // so no existing file is ever opened and concurrent writers never share one), is flushed to disk
 // and then renamed over the target, keeping the target's permission bits. This is the one writer
 // every output of the library goes through.
+//
+// Special outputs: a symlink is followed (through a chain of links, relative ones relative to
+// the link's directory) and the replace happens beside its final target, so the link stays a
+// link. A character device (/dev/null) or a FIFO is written through as the content is produced,
+// never replaced; a failed write there is reported and nothing else is touched (a FIFO whose
+// reader goes away is a write error, not a SIGPIPE). Directories, block devices and sockets are
+// refused with IoError.
 #include <cstdio>
 #include <cstddef>
 #include <functional>
 #include <string>
 #include <string_view>
+
+#include "nurbsub/kernel/errors.hpp"
 
 namespace nurbsub {
 
@@ -23,9 +32,23 @@ void write_file_atomic(const std::string& path, std::string_view content,
                        const std::function<void()>& before_commit = {});
 
 // Same, for big outputs: `writer` writes to a buffered FILE* on the temporary file. If `writer`
-// throws, the temporary is removed and the exception is passed on unchanged.
+// throws, the temporary is removed and the exception is passed on unchanged, except for
+// StreamWriteError, which becomes the IoError naming the path.
 void write_file_atomic(const std::string& path, const std::function<void(std::FILE*)>& writer,
                        const std::function<void()>& before_commit = {});
+
+// What a writer given a FILE* by these functions throws when a write to it fails (errno
+// `error`): it does not know the file's name, and the function that gave it the stream rethrows
+// it as IoError "cannot write PATH: reason".
+struct StreamWriteError : IoError {
+  explicit StreamWriteError(int err);
+  int error;
+};
+
+// Throws the IoError write_file_atomic would for an output that can never be written (a
+// directory, a block device, a socket), so that a program can refuse it before the work.
+// Nothing for "-" (standard output) and for paths it cannot judge yet.
+void check_output_path(const std::string& path);
 
 // An output by name: write_file_atomic to a file, or straight to standard output for "-"
 // (flushed; IoError names "<stdout>"). Standard output cannot be taken back, so there
@@ -35,9 +58,14 @@ void write_output(const std::string& path, std::string_view content,
 void write_output(const std::string& path, const std::function<void(std::FILE*)>& writer,
                   const std::function<void()>& before_commit = {});
 
-// Makes SIGINT, SIGTERM and SIGHUP remove the temporaries being written before the process ends
-// as the signal would end it (signals that are ignored stay ignored). For programs: a library
-// does not install signal handlers on its own. The target of an interrupted write is untouched.
+// Makes every signal whose default action ends the process and that can be caught (SIGINT,
+// SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGALRM, SIGUSR1, the real-time signals, SIGSEGV and the
+// other fault signals, ...) remove the temporaries being written before the process ends as the
+// signal would end it. SIGXFSZ (a file size limit, `ulimit -f`) is caught and ignored, so that
+// the write crossing the limit fails with EFBIG: an IoError naming the file. Signals that are
+// ignored stay ignored, and handlers installed before (a sanitizer's) stay. For programs: a
+// library does not install signal handlers on its own. The target of an interrupted write is
+// untouched.
 void remove_temporaries_on_signals();
 
 // A whole file's bytes, the one whole-file reader. A regular file is mapped read-only instead of
@@ -59,6 +87,23 @@ class FileBytes {
   void* map_ = nullptr;
   std::size_t size_ = 0;
   std::string data_;
+};
+
+// A copy of some bytes in a new file of the temporary directory, for readers that read by name
+// (OCCT's, the .om reader) given standard input. Removed on destruction, and by the handlers of
+// remove_temporaries_on_signals. Its name ends in `suffix` (an extension). Throws IoError if it
+// cannot be made.
+class TemporaryCopy {
+ public:
+  TemporaryCopy(std::string_view bytes, const std::string& suffix);
+  ~TemporaryCopy();
+  TemporaryCopy(const TemporaryCopy&) = delete;
+  TemporaryCopy& operator=(const TemporaryCopy&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  int slot_ = -1;
 };
 
 // The whole content of a file as a string (FileBytes, copied). Throws IoError naming the path.

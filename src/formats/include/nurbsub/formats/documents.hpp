@@ -87,6 +87,7 @@ struct WriteOptions {
   std::optional<std::string> format;  // by name; required for "-", else overrides the extension
   bool freeform = false;      // .obj of a mesh document: OBJ free-form geometry of its grid surface
   bool polygon_mesh = false;  // .obj of a surface model: its control net as a polygon mesh
+  bool ply_ascii = false;     // .ply: ASCII instead of binary little-endian
   std::vector<Curve> levels;  // .svg of a curve: the control polygons to draw with the exact curve
   // .svg or .png of a surface or grid mesh: the levels to draw side by side (default: the
   // document alone), and how (surface_levels_svg in svg.hpp).
