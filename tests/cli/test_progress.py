@@ -53,3 +53,26 @@ def test_no_progress_when_stderr_is_not_a_terminal(run, tmp_path):
     for phase in PHASES:
         assert phase not in p.stderr
     assert "\r" not in p.stderr
+
+
+def starts_a_line(text, at):
+    """True when text[at] begins a line: the start, after a newline, or after the sequence that
+    erases the progress line ("\\r\\033[K")."""
+    return at == 0 or text[at - 1] == "\n" or text[:at].endswith("\r\033[K")
+
+
+@pytest.mark.parametrize("args", [
+    ["subdivide", DATA / "plain-grid.obj", "--levels", "2"],             # a note while "reading ..." shows
+    ["subdivide", DATA / "cube.obj", "--levels", "2", "--timings"],      # a note, then the timings
+    ["subdivide", DATA / "surface-small.json", "--levels", "12", "--max-points", "1000"],  # refused
+    ["subdivide", DATA / "grid-crease.obj", "--degree", "2"],            # an input error after reading
+])
+def test_every_message_starts_on_a_line_of_its_own(exe, tmp_path, args):
+    # The progress line ("reading FILE") has no newline; a note or an error written after it must
+    # end it first, not run into it ("reading grid.objnurbsub: note: ...").
+    code, text = run_on_pty(exe, [*args[:2], "-o", tmp_path / "out.obj", *args[2:]])
+    starts = [m for m in range(len(text)) if text.startswith("nurbsub: ", m)] + \
+             [m for m in range(len(text)) if text.startswith("total ", m)]
+    assert starts, text
+    for at in starts:
+        assert starts_a_line(text, at), repr(text)
