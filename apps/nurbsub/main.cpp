@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
 
   SubdivideArgs sub;
   std::string multiplicity = "preserve", variant = "three-point";
-  auto* s = app.add_subcommand("subdivide", "Subdivide a curve, surface, grid mesh or closed quad/polygon mesh");
+  auto* s = app.add_subcommand("subdivide", "Subdivide a curve, surface, grid mesh or quad/polygon mesh (closed or with boundary)");
   s->add_option("input", sub.files.input, "Input file (.json, .obj, .off, .om, .ply, .step/.stp, .iges/.igs; - for standard input)")->required();
   s->add_option("-o,--output", sub.files.output,
                 "Output file; format by extension (.json, .obj, .off, .om, .ply, .svg, .png, .step/.stp, .iges/.igs; - for standard output)")
