@@ -87,7 +87,7 @@ void add_format_options(CLI::App* cmd, Files& f, bool output) {
   cmd->add_option_function<std::string>("--input-format", [&f](const std::string& x) { f.input_format = x; },
                                         "Input format (json, obj, off, om, ply, step, iges); needed for standard input (-) "
                                         "unless --format names it");
-  cmd->add_flag("--force", f.force, "Allow the output to overwrite the input");
+  if (output) cmd->add_flag("--force", f.force, "Allow the output to overwrite the input");
   cmd->add_option("--entity", f.entity,
                   "STEP or IGES input: the curve or surface entity to read, as `nurbsub info` numbers them "
                   "(default: the file's only B-spline surface, else its only B-spline curve)")
