@@ -253,8 +253,9 @@ SubdivisionMatrix subdivision_matrix(const SchemeOptions& opt, bool sector_rows_
   if (opt.rings < 0) throw InputError("rings must be positive");
   const auto rule = opt.rule ? opt.rule : default_ev_rule(opt.degree);
   // The asked degree and valence first: the sector mesh has EVs of other valences, whose
-  // refusal would name a valence the caller never gave.
-  rule->check(opt.degree, opt.valence);
+  // refusal would name a valence the caller never gave. (Valence 4 is regular: no rule applies,
+  // as in the planners.)
+  if (opt.valence != 4) rule->check(opt.degree, opt.valence);
   const int R = opt.rings > 0 ? opt.rings : default_rings(opt.degree, opt.valence, *rule);
   // The other EVs of the sector mesh must stay out of the support of the neighbourhood's rows:
   // about R + d edges; the invariance check decides.
