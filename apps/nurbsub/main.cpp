@@ -6,9 +6,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <new>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "commands.hpp"
 #include "messages.hpp"
@@ -113,6 +117,191 @@ void add_obj_options(CLI::App* cmd, Files& f) {
                 "A surface model to .obj: write its control net as a polygon mesh (default: OBJ free-form)");
 }
 
+// A subcommand: its options (bound to arguments it owns) and what runs once they are parsed.
+struct Command {
+  CLI::App* app;
+  std::function<int()> run;
+};
+
+Command add_subdivide(CLI::App& app) {
+  auto a = std::make_shared<SubdivideArgs>();
+  auto policy = std::make_shared<std::pair<std::string, std::string>>("preserve", "three-point");
+  SubdivideArgs* p = a.get();
+  auto* s = app.add_subcommand("subdivide", "Subdivide a curve, surface, grid mesh or quad/polygon mesh (closed or with boundary)");
+  s->add_option("input", p->files.input, "Input file (.json, .obj, .off, .om, .ply, .step/.stp, .iges/.igs; - for standard input)")->required();
+  s->add_option("-o,--output", p->files.output,
+                "Output file; format by extension (.json, .obj, .off, .om, .ply, .svg, .png, .step/.stp, .iges/.igs; - for standard output)")
+      ->required();
+  s->add_option("-l,--levels", p->levels, "Number of levels (default 1)")->check(whole_number(0, 30));
+  s->add_option("-r,--ratio", p->level.ratio, "Where the new knot sits in each interval, in (0, 1) (default 0.5)")
+      ->check(fraction());
+  s->add_option("-m,--multiplicity", policy->first, "Multiple knots: preserve (default), grow or filter")
+      ->check(CLI::IsMember({"preserve", "grow", "filter"}));
+  s->add_option("--variant", policy->second, "Algorithm variant: three-point (default), two-point, in-place, two-stage")
+      ->check(CLI::IsMember({"three-point", "two-point", "in-place", "two-stage"}));
+  s->add_flag("--no-validate", [p](std::int64_t) { p->validate = false; }, "Skip the CGAL validation of the output mesh");
+  s->add_flag("--check-self-intersections", p->check_self_intersections, "Also check the output for self-intersections");
+  s->add_flag("--timings", p->timings, "Print the time of each phase on stderr");
+  s->add_option("-j,--threads", p->threads,
+                "Threads for the levels of a surface or a mesh that is not a grid (default 1; the result is the same for any number)")
+      ->check(whole_number(1, 256));
+  s->add_option_function<double>("--max-points", [p](double n) { p->max_points = n; },
+                                 "Refuse jobs above this many output control points (default: from available memory)")
+      ->check(positive_number());
+  s->add_option_function<std::string>(
+      "--ev-rule", [p](const std::string& x) { p->ev_rule = x; },
+      "Meshes that are not grids: the rule at extraordinary vertices, unmodified, catmull-clark or "
+      "bounded-curvature (default: catmull-clark at degree 3, unmodified otherwise)");
+  add_format_options(s, p->files, true);
+  add_obj_options(s, p->files);
+  add_picture_options(s, p->files);
+  add_degree_options(s, p->degree);
+  return {s, [a, policy] {
+            a->level.multiplicity = multiplicity_from_string(policy->first);
+            a->level.variant = variant_from_string(policy->second);
+            return run_subdivide(*a);
+          }};
+}
+
+Command add_convert(CLI::App& app) {
+  auto f = std::make_shared<Files>();
+  auto d = std::make_shared<DegreeArgs>();
+  auto* c = app.add_subcommand("convert", "Convert between formats, keeping the knot data");
+  c->add_option("input", f->input, "Input file (- for standard input)")->required();
+  c->add_option("output", f->output, "Output file; format by extension (- for standard output)")->required();
+  add_format_options(c, *f, true);
+  add_obj_options(c, *f);
+  add_picture_options(c, *f);
+  add_degree_options(c, *d);
+  return {c, [f, d] { return run_convert(*f, *d); }};
+}
+
+Command add_info(CLI::App& app) {
+  auto f = std::make_shared<Files>();
+  auto d = std::make_shared<DegreeArgs>();
+  auto* i = app.add_subcommand("info", "Describe a file: mesh topology, grid, knots and where they came from, bounds");
+  i->add_option("input", f->input, "Input file (- for standard input)")->required();
+  add_format_options(i, *f, false);
+  add_degree_options(i, *d);
+  return {i, [f, d] { return run_info(*f, *d); }};
+}
+
+Command add_validate(CLI::App& app) {
+  auto f = std::make_shared<Files>();
+  auto d = std::make_shared<DegreeArgs>();
+  auto self = std::make_shared<bool>(false);
+  auto* v = app.add_subcommand("validate", "Check a model and its control mesh (CGAL)");
+  v->add_option("input", f->input, "Input file (- for standard input)")->required();
+  v->add_flag("--check-self-intersections", *self, "Also check for self-intersections");
+  add_format_options(v, *f, false);
+  add_degree_options(v, *d);
+  return {v, [f, d, self] { return run_validate(*f, *d, *self); }};
+}
+
+Command add_evaluate(CLI::App& app) {
+  auto a = std::make_shared<EvaluateArgs>();
+  auto* e = app.add_subcommand("evaluate", "Sample the exact limit curve or surface");
+  e->add_option("input", a->files.input, "Input file (- for standard input)")->required();
+  e->add_option("-o,--output", a->files.output,
+                "Output: a curve's samples as an .obj polyline, a surface's as a mesh (.obj, .off, .om, .ply)")
+      ->required();
+  e->add_option("--samples", a->samples,
+                "Number of points: one for a curve, one or two (along u and v) for a surface (default 33)")
+      ->expected(1, 2)
+      ->check(whole_number(2, 1000000));
+  add_format_options(e, a->files, true);
+  add_degree_options(e, a->degree);
+  return {e, [a] { return run_evaluate(*a); }};
+}
+
+Command add_knots(CLI::App& app) {
+  auto a = std::make_shared<KnotsArgs>();
+  auto values = std::make_shared<std::vector<double>>();
+  KnotsArgs* p = a.get();
+  auto* k = app.add_subcommand("knots", "Re-attach or edit the knot data of a mesh");
+  k->add_option("input", p->files.input, "Mesh file (with --from: the edited mesh, whose points are kept)")->required();
+  k->add_option("-o,--output", p->files.output, "Output mesh file")->required();
+  k->add_option_function<std::string>("--from", [p](const std::string& x) { p->from = x; },
+                                       "Take the knot data from this mesh (same vertices and faces; a "
+                                       "triangulation of its faces is accepted)");
+  k->add_option("--set-interval", *values,
+                "I J H: the strip of quads through the edge between vertices I and J gets knot interval H "
+                "(0 makes a multiple knot); repeatable")
+      ->expected(3)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_format_options(k, p->files, true);
+  add_degree_options(k, p->degree);
+  return {k, [a, values] {
+            const std::vector<double>& v = *values;
+            for (std::size_t n = 0; n + 2 < v.size(); n += 3) a->set_intervals.push_back({v[n], v[n + 1], v[n + 2]});
+            if (!a->from && a->set_intervals.empty())
+              throw UsageError("knots: nothing to do: give --from ORIGINAL and/or --set-interval I J H");
+            return run_knots(*a);
+          }};
+}
+
+Command add_analyze(CLI::App& app) {
+  auto a = std::make_shared<AnalyzeArgs>();
+  AnalyzeArgs* p = a.get();
+  auto* an = app.add_subcommand("analyze", "Subdivision matrix around an extraordinary vertex of valence N: "
+                                           "eigenvalues, lambda, mu0, mu2, limit stencil, characteristic map");
+  an->add_option("--degree", p->degree, "Degree (odd: the per-face rules; even: the uniform dual scheme)")
+      ->required()
+      ->check(whole_number(2, kMaxDegree));
+  an->add_option("--valence", p->valence, "Valence of the extraordinary vertex (3 .. 64)")
+      ->required()
+      ->check(whole_number(3, 64));
+  an->add_option_function<std::string>("--ev-rule", [p](const std::string& x) { p->ev_rule = x; },
+                                       "Rule at the EV: unmodified, catmull-clark, bounded-curvature "
+                                       "(default: catmull-clark at degree 3, unmodified otherwise)");
+  an->add_option("--rings", p->rings, "Rings of the neighbourhood (default: the smallest invariant one)")
+      ->check(whole_number(1, 16));
+  an->add_flag("--json", p->json, "Print one JSON object on standard output");
+  an->add_option_function<std::string>("--matrix", [p](const std::string& x) { p->matrix = x; },
+                                       "Write the matrix in MatrixMarket form (.mtx)");
+  an->add_option_function<std::string>("--characteristic-map", [p](const std::string& x) { p->characteristic_map = x; },
+                                       "Write the characteristic map's control net (.svg picture or .obj mesh)");
+  return {an, [a] { return run_analyze(*a); }};
+}
+
+Command add_tune(CLI::App& app) {
+  auto a = std::make_shared<TuneArgs>();
+  TuneArgs* p = a.get();
+  auto* tu = app.add_subcommand("tune", "Bounded-curvature multipliers alpha, beta, gamma (zeta at valence 3) "
+                                        "giving lambda^2 = mu0 = mu2");
+  tu->add_option("--degree", p->degree, "Odd degree")->check(whole_number(3, kMaxDegree));
+  tu->add_option("--valence", p->valence, "Valence (3 .. 64)")->check(whole_number(3, 64));
+  tu->add_option_function<double>("--gamma", [p](double g) { p->gamma = g; },
+                                  "Fix gamma (default: the criterion beta = gamma)")
+      ->check(positive_number());
+  tu->add_flag("--json", p->json, "Print one JSON object on standard output");
+  tu->add_flag("--table", p->table,
+               "Print the multiplier table for odd degrees 3 .. --max-degree and valences 3 .. "
+               "--max-valence as C++ source (src/quad/bounded_curvature_table.inc)");
+  tu->add_option("--max-degree", p->max_degree, "--table: largest degree (default 15)")->check(whole_number(3, 63));
+  tu->add_option("--max-valence", p->max_valence, "--table: largest valence (default 30)")->check(whole_number(3, 64));
+  return {tu, [a, tu] {
+            if (!a->table && (tu->count("--degree") == 0 || tu->count("--valence") == 0))
+              throw UsageError("tune: give --degree D and --valence N (or --table)");
+            return run_tune(*a);
+          }};
+}
+
+// A mistyped subcommand: the word that was not recognised (CLI11 would call it an unexpected
+// positional argument). False if there is none.
+bool refuse_unknown_subcommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  const std::string word = argv[1];
+  std::string names;
+  for (const auto* sc : app.get_subcommands({})) {
+    if (sc->get_name() == word) return false;
+    names += (names.empty() ? "" : ", ") + sc->get_name();
+  }
+  print_error("unknown subcommand '" + word + "' (the subcommands are " + names + "; see nurbsub --help)");
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -125,144 +314,10 @@ int main(int argc, char** argv) {
                "Ask for transparent huge pages for large arrays (off by default in the CLI: on "
                "virtual machines that hand freed memory back to their host, a one-shot run is "
                "faster without; NURBSUB_HUGE_PAGES=1 or 0 sets it too)");
-
-  SubdivideArgs sub;
-  std::string multiplicity = "preserve", variant = "three-point";
-  auto* s = app.add_subcommand("subdivide", "Subdivide a curve, surface, grid mesh or quad/polygon mesh (closed or with boundary)");
-  s->add_option("input", sub.files.input, "Input file (.json, .obj, .off, .om, .ply, .step/.stp, .iges/.igs; - for standard input)")->required();
-  s->add_option("-o,--output", sub.files.output,
-                "Output file; format by extension (.json, .obj, .off, .om, .ply, .svg, .png, .step/.stp, .iges/.igs; - for standard output)")
-      ->required();
-  s->add_option("-l,--levels", sub.levels, "Number of levels (default 1)")->check(whole_number(0, 30));
-  s->add_option("-r,--ratio", sub.level.ratio, "Where the new knot sits in each interval, in (0, 1) (default 0.5)")
-      ->check(fraction());
-  s->add_option("-m,--multiplicity", multiplicity, "Multiple knots: preserve (default), grow or filter")
-      ->check(CLI::IsMember({"preserve", "grow", "filter"}));
-  s->add_option("--variant", variant, "Algorithm variant: three-point (default), two-point, in-place, two-stage")
-      ->check(CLI::IsMember({"three-point", "two-point", "in-place", "two-stage"}));
-  s->add_flag("--no-validate", [&sub](std::int64_t) { sub.validate = false; }, "Skip the CGAL validation of the output mesh");
-  s->add_flag("--check-self-intersections", sub.check_self_intersections, "Also check the output for self-intersections");
-  s->add_flag("--timings", sub.timings, "Print the time of each phase on stderr");
-  s->add_option("-j,--threads", sub.threads,
-                "Threads for the levels of a surface or a mesh that is not a grid (default 1; the result is the same for any number)")
-      ->check(whole_number(1, 256));
-  s->add_option_function<double>("--max-points", [&sub](double n) { sub.max_points = n; },
-                                 "Refuse jobs above this many output control points (default: from available memory)")
-      ->check(positive_number());
-  s->add_option_function<std::string>(
-      "--ev-rule", [&sub](const std::string& x) { sub.ev_rule = x; },
-      "Meshes that are not grids: the rule at extraordinary vertices, unmodified, catmull-clark or "
-      "bounded-curvature (default: catmull-clark at degree 3, unmodified otherwise)");
-  add_format_options(s, sub.files, true);
-  add_obj_options(s, sub.files);
-  add_picture_options(s, sub.files);
-  add_degree_options(s, sub.degree);
-
-  Files conv;
-  DegreeArgs conv_degree;
-  auto* c = app.add_subcommand("convert", "Convert between formats, keeping the knot data");
-  c->add_option("input", conv.input, "Input file (- for standard input)")->required();
-  c->add_option("output", conv.output, "Output file; format by extension (- for standard output)")->required();
-  add_format_options(c, conv, true);
-  add_obj_options(c, conv);
-  add_picture_options(c, conv);
-  add_degree_options(c, conv_degree);
-
-  Files info;
-  DegreeArgs info_degree;
-  auto* i = app.add_subcommand("info", "Describe a file: mesh topology, grid, knots and where they came from, bounds");
-  i->add_option("input", info.input, "Input file (- for standard input)")->required();
-  add_format_options(i, info, false);
-  add_degree_options(i, info_degree);
-
-  Files val;
-  DegreeArgs val_degree;
-  bool val_self = false;
-  auto* v = app.add_subcommand("validate", "Check a model and its control mesh (CGAL)");
-  v->add_option("input", val.input, "Input file (- for standard input)")->required();
-  v->add_flag("--check-self-intersections", val_self, "Also check for self-intersections");
-  add_format_options(v, val, false);
-  add_degree_options(v, val_degree);
-
-  EvaluateArgs ev;
-  auto* e = app.add_subcommand("evaluate", "Sample the exact limit curve or surface");
-  e->add_option("input", ev.files.input, "Input file (- for standard input)")->required();
-  e->add_option("-o,--output", ev.files.output,
-                "Output: a curve's samples as an .obj polyline, a surface's as a mesh (.obj, .off, .om, .ply)")
-      ->required();
-  e->add_option("--samples", ev.samples,
-                "Number of points: one for a curve, one or two (along u and v) for a surface (default 33)")
-      ->expected(1, 2)
-      ->check(whole_number(2, 1000000));
-  add_format_options(e, ev.files, true);
-  add_degree_options(e, ev.degree);
-
-  KnotsArgs kn;
-  std::vector<double> set_values;
-  auto* k = app.add_subcommand("knots", "Re-attach or edit the knot data of a mesh");
-  k->add_option("input", kn.files.input, "Mesh file (with --from: the edited mesh, whose points are kept)")->required();
-  k->add_option("-o,--output", kn.files.output, "Output mesh file")->required();
-  k->add_option_function<std::string>("--from", [&kn](const std::string& x) { kn.from = x; },
-                                       "Take the knot data from this mesh (same vertices and faces; a "
-                                       "triangulation of its faces is accepted)");
-  k->add_option("--set-interval", set_values,
-                "I J H: the strip of quads through the edge between vertices I and J gets knot interval H "
-                "(0 makes a multiple knot); repeatable")
-      ->expected(3)
-      ->allow_extra_args(false)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  add_format_options(k, kn.files, true);
-  add_degree_options(k, kn.degree);
-
-  AnalyzeArgs an;
-  auto* an_cmd = app.add_subcommand("analyze", "Subdivision matrix around an extraordinary vertex of valence N: "
-                                               "eigenvalues, lambda, mu0, mu2, limit stencil, characteristic map");
-  an_cmd->add_option("--degree", an.degree, "Degree (odd: the per-face rules; even: the uniform dual scheme)")
-      ->required()
-      ->check(whole_number(2, kMaxDegree));
-  an_cmd->add_option("--valence", an.valence, "Valence of the extraordinary vertex (3 .. 64)")
-      ->required()
-      ->check(whole_number(3, 64));
-  an_cmd->add_option_function<std::string>("--ev-rule", [&an](const std::string& x) { an.ev_rule = x; },
-                                           "Rule at the EV: unmodified, catmull-clark, bounded-curvature "
-                                           "(default: catmull-clark at degree 3, unmodified otherwise)");
-  an_cmd->add_option("--rings", an.rings, "Rings of the neighbourhood (default: the smallest invariant one)")
-      ->check(whole_number(1, 16));
-  an_cmd->add_flag("--json", an.json, "Print one JSON object on standard output");
-  an_cmd->add_option_function<std::string>("--matrix", [&an](const std::string& x) { an.matrix = x; },
-                                           "Write the matrix in MatrixMarket form (.mtx)");
-  an_cmd->add_option_function<std::string>("--characteristic-map",
-                                           [&an](const std::string& x) { an.characteristic_map = x; },
-                                           "Write the characteristic map's control net (.svg picture or .obj mesh)");
-
-  TuneArgs tu;
-  auto* tu_cmd = app.add_subcommand("tune", "Bounded-curvature multipliers alpha, beta, gamma (zeta at valence 3) "
-                                            "giving lambda^2 = mu0 = mu2");
-  tu_cmd->add_option("--degree", tu.degree, "Odd degree")->check(whole_number(3, kMaxDegree));
-  tu_cmd->add_option("--valence", tu.valence, "Valence (3 .. 64)")->check(whole_number(3, 64));
-  tu_cmd->add_option_function<double>("--gamma", [&tu](double g) { tu.gamma = g; },
-                                      "Fix gamma (default: the criterion beta = gamma)")
-      ->check(positive_number());
-  tu_cmd->add_flag("--json", tu.json, "Print one JSON object on standard output");
-  tu_cmd->add_flag("--table", tu.table,
-                   "Print the multiplier table for odd degrees 3 .. --max-degree and valences 3 .. "
-                   "--max-valence as C++ source (src/quad/bounded_curvature_table.inc)");
-  tu_cmd->add_option("--max-degree", tu.max_degree, "--table: largest degree (default 15)")->check(whole_number(3, 63));
-  tu_cmd->add_option("--max-valence", tu.max_valence, "--table: largest valence (default 30)")->check(whole_number(3, 64));
-
-  // A mistyped subcommand: say which word was not recognised (CLI11 would call it an
-  // unexpected positional argument).
-  if (argc > 1 && argv[1][0] != '-') {
-    const std::string word = argv[1];
-    bool known = false;
-    for (const auto* sc : app.get_subcommands({})) known = known || sc->get_name() == word;
-    if (!known) {
-      std::string names;
-      for (const auto* sc : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sc->get_name();
-      print_error("unknown subcommand '" + word + "' (the subcommands are " + names + "; see nurbsub --help)");
-      return int(ErrorKind::usage);
-    }
-  }
+  const std::vector<Command> commands = {add_subdivide(app), add_convert(app),  add_info(app),
+                                         add_validate(app),  add_evaluate(app), add_knots(app),
+                                         add_analyze(app),   add_tune(app)};
+  if (refuse_unknown_subcommand(app, argc, argv)) return int(ErrorKind::usage);
 
   try {
     app.parse(argc, argv);
@@ -281,28 +336,8 @@ int main(int argc, char** argv) {
   remove_temporaries_on_signals();
 
   try {
-    if (*s) {
-      sub.level.multiplicity = multiplicity_from_string(multiplicity);
-      sub.level.variant = variant_from_string(variant);
-      return run_subdivide(sub);
-    }
-    if (*an_cmd) return run_analyze(an);
-    if (*tu_cmd) {
-      if (!tu.table && (tu_cmd->count("--degree") == 0 || tu_cmd->count("--valence") == 0))
-        throw UsageError("tune: give --degree D and --valence N (or --table)");
-      return run_tune(tu);
-    }
-    if (*c) return run_convert(conv, conv_degree);
-    if (*i) return run_info(info, info_degree);
-    if (*v) return run_validate(val, val_degree, val_self);
-    if (*e) return run_evaluate(ev);
-    if (*k) {
-      for (std::size_t n = 0; n + 2 < set_values.size(); n += 3)
-        kn.set_intervals.push_back({set_values[n], set_values[n + 1], set_values[n + 2]});
-      if (!kn.from && kn.set_intervals.empty())
-        throw UsageError("knots: nothing to do: give --from ORIGINAL and/or --set-interval I J H");
-      return run_knots(kn);
-    }
+    for (const Command& c : commands)
+      if (*c.app) return c.run();
   } catch (const Error& err) {
     print_error(err.what());
     return err.exit_code();
