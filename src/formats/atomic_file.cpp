@@ -216,7 +216,7 @@ OutputTarget resolve_output(const std::string& path) {
     if (S_ISLNK(st.st_mode)) {
       std::string link(std::size_t(st.st_size > 0 ? st.st_size : 255) + 1, '\0');
       const ssize_t n = ::readlink(at.c_str(), link.data(), link.size());
-      if (n < 0) fail("write", path, errno);
+      if (n <= 0) fail("write", path, n < 0 ? errno : ENOENT);
       link.resize(std::size_t(n));
       // A relative link is relative to the directory holding it.
       const std::string dir = directory_of(at);
@@ -268,11 +268,11 @@ class PipeSignalHeld {
   sigset_t pipe_, old_;
 };
 
-// A character device or FIFO: written through as it is produced (it cannot be taken back, so
-// `before_commit` runs first), never replaced.
+// A character device or FIFO: written through as it is produced, never replaced. It cannot be
+// taken back, so `before_commit` runs before anything is written (once it is open: a FIFO's
+// reader then sees an empty output if the check refuses, instead of waiting for a writer).
 void write_through(const OutputTarget& t, const std::string& shown, const std::function<void(std::FILE*)>& writer,
                    const std::function<void()>& before_commit) {
-  if (before_commit) before_commit();
   PipeSignalHeld held;
   const int fd = ::open(t.path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) fail("write", shown, errno);
@@ -285,6 +285,7 @@ void write_through(const OutputTarget& t, const std::string& shown, const std::f
   std::vector<char> buffer(std::size_t(1) << 20);
   std::setvbuf(f, buffer.data(), _IOFBF, buffer.size());
   try {
+    if (before_commit) before_commit();
     run_writer(writer, f, shown);
   } catch (...) {
     std::fclose(f);

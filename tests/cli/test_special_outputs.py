@@ -219,3 +219,20 @@ def test_a_file_size_limit_is_a_write_error_naming_the_file(exe, tmp_path, sourc
     assert f"cannot write {out}: File too large" in p.stderr, p.stderr
     assert out.read_text() == "old\n"
     assert temporaries(tmp_path) == []
+
+
+def test_a_result_refused_by_validation_leaves_a_fifo_reader_an_empty_output(exe, tmp_path):
+    # Validation runs before anything goes to a FIFO (it cannot be taken back); the reader gets
+    # the end of an empty output instead of waiting for a writer that never comes.
+    flat = tmp_path / "flat.obj"
+    lines = ["v 0 0 0" for _ in range(16)]
+    lines += [f"f {j * 4 + i + 1} {j * 4 + i + 2} {j * 4 + i + 6} {j * 4 + i + 5}" for j in range(3) for i in range(3)]
+    flat.write_text("\n".join(lines) + "\n")
+    fifo = tmp_path / "out.obj"
+    os.mkfifo(fifo)
+    reader = FifoReader(fifo)
+    reader.start()
+    p = nurbsub(exe, "subdivide", flat, "-o", fifo, timeout=120)
+    reader.join(timeout=30)
+    assert p.returncode == 4 and "zero-area" in p.stderr, p.stderr
+    assert not reader.is_alive() and reader.data == b""

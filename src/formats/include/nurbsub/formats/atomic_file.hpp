@@ -27,7 +27,8 @@ namespace nurbsub {
 // `before_commit`, when given, is called once the content is written and flushed to disk, just
 // before the temporary replaces the target: a last check that can still refuse the result (for
 // example a validation that ran beside the writing). If it throws, the temporary is removed, the
-// target is untouched and the exception is passed on unchanged.
+// target is untouched and the exception is passed on unchanged. For a character device or FIFO,
+// which cannot be taken back, it is called before anything is written.
 void write_file_atomic(const std::string& path, std::string_view content,
                        const std::function<void()>& before_commit = {});
 
