@@ -20,6 +20,7 @@
 #include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_om.hpp"
+#include "nurbsub/mesh/grid_mesh.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "mesh_text.hpp"
 
@@ -129,6 +130,7 @@ Mesh read_om(const std::string& path) {
     read_older_om(path, m);
   }
   try {
+    check_links(m);  // the file's links, as stored: before any circulator follows them
     convert_legacy_knot_data(m);  // files written before the typed layout
   } catch (const InputError& e) {
     throw InputError(path + ": " + e.what());

@@ -80,6 +80,8 @@ Counts check_connectivity(const Mesh& m, LinkCheck links) {
     if (check) {
       const HH next = m.next_halfedge_handle(h);
       if (out_of_range(k) || !in(from.idx(), nv)) range_error(out_of_range(k) ? k : k ^ 1);
+      if (from == m.to_vertex_handle(h))
+        corrupt(cat("halfedge ", k, " starts and ends at vertex ", from.idx()));
       // (Only indices checked above are followed: next's own links are read, not followed.)
       if (m.prev_halfedge_handle(next) != h ||
           m.from_vertex_handle(next) != m.to_vertex_handle(h) || m.face_handle(next) != f) {
@@ -136,12 +138,27 @@ Counts check_connectivity(const Mesh& m, LinkCheck links) {
       corrupt(cat("the edges around vertex ", k, " do not form one cycle"));
   }
   for (int k = 0; k < nf; ++k) {
-    const HH h = m.halfedge_handle(FH(k));
-    if (!in(h.idx(), nh) || m.face_handle(h) != FH(k))
+    const HH first = m.halfedge_handle(FH(k));
+    if (!in(first.idx(), nh) || m.face_handle(first) != FH(k))
       corrupt(cat("face ", k, " has a halfedge that is not in it"));
+    // Its loop of next links must reach all of its halfedges.
+    int count = 0;
+    HH h = first;
+    do {
+      h = m.next_halfedge_handle(h);
+      ++count;
+    } while (h != first && count <= c.face_size[std::size_t(k)]);
+    if (count != c.face_size[std::size_t(k)])
+      corrupt(cat("the halfedges of face ", k, " do not form one loop"));
   }
   return c;
 }
+
+}  // namespace
+
+void check_links(const Mesh& m) { (void)check_connectivity(m, LinkCheck::full); }
+
+namespace {
 
 Counts check_elements(const Mesh& m, LinkCheck links) {
   if (m.n_faces() == 0) throw InputError("the mesh has no faces");

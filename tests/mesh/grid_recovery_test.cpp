@@ -290,6 +290,56 @@ TEST(GridRecoveryErrors, DamagedConnectivity_IsReportedNotFollowed) {
   EXPECT_CONTAINS(input_error([&] { recover_grid(n); }), "links to an element that does not exist");
 }
 
+// check_links, as the .om reader runs it before anything follows the links: one broken link
+// of each kind in a closed mesh (a 3 x 3 torus), each named, none followed.
+TEST(CheckLinks, EveryKindOfBrokenLink_IsNamed) {
+  const Mesh good = mesh_from_faces(9, grid_faces(3, 3, true, true));
+  EXPECT_NO_THROW(check_links(good));
+  using HH = Mesh::HalfedgeHandle;
+  using VH = Mesh::VertexHandle;
+  using FH = Mesh::FaceHandle;
+  auto broken = [&](auto&& damage) {
+    Mesh m = good;
+    damage(m);
+    return input_error([&] { check_links(m); });
+  };
+  const HH h = good.halfedge_handle(FH(0));
+  // A next link out of range, and one to a halfedge that is another's next.
+  EXPECT_CONTAINS(broken([&](Mesh& m) { m.set_next_halfedge_handle(h, HH(5000)); }),
+                  "links to an element that does not exist");
+  EXPECT_CONTAINS(broken([&](Mesh& m) {
+                    m.set_next_halfedge_handle(h, m.next_halfedge_handle(m.next_halfedge_handle(h)));
+                  }),
+                  "and its successor do not fit together");
+  // A prev link that is not the inverse of next.
+  EXPECT_CONTAINS(broken([&](Mesh& m) {
+                    m.set_prev_halfedge_handle(m.next_halfedge_handle(h), m.opposite_halfedge_handle(h));
+                  }),
+                  "and its successor do not fit together");
+  // A to-vertex out of range, and an edge from a vertex to itself.
+  EXPECT_CONTAINS(broken([&](Mesh& m) { m.set_vertex_handle(h, VH(99)); }),
+                  "links to an element that does not exist");
+  EXPECT_CONTAINS(broken([&](Mesh& m) { m.set_vertex_handle(h, m.from_vertex_handle(h)); }),
+                  "starts and ends at vertex");
+  // A face whose halfedges form two loops (face 1's claimed by face 0), one whose halfedge is
+  // not its own, and a face link out of range.
+  EXPECT_CONTAINS(broken([&](Mesh& m) {
+                    for (HH x : good.fh_range(FH(1))) m.set_face_handle(x, FH(0));
+                  }),
+                  "the halfedges of face 0 do not form one loop");
+  EXPECT_CONTAINS(broken([&](Mesh& m) { m.set_halfedge_handle(FH(2), m.halfedge_handle(FH(3))); }),
+                  "face 2 has a halfedge that is not in it");
+  EXPECT_CONTAINS(broken([&](Mesh& m) { m.set_face_handle(h, FH(70)); }),
+                  "links to an element that does not exist");
+  // Vertex halfedges: out of range, not starting at the vertex, missing.
+  EXPECT_CONTAINS(broken([&](Mesh& m) { m.set_halfedge_handle(VH(4), HH(7000)); }),
+                  "vertex 4 has a halfedge that does not start at it");
+  EXPECT_CONTAINS(broken([&](Mesh& m) { m.set_halfedge_handle(VH(4), m.halfedge_handle(VH(5))); }),
+                  "vertex 4 has a halfedge that does not start at it");
+  EXPECT_CONTAINS(broken([&](Mesh& m) { m.set_halfedge_handle(VH(4), HH()); }),
+                  "vertex 4 has edges but no halfedge");
+}
+
 TEST(GridRecoveryErrors, EmptyMesh) {
   const std::string msg = input_error([&] { recover_grid(Mesh()); });
   EXPECT_CONTAINS(msg, "no faces");

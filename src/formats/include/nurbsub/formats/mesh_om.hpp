@@ -34,8 +34,7 @@ enum class OmRead { done, unsupported };
 // ("path: ...") for a file that is not a .om file, is newer, truncated or inconsistent
 // (sizes, counts, indices out of range, a chunk missing, twice or of unknown kind, no end
 // marker), IoError if it cannot be read. Links between elements are in range, but whether
-// they fit together is for grid recovery to check (LinkCheck::full), as with OpenMesh's
-// reader.
+// they fit together is for check_links (grid_mesh.hpp), which read_mesh runs on the result.
 OmRead read_om_chunks(const std::string& path, Mesh& out);
 
 }  // namespace nurbsub

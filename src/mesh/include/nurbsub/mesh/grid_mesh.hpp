@@ -106,6 +106,14 @@ enum class LinkCheck {
             // construction); element counts, valences and the grid itself are still checked
 };
 
+// Checks every halfedge link of a mesh OpenMesh did not build (a .om file's connectivity, read
+// as it is stored) before any circulator follows them: handles in range, no edge from a vertex
+// to itself, each halfedge's successor starting where it ends, in the same face and with it as
+// its predecessor, each face's loop and each vertex's fan of outgoing halfedges closing up
+// over all of them, vertex and face halfedges their own. Throws InputError naming the
+// halfedge, vertex or face.
+void check_links(const Mesh& mesh);
+
 GridTopology recover_grid(const Mesh& mesh, std::optional<GridOrientation> hint = std::nullopt,
                           LinkCheck links = LinkCheck::full);
 
