@@ -3,6 +3,7 @@
 #include <OpenMesh/Core/Utils/PropertyCreator.hh>
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <istream>
@@ -366,6 +367,10 @@ class OmReader {
         }
       });
     }
+    for (std::size_t k = 0; k < 3 * std::size_t(nv_); ++k)
+      if (!std::isfinite(xyz[k]))
+        fail("vertex " + std::to_string(k / 3) + " has a coordinate that is not finite (" +
+             (std::isnan(xyz[k]) ? "nan" : xyz[k] > 0 ? "inf" : "-inf") + ")");
   }
 
   // Reads n entries of `size` bytes through a buffer, handing over whole entries.
@@ -455,6 +460,10 @@ class OmReader {
     }
   }
 
+  static const char* entity_name(unsigned entity) {
+    return entity == kVertex ? "vertex" : entity == kEdge ? "edge" : "halfedge";
+  }
+
   std::size_t elements(unsigned entity) const {
     switch (entity) {
       case kVertex:
@@ -501,6 +510,12 @@ class OmReader {
       else if (h.entity == kHalfedge) data = &new_property<OpenMesh::HPropHandleT<double>>(prop);
       else data = &new_property<OpenMesh::VPropHandleT<double>>(prop);
       bytes(data->data(), block, "a property");
+      // NaN marks an absent value (an edge of an even-degree grid direction, a strip without
+      // its own ratio); an infinite one, or a weight that is not a number, is no value at all.
+      for (std::size_t k = 0; k < data->size(); ++k)
+        if (std::isinf((*data)[k]) || (prop == kWeightProperty && std::isnan((*data)[k])))
+          fail("property '" + prop + "' of " + entity_name(h.entity) + ' ' + std::to_string(k) +
+               " is not finite");
       return;
     }
     if (h.entity == kMesh)

@@ -4,6 +4,7 @@
 // reports where it inlines their push_back (here, by requesting colours).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <OpenMesh/Core/IO/MeshIO.hh>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -301,6 +302,33 @@ TEST_F(OmReader, Errors_NameTheFileAndTheCause) {
                                     "file has " + std::to_string(m.n_halfedges()) + ")");
   EXPECT_NE(error_of(good.substr(0, good.size() - 2)).find("before its end marker"),
             std::string::npos);
+}
+
+// The links as stored, checked before anything follows them (OpenMesh's circulators loop for
+// ever on some): a next link that makes two halfedges share a successor.
+TEST_F(OmReader, InconsistentLinks_AreAnInputErrorNamingTheFile) {
+  Mesh m = surface_to_mesh(random_surface(3, 3, 5, 5, true, true, false, 319));
+  const HH h = m.halfedge_handle(FH(0));
+  m.set_next_halfedge_handle(h, m.next_halfedge_handle(m.next_halfedge_handle(h)));
+  const std::string msg = error_of(openmesh_bytes(m));
+  EXPECT_EQ(msg.rfind(path_ + ": the mesh's connectivity is inconsistent", 0), 0u) << msg;
+}
+
+// Coordinates that are not finite, as the text readers refuse them; and weights.
+TEST_F(OmReader, NonFiniteCoordinatesAndWeights_AreAnInputError) {
+  Mesh m = surface_to_mesh(random_surface(3, 3, 5, 5, false, false, false, 320));
+  m.point(VH(7))[1] = std::nan("");
+  EXPECT_EQ(error_of(openmesh_bytes(m)),
+            path_ + ": vertex 7 has a coordinate that is not finite (nan)");
+  m.point(VH(7))[1] = -HUGE_VAL;
+  EXPECT_EQ(error_of(openmesh_bytes(m)),
+            path_ + ": vertex 7 has a coordinate that is not finite (-inf)");
+  Mesh q = surface_to_mesh(random_surface(3, 3, 5, 5, false, false, true, 321));
+  OpenMesh::VPropHandleT<double> w;
+  ASSERT_TRUE(q.get_property_handle(w, kWeightProperty));
+  q.property(w, VH(2)) = std::nan("");
+  EXPECT_EQ(error_of(openmesh_bytes(q)), path_ + ": property '" + std::string(kWeightProperty) +
+                                             "' of vertex 2 is not finite");
 }
 
 TEST_F(OmReader, EveryTruncationIsAnInputError) {
