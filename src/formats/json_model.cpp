@@ -38,7 +38,7 @@ class Reader : public JsonReader {
   // The JSON mesh model: points and faces through mesh_from_polygons (which names non-manifold
   // edges, inconsistent orientation, non-orientable surfaces), then the quad knot data.
   std::shared_ptr<Mesh> mesh(const json& doc) const {
-    // Unknown keys are ignored, as in the curve and surface models.
+    only_keys(doc, "", {"type", "note", "degree", "points", "faces", "intervals", "ratios", "weights"});
     const json& pts = array(require(doc, "", "points"), "points", "points [x, y, z]");
     std::vector<std::array<double, 3>> points;
     points.reserve(pts.size());
@@ -154,6 +154,8 @@ class Reader : public JsonReader {
   }
 
   Curve curve(const json& doc) const {
+    only_keys(doc, "", {"type", "note", "degree", "periodic", "knots", "intervals", "origin", "points",
+                        "weights"});
     Curve c;
     DirectionRead knots = direction(doc, "");
     c.points = points(require(doc, "", "points"), "points");
@@ -171,6 +173,7 @@ class Reader : public JsonReader {
   }
 
   Surface surface(const json& doc) const {
+    only_keys(doc, "", {"type", "note", "u", "v", "points", "weights"});
     Surface s;
     const json& u = require(doc, "", "u");
     const json& v = require(doc, "", "v");
@@ -422,12 +425,12 @@ json parse_located(const std::string& text, const std::string& source_name) {
 }  // namespace
 
 Model read_json_model(const std::string& text, const std::string& source_name) {
-  return Reader(source_name).model(parse_located(text, source_name));
+  return Reader(source_name, &text).model(parse_located(text, source_name));
 }
 
 JsonDocument read_json_document(const std::string& text, const std::string& source_name) {
   const json doc = parse_located(text, source_name);
-  const Reader r(source_name);
+  const Reader r(source_name, &text);
   JsonDocument d;
   if (doc.is_object()) {
     auto t = doc.find("type");

@@ -29,6 +29,92 @@ std::string json_what_is(const json& j) {
   return std::string("an ") + j.type_name();  // "an array", "an object"
 }
 
+int json_key_line(std::string_view text, const std::string& where, std::string_view key) {
+  struct Frame {
+    bool array;
+    std::size_t index = 0;  // arrays: the element being read
+    std::string key;        // objects: the key of the member being read
+    bool expect_key = true;
+  };
+  std::vector<Frame> frames;
+  int line = 1;
+  // The location of the innermost container, as JsonReader's locations spell it.
+  auto location = [&] {
+    std::string p;
+    for (std::size_t f = 0; f + 1 < frames.size(); ++f)
+      p = frames[f].array ? json_element(p, frames[f].index) : json_member(p, frames[f].key);
+    return p;
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '"') {
+      const std::size_t start = ++i;
+      while (i < text.size() && text[i] != '"') i += text[i] == '\\' ? 2 : 1;
+      const std::string_view s = text.substr(start, std::min(i, text.size()) - start);
+      if (!frames.empty() && !frames.back().array && frames.back().expect_key) {
+        frames.back().key = std::string(s);
+        frames.back().expect_key = false;
+        if (s == key && location() == where) return line;
+      }
+    } else if (c == '{' || c == '[') {
+      frames.push_back({c == '[', 0, {}, true});
+    } else if ((c == '}' || c == ']') && !frames.empty()) {
+      frames.pop_back();
+    } else if (c == ',' && !frames.empty()) {
+      if (frames.back().array) ++frames.back().index;
+      else frames.back().expect_key = true;
+    }
+  }
+  return 0;
+}
+
+std::string nearest_key(std::string_view key, std::initializer_list<std::string_view> known) {
+  std::string best;
+  std::size_t best_distance = std::string::npos;
+  for (std::string_view k : known) {
+    // Levenshtein distance, one row at a time.
+    std::vector<std::size_t> row(k.size() + 1);
+    for (std::size_t j = 0; j <= k.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= key.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= k.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (key[i - 1] == k[j - 1] ? 0 : 1)});
+        diagonal = up;
+      }
+    }
+    const std::size_t allowed = std::max<std::size_t>(2, std::max(key.size(), k.size()) / 3);
+    if (row[k.size()] <= allowed && row[k.size()] < best_distance) {
+      best_distance = row[k.size()];
+      best = std::string(k);
+    }
+  }
+  return best;
+}
+
+void JsonReader::only_keys(const json& obj, const std::string& where,
+                           std::initializer_list<std::string_view> known) const {
+  if (!obj.is_object()) return;
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    const std::string& key = it.key();
+    if (std::find(known.begin(), known.end(), std::string_view(key)) != known.end()) continue;
+    std::string what = "unknown key \"" + key + "\"";
+    if (const std::string near = nearest_key(key, known); !near.empty()) {
+      what += " (did you mean \"" + near + "\"?)";
+    } else {
+      what += " (known keys:";
+      for (std::string_view k : known) what += " \"" + std::string(k) + "\"";
+      what += ")";
+    }
+    const int line = text_ ? json_key_line(*text_, where, key) : 0;
+    const std::string at = line > 0 ? source_ + ":" + std::to_string(line) : source_;
+    throw InputError(where.empty() ? at + ": " + what : at + ": " + where + ": " + what);
+  }
+}
+
 void JsonReader::fail(const std::string& where, const std::string& what) const {
   throw InputError(where.empty() ? source_ + ": " + what : source_ + ": " + where + ": " + what);
 }
@@ -92,6 +178,8 @@ std::vector<double> JsonReader::intervals(const json& j, const std::string& wher
 }
 
 JsonReader::DirectionRead JsonReader::direction(const json& obj, const std::string& where) const {
+  // (A curve's direction keys are its top level, whose other keys the curve reader checks.)
+  if (!where.empty()) only_keys(obj, where, {"degree", "periodic", "knots", "intervals", "origin"});
   DirectionRead r;
   Direction& dir = r.dir;
   dir.degree = integer(require(obj, where, "degree"), json_member(where, "degree"), 1, kMaxDegree);

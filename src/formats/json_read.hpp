@@ -3,6 +3,7 @@
 // `where` is the location as a reader looks it up in the file (u.knots[7], points[3][1]). Shared
 // by the JSON model (json_model.cpp) and the grid knot comment of the mesh formats
 // (knot_codec.cpp), which read a knot direction the same way.
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -20,9 +21,20 @@ std::string json_element(const std::string& parent, std::size_t i);
 // What a value is, for "expected X, got Y" messages: "the string \"a\"", "an array", ...
 std::string json_what_is(const nlohmann::json& j);
 
+// The line (from 1) of the member `key` of the object at location `where` (as json_member and
+// json_element spell it, "" for the top level) in `text`, JSON that parses; 0 if not found.
+int json_key_line(std::string_view text, const std::string& where, std::string_view key);
+
+// The known key nearest to `key` by edit distance, if it is near enough to be a likely typo
+// (at most a third of the longer key's length, at least 2 edits allowed); empty otherwise.
+std::string nearest_key(std::string_view key, std::initializer_list<std::string_view> known);
+
 class JsonReader {
  public:
-  explicit JsonReader(std::string source) : source_(std::move(source)) {}
+  // `text`, if given, is the JSON the reader reads (it must outlive the reader): messages
+  // about unknown keys then name their line.
+  explicit JsonReader(std::string source, const std::string* text = nullptr)
+      : source_(std::move(source)), text_(text) {}
 
   // Throws InputError("<source>: <where>: <what>") ("<source>: <what>" when `where` is empty).
   [[noreturn]] void fail(const std::string& where, const std::string& what) const;
@@ -55,10 +67,17 @@ class JsonReader {
   };
   DirectionRead direction(const nlohmann::json& obj, const std::string& where) const;
 
+  // Refuses the first member of `obj` (the object at `where`) whose key is not among `known`:
+  // "<source>:<line>: <where>: unknown key "interval" (did you mean "intervals"?)", the line
+  // when the reader has the text, else the known keys listed when none is near.
+  void only_keys(const nlohmann::json& obj, const std::string& where,
+                 std::initializer_list<std::string_view> known) const;
+
   const std::string& source() const { return source_; }
 
  protected:
   std::string source_;
+  const std::string* text_ = nullptr;
 };
 
 }  // namespace nurbsub

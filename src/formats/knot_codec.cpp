@@ -131,6 +131,7 @@ struct GridComment {
 GridComment parse_grid_comment(const std::string& text) {
   const JsonReader r("knot comment");
   const json j = parse_versioned(r, text);
+  r.only_keys(j, "", {"version", "points", "corner", "u", "v", "weights"});
   GridComment c;
   read_grid_frame(r, j, c.nu, c.nv, c.corner);
   c.u = r.direction(direction_object(r, j, "u"), "u").dir;
@@ -206,10 +207,12 @@ void decode_grid_comment(Mesh& mesh, const std::string& text, LinkCheck links, G
 GridKnotHeader parse_legacy_knots(const std::string& text) {
   const JsonReader r(std::string("knot data (mesh property ") + kLegacyKnotsProperty + ")");
   const json j = parse_versioned(r, text);
+  r.only_keys(j, "", {"version", "points", "corner", "u", "v"});
   GridKnotHeader k;
   read_grid_frame(r, j, k.nu, k.nv, k.corner);
   for (const char* key : {"u", "v"}) {
     const json& d = direction_object(r, j, key);
+    r.only_keys(d, key, {"degree", "periodic", "origin", "before", "after"});
     DirectionHeader& h = key[0] == 'u' ? k.u : k.v;
     h.degree = r.integer(r.require(d, key, "degree"), json_member(key, "degree"), 1, kMaxDegree);
     h.periodic = r.boolean(r.require(d, key, "periodic"), json_member(key, "periodic"));
@@ -481,10 +484,7 @@ void decode_knot_comment(Mesh& mesh, const std::string& text, LinkCheck links, G
   auto v = j.find("version");
   if (v == j.end() || !v->is_number_integer() || v->get<long long>() != 1)
     throw InputError("quad knot comment: \"version\" is not 1 (this reader knows version 1)");
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (it.key() != "type" && it.key() != "version" && it.key() != "degree" && it.key() != "intervals" &&
-        it.key() != "ratios" && it.key() != "weights")
-      throw InputError("quad knot comment: unknown member \"" + it.key() + "\"");
+  JsonReader("quad knot comment").only_keys(j, "", {"type", "version", "degree", "intervals", "ratios", "weights"});
   remove_quad_knot_data(mesh);
   apply_quad_knots(mesh, j, "quad knot comment: ");
 }

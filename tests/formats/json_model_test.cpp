@@ -10,6 +10,7 @@
 
 #include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/kernel/errors.hpp"
+#include "formats/json_read.hpp"
 #include "test_util.hpp"
 
 namespace nurbsub {
@@ -183,11 +184,51 @@ TEST(JsonRead, IntervalsOnlyWithOrigin_Accepted) {
   EXPECT_EQ(c.knots.knots(), (std::vector<double>{-2, -1, 0, 1}));
 }
 
-TEST(JsonRead, UnknownKeys_Ignored) {
-  Model m = read_json_model(R"({"type": "curve", "name": "x", "degree": 1, "knots": [0, 0, 1, 1],
-                                 "points": [[0, 1], [1, 0]], "colour": {"r": 1}})",
-                            "u.json");
-  EXPECT_TRUE(is_curve(m));
+std::string model_error(const std::string& text) {
+  try {
+    (void)read_json_model(text, "u.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(JsonRead, UnknownKeys_RefusedWithLineAndNearestKey) {
+  // A typo would otherwise lose the weights unnoticed.
+  EXPECT_EQ(model_error("{\"type\": \"curve\", \"degree\": 1, \"knots\": [0, 0, 1, 1],\n"
+                        " \"points\": [[0, 1], [1, 0]],\n \"weigths\": [1, 2]}"),
+            "u.json:3: unknown key \"weigths\" (did you mean \"weights\"?)");
+  // In a direction object, located by its path (the same key at the top level is known).
+  EXPECT_EQ(model_error(R"({"type": "surface", "points": [[[0], [1]], [[2], [3]]],
+      "v": {"degree": 1, "knots": [0, 0, 1, 1]},
+      "u": {"degree": 1, "knot": [0, 0, 1, 1]}})"),
+            "u.json:3: u: unknown key \"knot\" (did you mean \"knots\"?)");
+  // Nothing near: the known keys are listed.
+  const std::string far = model_error(R"({"type": "curve", "degree": 1, "knots": [0, 0, 1, 1],
+      "points": [[0, 1], [1, 0]], "colour": {"r": 1}})");
+  EXPECT_EQ(far.rfind("u.json:2: unknown key \"colour\" (known keys: \"type\"", 0), 0u) << far;
+  // A "note" is a comment, read and ignored.
+  EXPECT_TRUE(is_curve(read_json_model(R"({"type": "curve", "note": "x", "degree": 1,
+      "knots": [0, 0, 1, 1], "points": [[0, 1], [1, 0]]})", "u.json")));
+}
+
+TEST(JsonRead, NearestKey_ByEditDistance) {
+  EXPECT_EQ(nearest_key("interval", {"degree", "intervals", "ratios"}), "intervals");
+  EXPECT_EQ(nearest_key("degre", {"degree", "intervals"}), "degree");
+  EXPECT_EQ(nearest_key("knost", {"knots", "points"}), "knots");  // two edits
+  EXPECT_EQ(nearest_key("colour", {"degree", "knots", "points"}), "");
+}
+
+TEST(JsonRead, KeyLine_FollowsThePath) {
+  const std::string text = R"({"a": [{"k": 1},
+ {"k": 2}],
+ "k": "[{,\"k\"}",
+ "b": {"k": 3}})";
+  EXPECT_EQ(json_key_line(text, "", "k"), 3);  // (not the "k" inside the string after it)
+  EXPECT_EQ(json_key_line(text, "a[0]", "k"), 1);
+  EXPECT_EQ(json_key_line(text, "a[1]", "k"), 2);
+  EXPECT_EQ(json_key_line(text, "b", "k"), 4);
+  EXPECT_EQ(json_key_line(text, "c", "k"), 0);
 }
 
 TEST(JsonRead, SurfaceLayout_PointsIAlongU) {

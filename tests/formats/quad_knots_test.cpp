@@ -230,7 +230,7 @@ TEST(QuadKnotFiles, CommentErrors_NameTheEntryAndTheEdge) {
   EXPECT_NE(decode_error(R"({"type":"quad","version":1,"ratios":[[0,2,1.5]]})").find("ratio 1.5 is not inside (0, 1)"),
             std::string::npos);
   EXPECT_NE(decode_error(R"({"type":"quad","version":2})").find("version"), std::string::npos);
-  EXPECT_NE(decode_error(R"({"type":"quad","version":1,"knots":[]})").find("unknown member \"knots\""), std::string::npos);
+  EXPECT_NE(decode_error(R"({"type":"quad","version":1,"knots":[]})").find("quad knot comment: unknown key \"knots\""), std::string::npos);
   // Edges (0, 2) and (4, 6) are opposite edges of the cube's face 0 4 6 2: one strip.
   const std::string both = decode_error(R"({"type":"quad","version":1,"intervals":[[0,2,1],[4,6,2]]})");
   EXPECT_NE(both.find("intervals[1]: face "), std::string::npos) << both;
@@ -278,8 +278,10 @@ TEST(JsonMeshModel, Errors_NameTheElement) {
             std::string::npos);
   EXPECT_NE(json_mesh_error(R"({"type":"mesh",)" + pts + R"(,"faces":[[0,1,2]],"intervals":[[0,3,1]]})").find("m.json: intervals[0]: edge (0, 3) is not an edge"),
             std::string::npos);
-  // Unknown keys are ignored, as in the curve and surface models.
-  EXPECT_EQ(json_mesh_error(R"({"type":"mesh",)" + pts + R"(,"faces":[[0,1,2]],"colour":1})"), "(no error)");
+  // Unknown keys are refused, naming the line and the nearest known key: a mistyped
+  // "intervals" would otherwise give uniform knots.
+  EXPECT_EQ(json_mesh_error(R"({"type":"mesh",)" + pts + "\n" + R"(,"faces":[[0,1,2]],"interval":[[0,1,2]]})"),
+            "m.json:2: unknown key \"interval\" (did you mean \"intervals\"?)");
   EXPECT_NE(json_mesh_error(R"({"type":"mesh","points":[[0,0]],"faces":[]})").find("m.json: points[0]: expected 3 coordinates"),
             std::string::npos);
 }
