@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <set>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/mesh/knot_properties.hpp"
@@ -337,6 +339,34 @@ FH find_duplicate(const Mesh& m, const std::vector<VH>& face, std::vector<int>& 
   return FH();
 }
 
+// An edge of three or more faces, named at the line of its third face. Run before any face
+// is added: of three faces on an edge two run the same way along it, and face by face the
+// second of those would look like an orientation fault.
+void check_edge_faces(const MeshText& t, const std::string& name) {
+  std::unordered_map<std::uint64_t, std::vector<Index>> faces_of;
+  std::set<std::vector<int>> seen;  // faces by their vertices: a duplicate is named face by face
+  std::vector<int> corners;
+  for (Index f = 0; f < t.face_count(); ++f) {
+    const Index b = t.face_starts[std::size_t(f)], e = t.face_starts[std::size_t(f + 1)];
+    corners.assign(t.corners.begin() + b, t.corners.begin() + e);
+    std::sort(corners.begin(), corners.end());
+    if (!seen.insert(corners).second) continue;
+    for (Index c = b; c < e; ++c) {
+      const int u = t.corners[std::size_t(c)], w = t.corners[std::size_t(c + 1 < e ? c + 1 : b)];
+      if (u == w) continue;  // (a repeated vertex, named face by face)
+      const int lo = std::min(u, w), hi = std::max(u, w);
+      std::vector<Index>& fs = faces_of[std::uint64_t(std::uint32_t(lo)) << 32 | std::uint32_t(hi)];
+      if (!fs.empty() && fs.back() == f) continue;
+      fs.push_back(f);
+      if (fs.size() == 3)
+        fail(name, t.face_lines[std::size_t(f)],
+             cat("face ", f, ": the edge between vertices ", lo, " and ", hi,
+                 " has 3 faces (non-manifold edge): faces ", fs[0], line_note(t, FH(int(fs[0]))),
+                 ", ", fs[1], line_note(t, FH(int(fs[1]))), " and ", f));
+    }
+  }
+}
+
 }  // namespace
 
 Mesh build_plain_mesh(MeshText& t, const std::string& name) {
@@ -348,6 +378,7 @@ Mesh build_plain_mesh(MeshText& t, const std::string& name) {
     return m;
   // Anything else (m is still empty) face by face, which finds the fault or accepts what
   // add_face accepts beyond (such as a vertex where two fans meet).
+  check_edge_faces(t, name);
   m.reserve(std::size_t(t.vertex_count()), std::size_t(2 * t.corners.size() / 3 + 4),
             std::size_t(t.face_count()));
   for (const Mesh::Point& p : t.points) m.add_vertex(p);

@@ -244,7 +244,18 @@ TEST_F(ParserErrors, Obj_NonManifoldEdge) {
   const std::string msg = load_error(
       "a.obj", obj_text(2, 4, {{0, 4, 5, 1}, {4, 0, 3, 7}, {0, 4, 6, 2}}));
   EXPECT_STARTS(msg, at(11));
-  EXPECT_CONTAINS(msg, "edge 0-4 already has two faces (non-manifold edge)");
+  EXPECT_CONTAINS(msg, "face 2: the edge between vertices 0 and 4 has 3 faces (non-manifold edge): "
+                       "faces 0 (line 9), 1 (line 10) and 2");
+}
+
+TEST_F(ParserErrors, Obj_NonManifoldEdge_TwoFacesTheSameWayFirst) {
+  // A fan of three faces on edge 0-4 whose first two run the same way along it (as in
+  // OpenSubdiv's catmark_fan): the edge is the fault, not their orientation.
+  const std::string msg = load_error(
+      "a.obj", obj_text(2, 4, {{0, 4, 5, 1}, {0, 4, 6, 2}, {4, 0, 3, 7}}));
+  EXPECT_STARTS(msg, at(11));
+  EXPECT_CONTAINS(msg, "the edge between vertices 0 and 4 has 3 faces (non-manifold edge)");
+  EXPECT_EQ(msg.find("orientation"), std::string::npos) << msg;
 }
 
 TEST_F(ParserErrors, Obj_OrientationsDisagree) {

@@ -478,20 +478,24 @@ TEST(MeshBuildFallback, SameDirectionTwice_OrientationsDisagree) {
 }
 
 TEST(MeshBuildFallback, SameDirectionTwice_WithTheOppositeAfterThem) {
+  // Three faces on edge 0-1: the edge is named (at its third face), not the orientation of
+  // the first two, which face by face is the first fault met.
   const MeshText t = soup(5, {{0, 1, 2}, {0, 1, 4}, {1, 0, 3}});
   expect_left_to_add_face(t,
-            "m.obj:7: face 1 runs along edge 0-1 the same way as face 0 (line 6): their "
-            "orientations disagree");
+            "m.obj:8: face 2: the edge between vertices 0 and 1 has 3 faces (non-manifold edge): "
+            "faces 0 (line 6), 1 (line 7) and 2");
 }
 
 TEST(MeshBuildFallback, SameDirectionTwice_WithTheOppositeBeforeThem) {
   const MeshText t = soup(5, {{1, 0, 3}, {0, 1, 2}, {0, 1, 4}});
-  expect_left_to_add_face(t, "m.obj:8: face 2: edge 0-1 already has two faces (non-manifold edge)");
+  expect_left_to_add_face(t, "m.obj:8: face 2: the edge between vertices 0 and 1 has 3 faces "
+                             "(non-manifold edge): faces 0 (line 6), 1 (line 7) and 2");
 }
 
 TEST(MeshBuildFallback, ThreeFacesOnAnEdge) {
   const MeshText t = soup(5, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
-  expect_left_to_add_face(t, "m.obj:8: face 2: edge 0-1 already has two faces (non-manifold edge)");
+  expect_left_to_add_face(t, "m.obj:8: face 2: the edge between vertices 0 and 1 has 3 faces "
+                             "(non-manifold edge): faces 0 (line 6), 1 (line 7) and 2");
 }
 
 TEST(MeshBuildFallback, BowTie_AddFaceAcceptsIt) {
