@@ -697,8 +697,10 @@ std::vector<char> band_strips(const PolyTopology& t, const Strips& s, int m) {
   std::vector<char> band(std::size_t(s.count), 0);
   for (Index h = 0; h < t.halfedge_count() && m > 0; ++h) {
     if (t.twin[h] >= 0 || t.face_size(t.face(h)) != 4) continue;
+    // From a boundary vertex into the mesh; at a corner (2 edges) along the boundary round it,
+    // whose strip is the one along the other side there.
     const Index b = t.to(h);
-    if (t.valence[b] != 3) continue;
+    if (t.valence[b] != 3 && t.valence[b] != 2) continue;
     Index y = t.next(h);
     for (int depth = 1; depth <= m; ++depth) {
       band[std::size_t(s.of_edge[t.edge[y]])] = 1;
@@ -835,6 +837,7 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
   // when h is split) meet those of its twin, once that has been made.
   Level L;
   PolyTopology& o = L.output;
+  L.edge_point.assign(out_of.begin() + nV, out_of.begin() + nV + nE);
   const Index nH = t.halfedge_count();
   Index quads = 0;
   for (Index f = 0; f < nF; ++f) {

@@ -43,6 +43,7 @@ struct Level {
   // add_face makes (edges in order of first use, each face from its first corner).
   PolyTopology output;
   std::vector<double> output_intervals;  // per output edge
+  std::vector<Index> edge_point;         // per input edge: its output vertex, -1 if not split
 };
 
 // Receives a level's rows, from the input's vertices to the output's: begin(n) first, then

@@ -59,6 +59,13 @@ namespace {
 // an odd number of them, so the output lives on the dual of the refined mesh.
 QuadLevel plan_dual_level(const PolyTopology& t, const EdgeKnots& knots, int d,
                           const EvRule& rule) {
+  // The dual has a face per vertex of the refined mesh, as many sides as its edges.
+  for (Index v = 0; v < t.vertex_count; ++v)
+    if (t.valence[v] == 2)
+      throw MeshElementError(MeshElementError::Element::vertex, int(v),
+                             "vertex " + std::to_string(v) + " has only 2 edges: even degree " +
+                                 std::to_string(d) + " (the dual scheme) would make a face of 2 "
+                                 "sides there; use an odd degree, or remove the vertex");
   const double h0 = knots.left.empty() ? 0.0 : knots.left[0];
   for (Index e = 0; e < t.edge_count; ++e)
     if (knots.left[e] != h0 || knots.right[e] != h0)
@@ -506,14 +513,19 @@ Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
                                                            kQuadIntervalProperty)) {
     // No knot data on a mesh with boundary: clamped ends, as the grid path's defaults.
     const std::vector<double> iv = default_edge_intervals(p.topology, p.degree);
+    check_default_clamping(p.topology, iv, p.degree);
     for (std::size_t e = 0; e < iv.size(); ++e)
       if (iv[e] == 0) p.knots.interval[e] = p.knots.left[e] = p.knots.right[e] = 0.0;
   }
   return p;
 }
 
-// Knots for the next level: midpoint (no strips needed) or the options' ratio per strip.
-EdgeKnots next_knots(const PolyTopology& t, std::vector<double> intervals, double ratio) {
+// Knots for the next level, on the output `t` of a level whose input was `in` with knots
+// `parent`: midpoint (no strips needed) or the options' ratio per strip, each strip in the
+// direction of the one it was refined from (`edge_point`: see refined_knots).
+EdgeKnots next_knots(const PolyTopology& in, const EdgeKnots& parent,
+                     const std::vector<Index>& edge_point, const PolyTopology& t,
+                     std::vector<double> intervals, double ratio) {
   if (ratio == 0.5) {
     EdgeKnots k;
     k.left.resize(intervals.size());
@@ -523,7 +535,17 @@ EdgeKnots next_knots(const PolyTopology& t, std::vector<double> intervals, doubl
     k.interval = std::move(intervals);
     return k;
   }
-  return split_intervals(t, find_strips(t), std::move(intervals), ratio);
+  return refined_knots(in, parent, edge_point, t, std::move(intervals), ratio);
+}
+
+// The point of input edge e of a refinement (refine_topology's numbering), for odd degree;
+// none for the even degree's dual.
+std::vector<Index> refined_edge_points(const PolyTopology& t, int degree) {
+  std::vector<Index> p;
+  if (degree % 2 == 0) return p;
+  p.resize(std::size_t(t.edge_count));
+  for (Index e = 0; e < t.edge_count; ++e) p[std::size_t(e)] = t.vertex_count + e;
+  return p;
 }
 
 // `levels` levels, each giving a new topology (pr.topology) and knots (pr.knots).
@@ -536,8 +558,11 @@ std::vector<P> run_levels(Prepared& pr, std::vector<P> pts, int levels, double r
     apply_level<P>(pr.topology, planned, std::span<const P>(pts), threads,
                    [&next](Index r, const P& v) { next[std::size_t(r)] = v; });
     pts = std::move(next);
+    const PolyTopology& out = planned.level.output;
+    EdgeKnots knots = next_knots(pr.topology, pr.knots, refined_edge_points(pr.topology, pr.degree), out,
+                                 output_intervals(planned, out.edge_count), ratio);
+    pr.knots = std::move(knots);
     pr.topology = std::move(planned.level.output);
-    pr.knots = next_knots(pr.topology, output_intervals(planned, pr.topology.edge_count), ratio);
   }
   return pts;
 }
@@ -594,11 +619,17 @@ Mesh subdivide_charted(Prepared& pr, std::vector<P> pts, const QuadOptions& opt)
       }
       pts = {};
       set_edge_intervals(res, cl.output_intervals);  // mesh_of keeps the edge numbering
+      if (opt.ratio != 0.5)  // the direction of every strip, for the next level
+        set_strip_directions(res, cl.output,
+                             next_knots(pr.topology, pr.knots, cl.edge_point, cl.output,
+                                        cl.output_intervals, opt.ratio),
+                             opt.ratio);
       set_degree(res, pr.degree);
       if (!weights.empty()) set_weights(res, weights);
       return res;
     }
-    pr.knots = next_knots(cl.output, std::move(cl.output_intervals), opt.ratio);
+    pr.knots = next_knots(pr.topology, pr.knots, cl.edge_point, cl.output,
+                          std::move(cl.output_intervals), opt.ratio);
     pr.topology = std::move(cl.output);
   }
 }
@@ -854,6 +885,15 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
       set_edge_intervals(res, planned.uniform_part);
     else
       set_edge_intervals(res, output_intervals(planned, Index(res.n_edges())));
+  }
+  if (odd && opt.ratio != 0.5) {
+    // The direction of every strip, for the next level (even degree has only midpoints).
+    // (Only the directions are stored: the mesh's own intervals, or 1 where it has none, do.)
+    const PolyTopology out = refine_topology(pr.topology);
+    set_strip_directions(res, out,
+                         next_knots(pr.topology, pr.knots, refined_edge_points(pr.topology, pr.degree),
+                                    out, edge_intervals(res), opt.ratio),
+                         opt.ratio);
   }
   set_degree(res, pr.degree);
   if (!weights.empty()) set_weights(res, weights);

@@ -185,8 +185,10 @@ EdgeKnots split_intervals(const PolyTopology& t, const Strips& s, std::vector<do
   EdgeKnots k;
   k.left.resize(interval.size());
   k.right.resize(interval.size());
+  k.along.resize(interval.size());
   for (Index e = 0; e < t.edge_count; ++e) {
     const Index st = s.of_edge[e];
+    k.along[e] = char(!s.flipped[e]);
     double r = ratio;
     if (!strip_ratio.empty() && !std::isnan(strip_ratio[st])) r = strip_ratio[st];
     if (!(r > 0.0 && r < 1.0))
@@ -203,6 +205,96 @@ EdgeKnots split_intervals(const PolyTopology& t, const Strips& s, std::vector<do
   }
   k.interval = std::move(interval);
   return k;
+}
+
+EdgeKnots refined_knots(const PolyTopology& t, const EdgeKnots& parent,
+                        const std::vector<Index>& edge_point, const PolyTopology& out,
+                        std::vector<double> intervals, double ratio) {
+  Strips s = find_strips(out);
+  if (!parent.along.empty() && !edge_point.empty()) {
+    const Index nV = t.vertex_count;
+    std::vector<Index> edge_of_point(std::size_t(out.vertex_count), -1);
+    for (Index e = 0; e < t.edge_count; ++e)
+      if (edge_point[std::size_t(e)] >= 0) edge_of_point[std::size_t(edge_point[std::size_t(e)])] = e;
+    std::vector<char> decided(std::size_t(s.count), 0), reverse(std::size_t(s.count), 0);
+    for (Index e2 = 0; e2 < out.edge_count; ++e2) {
+      const Index st = s.of_edge[e2];
+      if (decided[std::size_t(st)]) continue;
+      const Index h2 = out.edge_halfedge[e2], p = out.from[h2], q = out.to(h2);
+      // A piece of input edge e from its vertex p to its point q, or from its point p to q.
+      Index e = -1;
+      bool same = false;  // whether the piece runs as e's canonical halfedge does
+      if (p < nV && edge_of_point[std::size_t(q)] >= 0) {
+        e = edge_of_point[std::size_t(q)];
+        same = t.from[t.edge_halfedge[e]] == p;
+      } else if (q < nV && edge_of_point[std::size_t(p)] >= 0) {
+        e = edge_of_point[std::size_t(p)];
+        same = t.to(t.edge_halfedge[e]) == q;
+      }
+      if (e < 0) continue;
+      const bool along = same == (parent.along[std::size_t(e)] != 0);
+      decided[std::size_t(st)] = 1;
+      reverse[std::size_t(st)] = char(along == (s.flipped[e2] != 0));  // find_strips' runs against
+    }
+    for (Index e2 = 0; e2 < out.edge_count; ++e2)
+      if (reverse[std::size_t(s.of_edge[e2])]) s.flipped[e2] = char(!s.flipped[e2]);
+  }
+  return split_intervals(out, s, std::move(intervals), ratio);
+}
+
+void check_default_clamping(const PolyTopology& t, const std::vector<double>& iv, int degree) {
+  const int m = (degree - 1) / 2;
+  const std::string why = "at degree " + std::to_string(degree) + " the quad-mesh path clamps the " +
+                          (m == 1 ? std::string("strip") : std::to_string(m) + " strips") +
+                          " along each boundary (the grid path's clamped ends, the default for a "
+                          "mesh without knot data; docs/quad-meshes.md)";
+  for (Index f = 0; f < t.face_count(); ++f) {
+    const Index h0 = t.first_halfedge(f), n = t.face_size(f);
+    if (n == 4) continue;
+    for (Index k = 0; k < n; ++k)
+      if (iv[std::size_t(t.edge[h0 + k])] == 0)
+        throw MeshElementError(MeshElementError::Element::face, int(f),
+                               "face " + std::to_string(f) + " has " + std::to_string(n) +
+                                   " sides and lies next to the boundary, but " + why +
+                                   ", and a face that is not a quad must lie farther inside");
+  }
+  for (Index h = 0; h < t.halfedge_count(); ++h) {
+    if (t.twin[h] >= 0 || t.face_size(t.face(h)) != 4) continue;
+    // Straight across from boundary halfedge h: through opposite sides of quads.
+    Index x = h, quads = 1;
+    for (;;) {
+      const Index opposite = t.next(t.next(x));
+      const Index y = t.twin[opposite];
+      if (y < 0) break;
+      if (t.face_size(t.face(y)) != 4 || quads >= degree) {
+        quads = degree;  // (far enough, or not straight on: the level decides)
+        break;
+      }
+      x = y;
+      ++quads;
+    }
+    if (quads < degree)
+      throw MeshElementError(MeshElementError::Element::vertex, int(t.from[h]),
+                             "the mesh is only " + std::to_string(quads) + (quads == 1 ? " quad" : " quads") +
+                                 " across from " + edge_name(t, t.edge[h]) +
+                                 " on the boundary to the boundary again, but " + why +
+                                 ", which needs at least " + std::to_string(degree) +
+                                 " quads across");
+  }
+}
+
+void set_strip_directions(Mesh& mesh, const PolyTopology& t, const EdgeKnots& knots, double r) {
+  auto p = OpenMesh::getOrMakeProperty<HH, double>(mesh, kQuadRatioProperty);
+  p.set_persistent(true);
+  for (Index e = 0; e < t.edge_count; ++e) {
+    // The mesh's halfedge that runs as the topology's canonical one.
+    const Index c = t.edge_halfedge[e];
+    HH hc = mesh.halfedge_handle(EH(int(e)), 0);
+    if (mesh.from_vertex_handle(hc).idx() != t.from[c]) hc = mesh.opposite_halfedge_handle(hc);
+    const HH same = knots.along[std::size_t(e)] ? hc : mesh.opposite_halfedge_handle(hc);
+    p[same] = r;  // (r itself where it is read first: no 1 - (1 - r))
+    p[mesh.opposite_halfedge_handle(same)] = 1.0 - r;
+  }
 }
 
 EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double default_ratio) {
@@ -258,8 +350,9 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
     k.interval = std::move(interval);
     return k;
   }
-  const Strips s = find_strips(t);
+  Strips s = find_strips(t);
   std::vector<double> strip_ratio(std::size_t(s.count), std::nan(""));
+  std::vector<double> against(std::size_t(s.count), std::nan(""));  // the other halfedge's
   std::vector<Index> ratio_edge(std::size_t(s.count), -1);
   const std::vector<double> hr = halfedge_ratios(mesh);
   for (auto e : mesh.edges()) {
@@ -286,6 +379,7 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
     const Index st = s.of_edge[e.idx()];
     if (std::isnan(strip_ratio[st])) {
       strip_ratio[st] = along;
+      against[st] = r1;
       ratio_edge[st] = e.idx();
     } else if (std::abs(strip_ratio[st] - along) > 1e-12) {
       throw InputError(edge_name(mesh, e) + ": its ratio differs from that of " +
@@ -293,6 +387,20 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
                        " in the same strip (one new knot per strip)");
     }
   }
+  // A strip's direction, for the levels after this one (which split at `default_ratio`): the
+  // side from which its stored ratio is `default_ratio` exactly, as a refined mesh stores it
+  // (set_strip_directions), else find_strips'.
+  std::vector<char> reverse(std::size_t(s.count), 0);
+  bool any = false;
+  for (Index st = 0; st < s.count; ++st)
+    if (strip_ratio[st] != default_ratio && against[st] == default_ratio) {
+      reverse[st] = 1;
+      strip_ratio[st] = default_ratio;
+      any = true;
+    }
+  if (any)
+    for (Index e = 0; e < t.edge_count; ++e)
+      if (reverse[std::size_t(s.of_edge[e])]) s.flipped[e] = char(!s.flipped[e]);
   for (Index f = 0; f < t.face_count(); ++f) {
     if (t.face_size(f) == 4) continue;
     const Index h0 = t.first_halfedge(f);

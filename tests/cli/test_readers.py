@@ -36,3 +36,33 @@ def test_damaged_om_connectivity_ends_fast_with_an_input_error(exe, tmp_path, co
     assert "om-hang.om" in p.stderr and "connectivity" in p.stderr, p.stderr
     assert "internal error" not in p.stderr
     assert not any(tmp_path.iterdir())
+
+
+def test_even_degree_with_a_valence_2_vertex_is_refused_up_front(run, tmp_path):
+    # The cube of the catalogue's case without its knot comment: --degree 2 asks for the dual
+    # scheme, which would make a 2-sided face at vertex 5 (line 9 once the comment is gone).
+    src = tmp_path / "split-cube.obj"
+    src.write_text("".join(l for l in (INVALID / "even-degree-valence-2.obj").read_text().splitlines(True)
+                           if "nurbsub-knots" not in l))
+    p = run("subdivide", src, "-o", tmp_path / "out.obj", "--degree", 2)
+    assert p.returncode == INPUT, p.stderr
+    assert f"{src}:9: vertex 5 has only 2 edges" in p.stderr, p.stderr
+    assert "fewer than 3 sides" not in p.stderr
+    assert not (tmp_path / "out.obj").exists()
+    # Odd degree takes it.
+    run("subdivide", src, "-o", tmp_path / "out.obj", "--degree", 3, check=0)
+
+
+@pytest.mark.parametrize("name, where, words", [
+    # A lone quad beside a cube: one quad from boundary to boundary.
+    ("cube-and-quad.obj", "cube-and-quad.obj:10:", "only 1 quad across"),
+    # A hexagon on the boundary, within the strip the default clamps.
+    ("hexagon-boundary.obj", "hexagon-boundary.obj:32:", "face 10 has 6 sides and lies next to the boundary"),
+])
+def test_defaults_never_make_an_input_invalid(run, tmp_path, name, where, words):
+    # No knot data: the refusal is about the mesh, never about intervals the user did not give.
+    p = run("subdivide", INVALID / name, "-o", tmp_path / "out.obj")
+    assert p.returncode == INPUT, p.stderr
+    error = p.stderr[p.stderr.index("error:"):]
+    assert where in error and words in error, error
+    assert "interval" not in error, error

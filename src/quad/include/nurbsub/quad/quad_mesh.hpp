@@ -36,6 +36,9 @@ PolyTopology topology_from_mesh(const Mesh& mesh);
 // curve kernel splits), so near(h) and far(h) below give the two parts seen from a halfedge.
 struct EdgeKnots {
   std::vector<double> interval, left, right;
+  // Per edge: whether its canonical halfedge runs along its strip's direction (the side a
+  // ratio is measured from); empty when the knots were split at midpoints without strips.
+  std::vector<char> along;
   double near(const PolyTopology& t, Index h) const {
     return t.canonical(h) ? left[t.edge[h]] : right[t.edge[h]];
   }
@@ -50,6 +53,21 @@ struct EdgeKnots {
 EdgeKnots split_intervals(const PolyTopology& t, const Strips& s, std::vector<double> interval,
                           double ratio, const std::vector<double>& strip_ratio = {});
 
+// The knots of a level's output `out` for the next level: `intervals` (per output edge) split
+// at `ratio`, every strip of the output in the direction of the strip of the input `t` it was
+// refined from (`parent`'s `along`): a piece of input edge e, between one of its vertices
+// (output vertices below t.vertex_count are the input's) and its point `edge_point[e]` (-1:
+// not split), runs along its strip as e does. Strips without such a piece (never split), and
+// all of them when `parent` has no direction or `edge_point` is empty, take find_strips'.
+EdgeKnots refined_knots(const PolyTopology& t, const EdgeKnots& parent,
+                        const std::vector<Index>& edge_point, const PolyTopology& out,
+                        std::vector<double> intervals, double ratio);
+
+// Stores `knots`' direction on `mesh`, whose edges are those of `t` (same numbering): ratio r
+// on each halfedge that runs along its strip, 1 - r on the other, so that reading the mesh
+// back (read_edge_knots) splits every strip from the same side.
+void set_strip_directions(Mesh& mesh, const PolyTopology& t, const EdgeKnots& knots, double r);
+
 // Reads and checks the mesh's knot data: intervals finite, positive and equal along every
 // strip (the error names the face and both edges), ratios inside (0, 1), consistent along each
 // strip and 0.5 on a non-orientable one. A face that is not a quad needs all its edges to have
@@ -62,6 +80,13 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
 // and odd degree d, the (d - 1) / 2 strips running along each boundary, which get 0 (clamped
 // ends, as the grid path's defaults; docs/quad-meshes.md).
 std::vector<double> default_edge_intervals(const PolyTopology& t, int degree);
+
+// Refuses, for what the mesh is, a mesh with boundary whose default intervals (`iv`, as
+// default_edge_intervals gives them) the odd-degree path cannot take: a face that is not a quad
+// within the (d - 1) / 2 strips along the boundary (MeshElementError naming it), or a stretch
+// of fewer than d quads from the boundary straight across to the boundary again (naming the
+// vertex where it starts), which clamped ends leave without a knot span.
+void check_default_clamping(const PolyTopology& t, const std::vector<double>& iv, int degree);
 
 // The degree stored on the mesh, if any.
 std::optional<int> stored_degree(const Mesh& mesh);
