@@ -243,6 +243,9 @@ EdgeKnots refined_knots(const PolyTopology& t, const EdgeKnots& parent,
 }
 
 void check_default_clamping(const PolyTopology& t, const std::vector<double>& iv, int degree) {
+  // A vertex of more than 3 edges on the boundary is the level's to name first.
+  for (Index h = 0; h < t.halfedge_count(); ++h)
+    if (t.twin[h] < 0 && t.valence[t.from[h]] > 3) return;
   const int m = (degree - 1) / 2;
   const std::string why = "at degree " + std::to_string(degree) + " the quad-mesh path clamps the " +
                           (m == 1 ? std::string("strip") : std::to_string(m) + " strips") +

@@ -337,13 +337,17 @@ TEST(QuadRefusals, NanNegativeZeroInterval_NameTheEdge) {
   }
 }
 
-TEST(QuadRefusals, SingleQuad_BoundaryStripsNotClamped_NamesTheEdge) {
-  // One quad has no boundary vertex of valence 3, so no strip to clamp by default: at degree 3
-  // its boundary strips would need interval 0 (clamped ends), and the message names an edge.
+TEST(QuadRefusals, SingleQuad_TooNarrowForClampedEnds_NamesTheEdge) {
+  // One quad without knot data: at degree 3 clamped ends need 3 quads from boundary to
+  // boundary. The refusal is about the mesh, not about the default intervals (issue 26).
   Mesh m = mesh_from_polygons({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 1, 2, 3}});
   const std::string e = error_of([&] { subdivide_quad_mesh(m); });
-  EXPECT_TRUE(HasSubstr(e, "strips along the boundary"));
-  EXPECT_TRUE(HasSubstr(e, "edge "));
+  EXPECT_TRUE(HasSubstr(e, "only 1 quad across from edge 0 (vertices 0 - 1)")) << e;
+  EXPECT_FALSE(HasSubstr(e, "interval")) << e;
+  // Degree 1 clamps nothing.
+  QuadOptions o;
+  o.degree = 1;
+  EXPECT_NO_THROW(subdivide_quad_mesh(m, o));
 }
 
 TEST(QuadRefusals, NonManifoldEdgeAndVertex_AreNamed) {
