@@ -1,6 +1,8 @@
 """What the readers refuse before anything else runs on the input: damaged .om connectivity,
 non-finite numbers, unknown JSON keys, meshes the chosen degree cannot subdivide."""
+import json
 import pathlib
+import struct
 import subprocess
 import time
 
@@ -66,3 +68,43 @@ def test_defaults_never_make_an_input_invalid(run, tmp_path, name, where, words)
     error = p.stderr[p.stderr.index("error:"):]
     assert where in error and words in error, error
     assert "interval" not in error, error
+
+
+CUBE_PTS = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
+CUBE_FACES = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+
+
+def cube_with(bad, fmt):
+    """The cube with vertex 2's y replaced by `bad` (a float), written in `fmt`, as bytes."""
+    pts = [list(p) for p in CUBE_PTS]
+    pts[2][1] = bad
+    if fmt == "obj":
+        return ("".join(f"v {x!r} {y!r} {z!r}\n" for x, y, z in pts) +
+                "".join("f " + " ".join(str(v + 1) for v in f) + "\n" for f in CUBE_FACES)).encode()
+    if fmt == "off":
+        return ("OFF\n8 6 0\n" + "".join(f"{x!r} {y!r} {z!r}\n" for x, y, z in pts) +
+                "".join("4 " + " ".join(map(str, f)) + "\n" for f in CUBE_FACES)).encode()
+    if fmt == "json":
+        text = json.dumps({"type": "mesh", "points": pts, "faces": CUBE_FACES})
+        return text.replace("Infinity", "1e999").replace("NaN", "1e999").encode()
+    head = ("ply\nformat {}\nelement vertex 8\nproperty double x\nproperty double y\n"
+            "property double z\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n")
+    if fmt == "ply":
+        return (head.format("ascii 1.0") + "".join(f"{x!r} {y!r} {z!r}\n" for x, y, z in pts) +
+                "".join("4 " + " ".join(map(str, f)) + "\n" for f in CUBE_FACES)).encode()
+    body = b"".join(struct.pack("<3d", *map(float, p)) for p in pts)
+    body += b"".join(struct.pack("<B4i", 4, *f) for f in CUBE_FACES)
+    return head.format("binary_little_endian 1.0").encode() + body
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
+@pytest.mark.parametrize("fmt, ext, where", [
+    ("obj", "obj", ":3:"), ("off", "off", ":5:"), ("ply", "ply", ":12:"),
+    ("plyb", "ply", ": vertex 2 "), ("json", "json", ": points[2][1]:")])
+def test_every_reader_refuses_non_finite_coordinates(run, tmp_path, bad, fmt, ext, where):
+    src = tmp_path / f"cube.{ext}"
+    src.write_bytes(cube_with(bad, fmt))
+    p = run("subdivide", src, "-o", tmp_path / "out.obj")
+    assert p.returncode == INPUT, p.stderr
+    assert f"{src}{where}" in p.stderr, p.stderr
+    assert not (tmp_path / "out.obj").exists()
