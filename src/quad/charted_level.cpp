@@ -1009,6 +1009,9 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
       if (zero && open) {
         const Strips strips = find_strips(t);
         zero = !band_strips(t, strips, (d - 1) / 2)[std::size_t(strips.of_edge[std::size_t(planner->zero_edge)])];
+        if (!zero)  // a clamped strip: the boundary's, whether given or by default
+          why = "its knot windows reach the clamped strip along the boundary (at " +
+                edge_name(t, planner->zero_edge) + ")";
       }
       throw MeshElementError(irregular.element, int(irregular.index),
                              irregular.text + " is too close to " +

@@ -70,6 +70,14 @@ def test_defaults_never_make_an_input_invalid(run, tmp_path, name, where, words)
     assert "interval" not in error, error
 
 
+def test_an_ev_near_the_boundary_is_refused_for_the_boundary_not_for_default_knots(run, tmp_path):
+    p = run("subdivide", INVALID / "ev-near-boundary.obj", "-o", tmp_path / "out.obj")
+    assert p.returncode == INPUT, p.stderr
+    assert "ev-near-boundary.obj:3: extraordinary vertex 0 (valence 5) is too close to the boundary" in p.stderr
+    assert "clamped strip along the boundary" in p.stderr
+    assert "a zero interval" not in p.stderr and "has interval" not in p.stderr, p.stderr
+
+
 CUBE_PTS = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
 CUBE_FACES = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
 
