@@ -2,6 +2,7 @@
 // tori against the grid path, and on meshes with extraordinary vertices against the scheme
 // written out by hand at degree 2.
 #include "nurbsub/surface/surface.hpp"
+#include "nurbsub/mesh/grid_mesh.hpp"
 #include "quad_support.hpp"
 
 namespace nurbsub::test {
@@ -64,6 +65,41 @@ TEST(QuadEvenDegree, Degree2_IsLinearSubdivisionThenOneCentroidAverage) {
     for (auto f : out.faces()) corners += out.valence(f);
     EXPECT_EQ(two.n_vertices(), corners);
   }
+}
+
+// A vertex of 2 edges (a cube whose bottom face is split in two through its centre, vertex 8,
+// joined to two opposite corners): the dual scheme would make a face of 2 sides there, which
+// used to fail a level later as "face ... has fewer than 3 sides". Refused before any work,
+// naming the input vertex; odd degree takes the mesh.
+TEST(QuadEvenDegree, Valence2Vertex_IsRefusedNamingIt) {
+  Poly p = cube(3);
+  P3 centre{0, 0, 0};
+  for (std::size_t v = 0; v < 4; ++v)
+    for (std::size_t k = 0; k < 3; ++k) centre[k] += p.points[v][k] / 4;
+  p.points.push_back(centre);
+  std::vector<std::vector<int>> faces;
+  for (const auto& f : p.faces) {
+    if (std::all_of(f.begin(), f.end(), [](int v) { return v < 4; })) {  // the face z = 0
+      faces.push_back({f[0], f[1], f[2], 8});
+      faces.push_back({f[0], 8, f[2], f[3]});
+    } else {
+      faces.push_back(f);
+    }
+  }
+  p.faces = faces;
+  const Mesh m = to_mesh(p);
+  ASSERT_EQ(m.valence(Mesh::VertexHandle(8)), 2u);
+  for (int d : {2, 4}) {
+    try {
+      (void)subdivide_quad_mesh(m, {.levels = 2, .degree = d, .ev_rule = nullptr});
+      ADD_FAILURE() << "degree " << d << " accepted";
+    } catch (const MeshElementError& e) {
+      EXPECT_EQ(e.element, MeshElementError::Element::vertex);
+      EXPECT_EQ(e.index, 8);
+      EXPECT_NE(std::string(e.what()).find("vertex 8 has only 2 edges"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NO_THROW((void)subdivide_quad_mesh(m, {.levels = 1, .degree = 3, .ev_rule = nullptr}));
 }
 
 }  // namespace
