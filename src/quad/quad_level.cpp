@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <ranges>
 #include <span>
 #include <sstream>
 
@@ -326,6 +325,23 @@ inline void regular_sources(const PolyTopology& t, Index p, int type, unsigned u
   }
 }
 
+// The indices first, ..., last - 1 as a range of Index (what std::views::iota gives, which
+// clang 14 cannot compile with libstdc++ 12).
+struct IndexRange {
+  struct iterator {
+    Index i;
+    Index operator*() const { return i; }
+    iterator& operator++() {
+      ++i;
+      return *this;
+    }
+    bool operator==(const iterator&) const = default;
+  };
+  Index first, last;
+  iterator begin() const { return {first}; }
+  iterator end() const { return {last}; }
+};
+
 // The rows of stage s for `points` (increasing), each handed to sink(row, value). A compact
 // level (PlannedLevel) takes listed points from the table rows and the others from their type's
 // regular row; the sums run in the order the table rows would list them, so the result is the
@@ -339,7 +355,7 @@ void run_stage(const PolyTopology& t, const PlannedLevel& pl, std::size_t s, con
     for (Index r : points) sink(r, combine_row<P, Ops>(st, r, input));
     return;
   }
-  if (std::ranges::empty(points)) return;
+  if (points.begin() == points.end()) return;
   const Index nV = t.vertex_count, nE = t.edge_count;
   struct TypeRow {
     RegularRow rr;
@@ -355,7 +371,7 @@ void run_stage(const PolyTopology& t, const PlannedLevel& pl, std::size_t s, con
     tr.used = tr.rr.used();
   }
   std::size_t i = std::size_t(std::lower_bound(pl.listed.begin(), pl.listed.end(),
-                                               Index(*std::ranges::begin(points))) -
+                                               Index(*points.begin())) -
                               pl.listed.begin());
   for (Index p : points) {
     while (i < pl.listed.size() && pl.listed[i] < p) ++i;
@@ -460,7 +476,7 @@ void apply_level(const PolyTopology& t, const PlannedLevel& pl, std::span<const 
       if (tiled)
         run(std::span<const TopoIndex>(need[s]).subspan(std::size_t(begin), std::size_t(end - begin)));
       else
-        run(std::views::iota(begin, end));
+        run(IndexRange{begin, end});
     };
     parallel_for(threads, rows, part);
     in = out;

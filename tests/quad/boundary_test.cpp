@@ -576,8 +576,8 @@ TEST(QuadBoundary, ReachOfTheStencils_AsDocumented) {
     o.degree = d;
     o.ev_rule = unmodified_rule();
     // Ring 0 is the boundary, the cap ring (with the extraordinary vertices) is rings - 1.
-    EXPECT_EQ(error_of([&] { subdivide_quad_mesh(to_mesh(cup(5, edges + 1, 2)), o); }), "(no error)");
-    const std::string e = error_of([&] { subdivide_quad_mesh(to_mesh(cup(5, edges, 2)), o); });
+    EXPECT_EQ(error_of([&o, n = edges + 1] { subdivide_quad_mesh(to_mesh(cup(5, n, 2)), o); }), "(no error)");
+    const std::string e = error_of([&o, n = edges] { subdivide_quad_mesh(to_mesh(cup(5, n, 2)), o); });
     EXPECT_TRUE(Has(e, "extraordinary vertex "));
     EXPECT_TRUE(Has(e, "too close to the boundary"));
   }
