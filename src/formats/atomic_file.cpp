@@ -319,6 +319,14 @@ void remove_temporaries_on_signals() {
   }
 }
 
+pid_t fork_without_temporaries() {
+  SignalsHeld held;  // (restored in both processes)
+  const pid_t child = ::fork();
+  if (child == 0)
+    for (auto& slot : live_temporaries) slot.store(nullptr);
+  return child;
+}
+
 void check_output_path(const std::string& path) {
   if (path != "-") (void)resolve_output(path);
 }

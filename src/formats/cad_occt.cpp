@@ -913,7 +913,7 @@ std::vector<Found> scan_iges(const std::string& path) {
 // any signal that stops it (not by a handler of ours, a sanitizer's or a fuzzer's).
 void probe_in_child(const std::string& path, CadFormat format) {
   std::fflush(nullptr);
-  const pid_t child = fork();
+  const pid_t child = fork_without_temporaries();  // its handlers leave our files alone
   if (child == 0) {
     if (std::FILE* null = std::fopen("/dev/null", "w")) {
       dup2(fileno(null), STDOUT_FILENO);

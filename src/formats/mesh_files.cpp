@@ -81,7 +81,7 @@ void read_older_om(const std::string& path, Mesh& m) {
     ~Remove() { std::remove(p.c_str()); }
   } remove_copy{copy};
   std::fflush(nullptr);
-  const pid_t child = fork();
+  const pid_t child = fork_without_temporaries();  // its handlers leave our files alone
   if (child == 0) {
     // Its complaints and its exit status stay its own; it dies by the default action of any
     // signal that stops it (not by a handler of ours, a sanitizer's or a fuzzer's).

@@ -6,10 +6,14 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 #include <thread>
@@ -237,6 +241,39 @@ TEST_F(AtomicFile, TemporaryCopy_HoldsTheBytesUntilDestroyed) {
     EXPECT_EQ(read_file(name), std::string("OM\0bytes", 8));
   }
   EXPECT_FALSE(fs::exists(name));
+}
+
+// A probe child (fork_without_temporaries) inherits the handlers of remove_temporaries_on_signals
+// but not the parent's temporaries: a signal that ends the child leaves the parent's files, and
+// the child dies by that signal. The same signal in the parent then removes them (the handlers
+// were armed all along).
+TEST_F(AtomicFile, ProbeChildEndedByASignal_LeavesTheParentsTemporaries) {
+  EXPECT_EXIT(
+      {
+        ::setenv("TMPDIR", dir_.c_str(), 1);
+        remove_temporaries_on_signals();
+        const TemporaryCopy copy("bytes", ".om");
+        const pid_t child = fork_without_temporaries();
+        if (child == 0) {
+          std::raise(SIGTERM);
+          _exit(0);
+        }
+        int status = 0;
+        while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+        }
+        if (!WIFSIGNALED(status) || WTERMSIG(status) != SIGTERM) {
+          std::fprintf(stderr, "the child did not die by SIGTERM\n");
+          _exit(1);
+        }
+        if (!fs::exists(copy.path())) {
+          std::fprintf(stderr, "the child's handler removed the parent's temporary\n");
+          _exit(1);
+        }
+        std::raise(SIGTERM);
+        _exit(0);
+      },
+      ::testing::KilledBySignal(SIGTERM), "");
+  EXPECT_TRUE(entries().empty()) << "the parent's own handler removed its temporary";
 }
 
 TEST_F(AtomicFile, ThrowingCallback_TargetUntouchedAndNoTemporary) {

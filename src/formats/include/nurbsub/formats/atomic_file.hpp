@@ -11,6 +11,8 @@
 // never replaced; a failed write there is reported and nothing else is touched (a FIFO whose
 // reader goes away is a write error, not a SIGPIPE). Directories, block devices and sockets are
 // refused with IoError.
+#include <sys/types.h>
+
 #include <cstdio>
 #include <cstddef>
 #include <functional>
@@ -68,6 +70,13 @@ void write_output(const std::string& path, const std::function<void(std::FILE*)>
 // library does not install signal handlers on its own. The target of an interrupted write is
 // untouched.
 void remove_temporaries_on_signals();
+
+// fork() for a child that runs code of its own and ends with _exit (the probes that run a
+// crash-prone reader apart: old .om files, STEP and IGES): the child starts with no temporaries
+// registered, so that the handlers of remove_temporaries_on_signals it inherits remove none of
+// this process's files when a signal ends it. Signals wait while the child forgets them, so none
+// arrives in between. Returns what fork() returns.
+pid_t fork_without_temporaries();
 
 // A whole file's bytes, the one whole-file reader. A regular file is mapped read-only instead of
 // copied: a large mesh file then costs no second copy and no fresh memory (which the kernel
