@@ -417,9 +417,10 @@ std::string_view FileBytes::text() const {
   return map_ ? std::string_view(static_cast<const char*>(map_), size_) : std::string_view(data_);
 }
 
-TemporaryCopy::TemporaryCopy(std::string_view bytes, const std::string& suffix) {
+TemporaryCopy::TemporaryCopy(std::string_view bytes, const std::string& suffix, const std::string& of) {
   const char* dir = std::getenv("TMPDIR");
-  path_ = std::string(dir && *dir ? dir : "/tmp") + "/nurbsub-stdin-" + std::string(6, 'X') + suffix;
+  path_ = std::string(dir && *dir ? dir : "/tmp") + (of == "<stdin>" ? "/nurbsub-stdin-" : "/nurbsub-copy-") +
+          std::string(6, 'X') + suffix;
   int fd = -1, err = 0;
   {
     SignalsHeld held;
@@ -427,7 +428,7 @@ TemporaryCopy::TemporaryCopy(std::string_view bytes, const std::string& suffix) 
     err = errno;
     if (fd >= 0) slot_ = register_temporary(path_.c_str());
   }
-  if (fd < 0) throw IoError("cannot make a temporary copy of <stdin> in " + directory_of(path_) + ": " + std::strerror(err));
+  if (fd < 0) throw IoError("cannot make a temporary copy of " + of + " in " + directory_of(path_) + ": " + std::strerror(err));
   while (!bytes.empty()) {
     const ssize_t n = ::write(fd, bytes.data(), bytes.size());
     if (n < 0 && errno == EINTR) continue;
@@ -436,7 +437,7 @@ TemporaryCopy::TemporaryCopy(std::string_view bytes, const std::string& suffix) 
       ::close(fd);
       ::unlink(path_.c_str());
       unregister_temporary(slot_);
-      throw IoError("cannot make a temporary copy of <stdin> in " + directory_of(path_) + ": " + std::strerror(err));
+      throw IoError("cannot make a temporary copy of " + of + " in " + directory_of(path_) + ": " + std::strerror(err));
     }
     bytes.remove_prefix(std::size_t(n));
   }

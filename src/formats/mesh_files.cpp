@@ -71,15 +71,9 @@ MeshText parse_file(const std::string& path, MeshFormat format) {
 // process and a damaged file becomes an input error. (Properties OpenMesh creates for other
 // names are not persistent, and so are not carried over.)
 void read_older_om(const std::string& path, Mesh& m) {
-  // mkstemp's template: the name ends in six characters it replaces.
-  std::string copy =
-      (std::filesystem::temp_directory_path() / ("nurbsub-om-" + std::string(6, 'X'))).string();
-  const int fd = mkstemp(copy.data());
-  if (fd < 0) throw IoError("cannot make a temporary file to read '" + path + "': " + system_reason());
-  struct Remove {
-    const std::string& p;
-    ~Remove() { std::remove(p.c_str()); }
-  } remove_copy{copy};
+  // Empty until the child writes it; one of the temporaries a signal removes.
+  const TemporaryCopy copy_file({}, ".om", "'" + path + "'");
+  const std::string& copy = copy_file.path();
   std::fflush(nullptr);
   const pid_t child = fork_without_temporaries();  // its handlers leave our files alone
   if (child == 0) {
@@ -92,7 +86,7 @@ void read_older_om(const std::string& path, Mesh& m) {
     if (!OpenMesh::IO::read_mesh(older, path, opt)) _exit(1);
     make_knot_data_persistent(older);
     make_other_knot_data_persistent(older);
-    std::FILE* f = fdopen(fd, "wb");
+    std::FILE* f = std::fopen(copy.c_str(), "wb");
     try {
       if (!f) _exit(2);
       write_om_chunks(f, older);
@@ -101,7 +95,6 @@ void read_older_om(const std::string& path, Mesh& m) {
     }
     _exit(std::fclose(f) == 0 ? 0 : 2);
   }
-  close(fd);
   if (child < 0) throw IoError("cannot start a process to read '" + path + "': " + system_reason());
   int status = 0;
   while (waitpid(child, &status, 0) < 0 && errno == EINTR) {

@@ -5,6 +5,10 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <cstring>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -12,6 +16,7 @@
 #include <random>
 #include <sstream>
 
+#include "nurbsub/formats/atomic_file.hpp"
 #include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
 #include "../mesh/support.hpp"
@@ -280,6 +285,33 @@ TEST_F(OmReader, OlderVersionsGoToOpenMesh) {
   bytes[3] = char((2 << 5) | 1);
   write_text(path_, bytes);
   EXPECT_TRUE(same_mesh(read_mesh(path_), plain));
+}
+
+// The copy an older file is converted into (in the temporary directory) is one of the
+// temporaries a signal removes: here SIGTERM arrives while the reader waits for its child (the
+// child's exit raises it), and nothing of the copy is left.
+extern "C" void terminate_on_child_exit(int) { std::raise(SIGTERM); }
+
+TEST_F(OmReader, OlderVersionCopy_RemovedByASignal) {
+  Mesh plain = surface_to_mesh(random_surface(3, 3, 5, 5, false, false, false, 322));
+  remove_knot_data(plain);
+  std::string bytes = openmesh_bytes(plain);
+  bytes[3] = char((2 << 5) | 1);  // version 2.1: read by OpenMesh's reader in a child
+  write_text(path_, bytes);
+  const TempDir tmp;
+  EXPECT_EXIT(
+      {
+        ::setenv("TMPDIR", tmp.path().c_str(), 1);
+        remove_temporaries_on_signals();
+        std::signal(SIGCHLD, terminate_on_child_exit);
+        (void)read_mesh(path_);
+        std::fprintf(stderr, "read_mesh returned\n");
+        _exit(0);
+      },
+      ::testing::KilledBySignal(SIGTERM), "");
+  std::vector<std::string> left;
+  for (const auto& e : std::filesystem::directory_iterator(tmp.path())) left.push_back(e.path().filename());
+  EXPECT_TRUE(left.empty()) << left.front();
 }
 
 TEST_F(OmReader, Errors_NameTheFileAndTheCause) {

@@ -100,12 +100,13 @@ class FileBytes {
 };
 
 // A copy of some bytes in a new file of the temporary directory, for readers that read by name
-// (OCCT's, the .om reader) given standard input. Removed on destruction, and by the handlers of
-// remove_temporaries_on_signals. Its name ends in `suffix` (an extension). Throws IoError if it
-// cannot be made.
+// (OCCT's, the .om reader) given standard input, and for the .om version 2.2 copy of an older
+// file. Removed on destruction, and by the handlers of remove_temporaries_on_signals. Its name
+// ends in `suffix` (an extension); `of` names what it copies in the message of the IoError
+// thrown if it cannot be made.
 class TemporaryCopy {
  public:
-  TemporaryCopy(std::string_view bytes, const std::string& suffix);
+  TemporaryCopy(std::string_view bytes, const std::string& suffix, const std::string& of = "<stdin>");
   ~TemporaryCopy();
   TemporaryCopy(const TemporaryCopy&) = delete;
   TemporaryCopy& operator=(const TemporaryCopy&) = delete;
