@@ -301,18 +301,18 @@ void set_strip_directions(Mesh& mesh, const PolyTopology& t, const EdgeKnots& kn
   }
 }
 
-EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double default_ratio) {
-  std::vector<double> interval = edge_intervals(mesh);
-  // Without stored intervals every edge has 1: nothing to check.
-  const bool stored = OpenMesh::hasProperty<EH, double>(const_cast<Mesh&>(mesh), kQuadIntervalProperty);
-  if (stored)
-    for (auto e : mesh.edges()) {
-      const double h = interval[e.idx()];
-      if (!std::isfinite(h))
-        throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is not finite");
-      if (h < 0) throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is negative");
-    }
-  for (Index f = 0; f < t.face_count() && stored; ++f) {
+namespace {
+
+// The stored intervals of read_edge_knots: finite, non-negative, equal on the opposite sides of
+// every quad, and all equal around a face that is not a quad.
+void check_stored_intervals(const Mesh& mesh, const PolyTopology& t, const std::vector<double>& interval) {
+  for (auto e : mesh.edges()) {
+    const double h = interval[e.idx()];
+    if (!std::isfinite(h))
+      throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is not finite");
+    if (h < 0) throw InputError(edge_name(mesh, e) + ": interval " + num(h) + " is negative");
+  }
+  for (Index f = 0; f < t.face_count(); ++f) {
     const Index h0 = t.first_halfedge(f), n = t.face_size(f);
     if (n == 4) {
       for (Index k = 0; k < 2; ++k) {
@@ -336,6 +336,15 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
                                  "): a face that is not a quad needs uniform knots");
     }
   }
+}
+
+}  // namespace
+
+EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double default_ratio) {
+  std::vector<double> interval = edge_intervals(mesh);
+  // Without stored intervals every edge has 1: nothing to check.
+  const bool stored = OpenMesh::hasProperty<EH, double>(const_cast<Mesh&>(mesh), kQuadIntervalProperty);
+  if (stored) check_stored_intervals(mesh, t, interval);
   const bool has_ratios = OpenMesh::hasProperty<HH, double>(const_cast<Mesh&>(mesh), kQuadRatioProperty);
   if (!has_ratios && default_ratio == 0.5) {
     // Midpoints everywhere: no strips needed (0.5 h is exact, so both parts are equal).
