@@ -11,6 +11,8 @@
 // never replaced; a failed write there is reported and nothing else is touched (a FIFO whose
 // reader goes away is a write error, not a SIGPIPE). Directories, block devices and sockets are
 // refused with IoError.
+#include <sys/types.h>
+
 #include <cstdio>
 #include <cstddef>
 #include <functional>
@@ -69,6 +71,13 @@ void write_output(const std::string& path, const std::function<void(std::FILE*)>
 // untouched.
 void remove_temporaries_on_signals();
 
+// fork() for a child that runs code of its own and ends with _exit (the probes that run a
+// crash-prone reader apart: old .om files, STEP and IGES): the child starts with no temporaries
+// registered, so that the handlers of remove_temporaries_on_signals it inherits remove none of
+// this process's files when a signal ends it. Signals wait while the child forgets them, so none
+// arrives in between. Returns what fork() returns.
+pid_t fork_without_temporaries();
+
 // A whole file's bytes, the one whole-file reader. A regular file is mapped read-only instead of
 // copied: a large mesh file then costs no second copy and no fresh memory (which the kernel
 // would have to zero): its pages are those of the page cache. Anything else (an empty file, a
@@ -91,12 +100,13 @@ class FileBytes {
 };
 
 // A copy of some bytes in a new file of the temporary directory, for readers that read by name
-// (OCCT's, the .om reader) given standard input. Removed on destruction, and by the handlers of
-// remove_temporaries_on_signals. Its name ends in `suffix` (an extension). Throws IoError if it
-// cannot be made.
+// (OCCT's, the .om reader) given standard input, and for the .om version 2.2 copy of an older
+// file. Removed on destruction, and by the handlers of remove_temporaries_on_signals. Its name
+// ends in `suffix` (an extension); `of` names what it copies in the message of the IoError
+// thrown if it cannot be made.
 class TemporaryCopy {
  public:
-  TemporaryCopy(std::string_view bytes, const std::string& suffix);
+  TemporaryCopy(std::string_view bytes, const std::string& suffix, const std::string& of = "<stdin>");
   ~TemporaryCopy();
   TemporaryCopy(const TemporaryCopy&) = delete;
   TemporaryCopy& operator=(const TemporaryCopy&) = delete;
