@@ -244,6 +244,46 @@ void print_mesh_topology(const Mesh& m) {
 }
 
 // The knot data of a mesh for the quad-mesh path: degree, rule, strips and their intervals.
+
+// The strips of a quad mesh that carry a new-knot ratio of their own (stored on a halfedge: the
+// mesh's knot data, or the --ratio of the run that wrote the file, kept with its direction).
+long strips_with_own_ratio(const Mesh& mesh, const Strips& s) {
+  const std::vector<double> hr = halfedge_ratios(mesh);
+  if (hr.empty()) return 0;
+  std::vector<char> seen(std::size_t(s.count), 0);
+  long with = 0;
+  for (auto e : mesh.edges()) {
+    const Index k = s.of_edge[std::size_t(e.idx())];
+    if (seen[std::size_t(k)]) continue;
+    if (!std::isnan(hr[std::size_t(2 * e.idx())]) || !std::isnan(hr[std::size_t(2 * e.idx() + 1)])) {
+      seen[std::size_t(k)] = 1;
+      ++with;
+    }
+  }
+  return with;
+}
+
+// Strips with a ratio of their own keep it: a file's knot data win over the command line, as
+// its degree does. Said, so that a --ratio that some strips do not take is not silent.
+void note_own_ratios(const Document& doc, double ratio) {
+  const Mesh& mesh = doc.mesh();
+  if (halfedge_ratios(mesh).empty()) return;
+  PolyTopology t;
+  try {
+    t = topology_from_mesh(mesh);
+  } catch (const InputError&) {
+    return;  // the job names the defect
+  }
+  const Strips s = find_strips(t);
+  const long with = strips_with_own_ratio(mesh, s);
+  if (with == 0) return;
+  note(doc.source + ": " + std::to_string(with) + " of " + std::to_string(s.count) +
+       " strips carry a new-knot ratio of their own (knot data, or the --ratio of the run that wrote "
+       "the file) and keep it; " +
+       (with == long(s.count) ? std::string("--ratio does not apply to them")
+                              : "the other strips split at " + shortest(ratio)));
+}
+
 void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
   const Mesh& mesh = doc.mesh();
   const bool own = knot_kind(mesh) == KnotKind::quad;
@@ -278,21 +318,9 @@ void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
     first = false;
   }
   std::printf("\n");
-  const std::vector<double> hr = halfedge_ratios(mesh);
-  if (!hr.empty()) {
-    std::vector<char> seen(std::size_t(s.count), 0);
-    long with = 0;
-    for (auto e : mesh.edges()) {
-      const Index k = s.of_edge[std::size_t(e.idx())];
-      if (seen[std::size_t(k)]) continue;
-      if (!std::isnan(hr[std::size_t(2 * e.idx())]) || !std::isnan(hr[std::size_t(2 * e.idx() + 1)])) {
-        seen[std::size_t(k)] = 1;
-        ++with;
-      }
-    }
+  if (const long with = strips_with_own_ratio(mesh, s); with > 0)
     std::printf("ratios: %ld strip%s with a new knot of its own, the others at the midpoint\n", with,
                 with == 1 ? "" : "s");
-  }
   std::printf("weights: %s\n", vertex_weights(mesh).empty() ? "none (polynomial)" : "per vertex (rational)");
   try {
     (void)read_edge_knots(mesh, t);
@@ -351,6 +379,7 @@ int run_subdivide(const SubdivideArgs& a) {
   if (quad_path && !is_mesh_format(out_format) && out_format != Format::json)
     refuse_non_grid(doc, std::string(to_string(out_format)) + " output");
   job.defaults = mesh_defaults(doc, a.degree, true, quad_path ? MeshPath::quad : MeshPath::grid);
+  if (quad_path) note_own_ratios(doc, a.level.ratio);
   job.validate = a.validate;
   job.check_self_intersections = a.check_self_intersections;
   job.max_points = a.max_points;

@@ -107,3 +107,19 @@ def test_one_level_at_a_time_through_a_file_equals_levels_at_once(run, tmp_path,
     run("convert", src, last, check=0)
     g = subdivide(run, grid, tmp_path / "g.json", 3, 0.3)
     compare_with_grid(g, json.loads(last.read_text()))
+
+
+def test_a_file_that_carries_its_ratios_keeps_them_and_says_so(run, tmp_path):
+    """An output written with --ratio carries each strip's ratio with its direction, as knot data;
+    knot data win over the command line (as the degree does), so a later run keeps them, and the
+    note says that --ratio does not apply to those strips instead of ignoring it silently."""
+    grid, mesh = torus_inputs(tmp_path, seed=5)
+    first = tmp_path / "first.json"
+    p = run("subdivide", mesh, "-o", first, "--ratio", 0.3, check=0)
+    assert "ratio of their own" not in p.stderr  # the input carries none
+    again = tmp_path / "again.json"
+    p = run("subdivide", first, "-o", again, "--ratio", 0.7, check=0)
+    assert f"{first}: {NU + NV} of {NU + NV} strips carry a new-knot ratio of their own" in p.stderr
+    assert "--ratio does not apply to them" in p.stderr
+    # The strips kept 0.3: two levels of the grid at 0.3, not 0.3 then 0.7.
+    compare_with_grid(subdivide(run, grid, tmp_path / "g.json", 2, 0.3), json.loads(again.read_text()))
