@@ -401,16 +401,23 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
     }
   }
   // A strip's direction, for the levels after this one (which split at `default_ratio`): the
-  // side from which its stored ratio is `default_ratio` exactly, as a refined mesh stores it
-  // (set_strip_directions), else find_strips'.
+  // side whose stored ratio r was written as given, its twin holding 1 - r (set_strip_ratio,
+  // set_strip_directions); where 1 - (1 - r) == r leaves both sides possible, the side whose
+  // ratio is `default_ratio`; else find_strips'.
   std::vector<char> reverse(std::size_t(s.count), 0);
   bool any = false;
-  for (Index st = 0; st < s.count; ++st)
-    if (strip_ratio[st] != default_ratio && against[st] == default_ratio) {
+  for (Index st = 0; st < s.count; ++st) {
+    const double along = strip_ratio[st], back = against[st];
+    if (std::isnan(along) || std::isnan(back)) continue;
+    const bool along_given = back == 1.0 - along, back_given = along == 1.0 - back;
+    const bool flip = along_given != back_given ? back_given
+                                                : along != default_ratio && back == default_ratio;
+    if (flip) {
       reverse[st] = 1;
-      strip_ratio[st] = default_ratio;
+      strip_ratio[st] = back;
       any = true;
     }
+  }
   if (any)
     for (Index e = 0; e < t.edge_count; ++e)
       if (reverse[std::size_t(s.of_edge[e])]) s.flipped[e] = char(!s.flipped[e]);

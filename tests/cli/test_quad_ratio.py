@@ -119,7 +119,8 @@ def test_a_file_that_carries_its_ratios_keeps_them_and_says_so(run, tmp_path):
     assert "ratio of their own" not in p.stderr  # the input carries none
     again = tmp_path / "again.json"
     p = run("subdivide", first, "-o", again, "--ratio", 0.7, check=0)
-    assert f"{first}: {NU + NV} of {NU + NV} strips carry a new-knot ratio of their own" in p.stderr
+    strips = 2 * (NU + NV)  # one level splits each strip in two
+    assert f"{first}: {strips} of {strips} strips carry a new-knot ratio of their own" in p.stderr
     assert "--ratio does not apply to them" in p.stderr
     # The strips kept 0.3: two levels of the grid at 0.3, not 0.3 then 0.7.
     compare_with_grid(subdivide(run, grid, tmp_path / "g.json", 2, 0.3), json.loads(again.read_text()))
