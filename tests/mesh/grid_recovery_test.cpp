@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "nurbsub/mesh/grid_mesh.hpp"
+#include "nurbsub/mesh/mesh_build.hpp"
 #include "support.hpp"
 
 namespace nurbsub::test {
@@ -304,8 +305,13 @@ TEST(CheckLinks, EveryKindOfBrokenLink_IsNamed) {
     return input_error([&] { check_links(m); });
   };
   const HH h = good.halfedge_handle(FH(0));
-  // A next link out of range, and one to a halfedge that is another's next.
-  EXPECT_CONTAINS(broken([&](Mesh& m) { m.set_next_halfedge_handle(h, HH(5000)); }),
+  ASSERT_TRUE(halfedge_links_match_openmesh());
+  // A next link out of range (written alone: OpenMesh's setter would also write the prev link
+  // of the halfedge it names, out of bounds), and one to a halfedge that is another's next.
+  EXPECT_CONTAINS(broken([&](Mesh& m) {
+                    set_halfedge_links(m, h, {m.face_handle(h).idx(), m.to_vertex_handle(h).idx(), 5000,
+                                              m.prev_halfedge_handle(h).idx()});
+                  }),
                   "links to an element that does not exist");
   EXPECT_CONTAINS(broken([&](Mesh& m) {
                     m.set_next_halfedge_handle(h, m.next_halfedge_handle(m.next_halfedge_handle(h)));
