@@ -243,12 +243,10 @@ void print_mesh_topology(const Mesh& m) {
   std::printf("\n");
 }
 
-// The knot data of a mesh for the quad-mesh path: degree, rule, strips and their intervals.
-
 // The strips of a quad mesh that carry a new-knot ratio of their own (stored on a halfedge: the
 // mesh's knot data, or the --ratio of the run that wrote the file, kept with its direction).
-long strips_with_own_ratio(const Mesh& mesh, const Strips& s) {
-  const std::vector<double> hr = halfedge_ratios(mesh);
+// `hr`: its halfedge_ratios.
+long strips_with_own_ratio(const Mesh& mesh, const Strips& s, const std::vector<double>& hr) {
   if (hr.empty()) return 0;
   std::vector<char> seen(std::size_t(s.count), 0);
   long with = 0;
@@ -267,7 +265,8 @@ long strips_with_own_ratio(const Mesh& mesh, const Strips& s) {
 // its degree does. Said, so that a --ratio that some strips do not take is not silent.
 void note_own_ratios(const Document& doc, double ratio) {
   const Mesh& mesh = doc.mesh();
-  if (halfedge_ratios(mesh).empty()) return;
+  const std::vector<double> hr = halfedge_ratios(mesh);
+  if (hr.empty()) return;
   PolyTopology t;
   try {
     t = topology_from_mesh(mesh);
@@ -275,7 +274,7 @@ void note_own_ratios(const Document& doc, double ratio) {
     return;  // the job names the defect
   }
   const Strips s = find_strips(t);
-  const long with = strips_with_own_ratio(mesh, s);
+  const long with = strips_with_own_ratio(mesh, s, hr);
   if (with == 0) return;
   note(doc.source + ": " + std::to_string(with) + " of " + std::to_string(s.count) +
        " strips carry a new-knot ratio of their own (knot data, or the --ratio of the run that wrote "
@@ -284,6 +283,7 @@ void note_own_ratios(const Document& doc, double ratio) {
                               : "the other strips split at " + shortest(ratio)));
 }
 
+// The knot data of a mesh for the quad-mesh path: degree, rule, strips and their intervals.
 void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
   const Mesh& mesh = doc.mesh();
   const bool own = knot_kind(mesh) == KnotKind::quad;
@@ -318,7 +318,7 @@ void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
     first = false;
   }
   std::printf("\n");
-  if (const long with = strips_with_own_ratio(mesh, s); with > 0)
+  if (const long with = strips_with_own_ratio(mesh, s, halfedge_ratios(mesh)); with > 0)
     std::printf("ratios: %ld strip%s with a new knot of its own, the others at the midpoint\n", with,
                 with == 1 ? "" : "s");
   std::printf("weights: %s\n", vertex_weights(mesh).empty() ? "none (polynomial)" : "per vertex (rational)");
