@@ -12,6 +12,7 @@
 
 #include "nurbsub/kernel/errors.hpp"
 #include "nurbsub/kernel/memory.hpp"
+#include "nurbsub/mesh/knot_properties.hpp"
 #include "nurbsub/mesh/grid_mesh.hpp"
 
 namespace nurbsub {
@@ -434,6 +435,15 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
     }
   }
   return split_intervals(t, s, std::move(interval), default_ratio, strip_ratio);
+}
+
+BoundaryRule boundary_rule_of(const Mesh& mesh, std::optional<BoundaryRule> requested, int degree) {
+  if (requested) return *requested;
+  if (const std::optional<BoundaryRule> stored = read_sharp_features(mesh).boundary) return *stored;
+  auto& m = const_cast<Mesh&>(mesh);
+  const bool knot_data = has_knot_data(mesh) || stored_degree(mesh) ||
+                         OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(m, kQuadIntervalProperty);
+  return knot_data || degree != 3 ? BoundaryRule::clamped : BoundaryRule::edge_only;
 }
 
 std::optional<int> stored_degree(const Mesh& mesh) {

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "nurbsub/mesh/grid_mesh.hpp"
+#include "nurbsub/mesh/sharp_features.hpp"
 #include "nurbsub/surface/surface.hpp"
 
 namespace nurbsub {
@@ -62,8 +63,12 @@ struct GridKnotHeader {
 };
 
 // Used for meshes without knot data: uniform intervals, these degrees, clamped open sides.
+// `boundary`: the boundary rule asked for (nullopt: the mesh's own, else boundary_rule_of's
+// default); the grid path takes clamped only, so a mesh asked or defaulting to another rule
+// takes the quad-mesh path.
 struct MeshDefaults {
   int degree_u = 3, degree_v = 3;
+  std::optional<BoundaryRule> boundary;
 };
 
 // A fresh mesh: vertex i * nv + j is control point (i, j) (no duplicate seam vertices in

@@ -7,9 +7,11 @@
 // type with apply_stages.
 #include <Eigen/SparseCore>
 #include <memory>
+#include <optional>
 
 #include "nurbsub/kernel/stage.hpp"
 #include "nurbsub/mesh/mesh_types.hpp"
+#include "nurbsub/mesh/sharp_features.hpp"
 #include "nurbsub/quad/ev_rule.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "nurbsub/quad/topology.hpp"
@@ -22,6 +24,11 @@ struct QuadOptions {
   std::shared_ptr<const EvRule> ev_rule;  // null: default_ev_rule(degree)
   double ratio = 0.5;                     // new knot of strips without a "nurbsub:ratio"
   int threads = 1;                        // the result is the same for any number
+  // How the boundary is subdivided; nullopt: boundary_rule_of the mesh (quad_mesh.hpp). With
+  // edge-only or edge-and-corner, and on any mesh with sharp edges or vertices
+  // (sharp_features.hpp), degree 3 takes the crease rules of docs/quad-meshes.md ("Boundaries,
+  // creases and corners"), exactly OpenSubdiv's; other degrees refuse them for now.
+  std::optional<BoundaryRule> boundary;
 };
 
 struct QuadLevel {
@@ -53,8 +60,10 @@ QuadLevel plan_quad_level(const Mesh& mesh, const QuadOptions& opt = {});
 // The whole level as one sparse matrix: output points = M * input points.
 Eigen::SparseMatrix<double, Eigen::RowMajor> quad_level_matrix(const QuadLevel& level);
 
-// opt.levels levels; the result carries its intervals ("nurbsub:interval"), its degree and,
-// for rational input, its weights, so it can be subdivided again. Rational data (a
+// opt.levels levels; the result carries its intervals ("nurbsub:interval"), its degree,
+// its boundary rule and sharp features (each sharpness one level less per level) and, for
+// rational input, its weights, so it can be subdivided again (one level at a time gives what
+// several at once give). Rational data (a
 // "nurbsub:weight" property) are subdivided as (w x, w y, w z, w). Throws InputError naming
 // the element for unusable input.
 Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt = {});

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "nurbsub/mesh/mesh_types.hpp"
+#include "nurbsub/mesh/sharp_features.hpp"
 #include "nurbsub/quad/topology.hpp"
 
 namespace nurbsub {
@@ -87,6 +88,13 @@ std::vector<double> default_edge_intervals(const PolyTopology& t, int degree);
 // of fewer than d quads from the boundary straight across to the boundary again (naming the
 // vertex where it starts), which clamped ends leave without a knot span.
 void check_default_clamping(const PolyTopology& t, const std::vector<double>& iv, int degree);
+
+// The boundary rule of a job on `mesh` at `degree`: `requested` when given; else the one the
+// mesh stores ("nurbsub:boundary"); else clamped for a mesh with knot data (files written
+// before boundary rules existed meant it) or a degree other than 3 (edge-only and
+// edge-and-corner are defined at degree 3 so far: docs/quad-meshes.md); else edge-only, the
+// convention of OpenSubdiv, Blender and MeshLab.
+BoundaryRule boundary_rule_of(const Mesh& mesh, std::optional<BoundaryRule> requested, int degree);
 
 // The degree stored on the mesh, if any.
 std::optional<int> stored_degree(const Mesh& mesh);
