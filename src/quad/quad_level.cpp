@@ -17,6 +17,7 @@
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "charted_level.hpp"
+#include "crease_level.hpp"
 #include "parallel.hpp"
 #include "regular_tiles.hpp"
 #include "point_rules.hpp"
@@ -515,7 +516,36 @@ struct Prepared {
   PolyTopology topology;
   EdgeKnots knots;
   bool boundary = false;
+  BoundaryRule boundary_rule = BoundaryRule::clamped;
+  SharpFeatures sharp;
+  // Whether the levels take the crease rules (crease_level.hpp): a boundary under edge-only or
+  // edge-and-corner, a sharp edge or vertex, or the smooth rule for triangles.
+  bool creased = false;
 };
+
+// Refuses what the crease rules cannot take (they are the degree-3 rules of uniform knots).
+void check_crease_input(const Prepared& p) {
+  const std::string what = p.sharp.any_sharp() ? std::string("sharp edges or corners")
+                           : p.boundary && p.boundary_rule != BoundaryRule::clamped
+                               ? "the " + to_string(p.boundary_rule) + " boundary rule"
+                               : std::string("the smooth rule for triangles");
+  if (p.degree != 3)
+    throw InputError(what + " at degree " + std::to_string(p.degree) +
+                     ": the rules for boundaries, creases and corners are those of degree 3 so far "
+                     "(docs/quad-meshes.md); use --boundary clamped (B-spline ends)" +
+                     (p.sharp.any_sharp() ? ", and multiple knots (zero intervals) for sharp lines" : ""));
+  if (p.boundary && p.boundary_rule == BoundaryRule::clamped)
+    throw InputError("sharp edges or corners on a mesh whose boundary is clamped: the crease rules "
+                     "take edge-only or edge-and-corner boundaries (use --boundary edge-only)");
+  const double h0 = p.knots.interval.empty() ? 1.0 : p.knots.interval[0];
+  for (std::size_t e = 0; e < p.knots.interval.size(); ++e)
+    if (p.knots.interval[e] != h0 || p.knots.left[e] != p.knots.right[e] || !(h0 > 0))
+      throw InputError(what + " with knot intervals that are not all equal (edge " + std::to_string(e) +
+                       " has interval " + std::to_string(p.knots.interval[e]) + " split at " +
+                       std::to_string(p.knots.left[e]) + ", edge 0 " + std::to_string(h0) +
+                       "): non-uniform rules for these features are not implemented yet "
+                       "(docs/quad-meshes.md); use --boundary clamped without creases");
+}
 
 Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
   Prepared p;
@@ -524,6 +554,14 @@ Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
   p.topology = topology_from_mesh(mesh);
   p.knots = read_edge_knots(mesh, p.topology, opt.ratio);
   p.boundary = charted::has_boundary(p.topology);
+  p.sharp = read_sharp_features(mesh);
+  p.boundary_rule = boundary_rule_of(mesh, opt.boundary, p.degree);
+  p.creased = p.sharp.any_sharp() || (p.boundary && p.boundary_rule != BoundaryRule::clamped) ||
+              p.sharp.triangles == TriangleRule::smooth;
+  if (p.creased) {
+    check_crease_input(p);
+    return p;
+  }
   if (p.degree % 2 == 1 && p.boundary &&
       !OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(const_cast<Mesh&>(mesh),
                                                            kQuadIntervalProperty)) {
@@ -916,6 +954,53 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
   return res;
 }
 
+// `levels` (at least 1) levels of the crease rules; the last written to a mesh with the
+// child sharpness and the rules, so that it can be subdivided again.
+template <class P>
+Mesh subdivide_creased(Prepared& pr, std::vector<P> pts, const QuadOptions& opt,
+                       bool input_had_intervals) {
+  const creased::Rules rules{pr.boundary_rule == BoundaryRule::clamped ? BoundaryRule::edge_only
+                                                                       : pr.boundary_rule,
+                             pr.sharp.crease_method, pr.sharp.triangles};
+  std::vector<float> edge_sharp = std::move(pr.sharp.edge), vertex_sharp = std::move(pr.sharp.vertex);
+  double interval = pr.knots.interval.empty() ? 1.0 : pr.knots.interval[0];
+  for (int l = 0;; ++l) {
+    creased::Level level = creased::plan(pr.topology, edge_sharp, vertex_sharp, rules);
+    pts = apply_stages<P>(level.stages, std::span<const P>(pts));
+    edge_sharp = std::move(level.child.edge);
+    vertex_sharp = std::move(level.child.vertex);
+    interval *= 0.5;
+    if (l + 1 < opt.levels) {
+      pr.topology = refine_topology(pr.topology);
+      continue;
+    }
+    Mesh res = pr.boundary ? topology_connectivity(refine_topology(pr.topology), opt.threads)
+                           : refinement_connectivity(pr.topology, opt.threads);
+    static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+    double* xyz = res.property(res.points_pph()).data_vector().data()->data();
+    std::vector<double> weights;
+    for (std::size_t v = 0; v < pts.size(); ++v) {
+      if constexpr (std::tuple_size_v<P> == 3) {
+        for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = pts[v][k];
+      } else {
+        for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = pts[v][k] / pts[v][3];
+        weights.push_back(pts[v][3]);
+      }
+    }
+    if (input_had_intervals) set_edge_intervals(res, interval);
+    set_degree(res, pr.degree);
+    if (!weights.empty()) set_weights(res, weights);
+    SharpFeatures out;
+    out.edge = std::move(edge_sharp);
+    out.vertex = std::move(vertex_sharp);
+    out.boundary = pr.boundary_rule;
+    out.crease_method = rules.crease_method;
+    out.triangles = rules.triangles;
+    write_sharp_features(res, out);
+    return res;
+  }
+}
+
 template <class P>
 Mesh subdivide_points(Prepared& pr, std::vector<P> pts, const QuadOptions& opt,
                       bool input_had_intervals) {
@@ -949,6 +1034,7 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
       const auto& q = mesh.point(v);
       pts[std::size_t(v.idx())] = {q[0], q[1], q[2]};
     }
+    if (pr.creased) return subdivide_creased(pr, std::move(pts), opt, had_intervals);
     if (charted_levels) return subdivide_charted(pr, std::move(pts), opt);
     return subdivide_points(pr, std::move(pts), opt, had_intervals);
   }
@@ -960,6 +1046,7 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
     const double w = weights[std::size_t(v.idx())];
     pts[std::size_t(v.idx())] = {w * q[0], w * q[1], w * q[2], w};
   }
+  if (pr.creased) return subdivide_creased(pr, std::move(pts), opt, had_intervals);
   if (charted_levels) return subdivide_charted(pr, std::move(pts), opt);
   return subdivide_points(pr, std::move(pts), opt, had_intervals);
 }
