@@ -5,5 +5,5 @@
 # list of several as separate entries of NURBSUB_LAYERS).
 nurbsub_layer(quad
   SOURCES topology.cpp quad_mesh.cpp ev_rules.cpp quad_level.cpp charted_level.cpp regular_tiles.cpp
-    crease_rules.cpp crease_level.cpp
+    crease_rules.cpp walls.cpp
   PUBLIC_DEPS nurbsub_mesh)

@@ -16,6 +16,7 @@
 // halfedge h. Everything here is a formula of the input topology: the refined mesh is never
 // built.
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -126,30 +127,96 @@ struct RefinedIntervals {
   static Index qnext(Index h) { return (h & ~Index(3)) | ((h + 1) & 3); }
   static Index qprev(Index h) { return (h & ~Index(3)) | ((h + 3) & 3); }
 
+  // Walls (walls.hpp): per input edge, whether a window stops there and is mirrored (the knots
+  // of the mesh reflected across it); boundary edges always are. Null: none, and no boundary.
+  const std::vector<char>* wall = nullptr;
+  bool has_boundary = false;
+
+  // Whether crossing refined halfedge x leaves the mesh or crosses a wall: x runs along input
+  // edge edge[h] (x = 4 h) or edge[prev h] (x = 4 h + 3); the inner edges never do.
+  bool stops(Index x) const {
+    const int j = int(x & 3);
+    if (j == 1 || j == 2) return false;
+    const Index h = j == 0 ? (x >> 2) : t->prev(x >> 2);
+    return t->twin[h] < 0 || (wall && (*wall)[std::size_t(t->edge[h])]);
+  }
+
   // The four windows of the quad whose refined halfedge out of p is c: x_u, y_u, x_v, y_v,
-  // `degree` intervals each, nearest first.
+  // `degree` intervals each, nearest first; mirrored at walls.
   void windows(Index c, S* w) const {
     const int d = degree;
     if (uniform) {
       for (int j = 0; j < 4 * d; ++j) w[j] = part;
       return;
     }
-    auto fwd = [&](Index h, S* out) {
-      for (int j = 0; j < d; ++j) {
-        out[j] = len[std::size_t(h)];
+    if (!wall && !has_boundary) {
+      auto fwd = [&](Index h, S* out) {
+        for (int j = 0; j < d; ++j) {
+          out[j] = len[std::size_t(h)];
+          h = qnext(rtwin(qnext(h)));
+        }
+      };
+      auto rev = [&](Index h, S* out) {
+        for (int j = 0; j < d; ++j) {
+          out[j] = len[std::size_t(h)];
+          h = qprev(rtwin(qprev(h)));
+        }
+      };
+      fwd(c, w);
+      rev(qprev(rtwin(qprev(c))), w + d);
+      rev(qprev(c), w + 2 * d);
+      fwd(qnext(rtwin(c)), w + 3 * d);
+      return;
+    }
+    // Each line read both ways from p until d intervals or a wall, then unfolded.
+    struct Side {
+      std::vector<S> v;
+      bool ended = false;
+    };
+    auto fwd = [&](Index h, Side& out) {
+      while (int(out.v.size()) < d) {
+        out.v.push_back(len[std::size_t(h)]);
+        if (stops(qnext(h))) return void(out.ended = true);
         h = qnext(rtwin(qnext(h)));
       }
     };
-    auto rev = [&](Index h, S* out) {
-      for (int j = 0; j < d; ++j) {
-        out[j] = len[std::size_t(h)];
+    auto rev = [&](Index h, Side& out) {
+      while (int(out.v.size()) < d) {
+        out.v.push_back(len[std::size_t(h)]);
+        if (stops(qprev(h))) return void(out.ended = true);
         h = qprev(rtwin(qprev(h)));
       }
     };
-    fwd(c, w);
-    rev(qprev(rtwin(qprev(c))), w + d);
-    rev(qprev(c), w + 2 * d);
-    fwd(qnext(rtwin(c)), w + 3 * d);
+    Side xu, yu, xv, yv;
+    fwd(c, xu);
+    if (stops(qprev(c))) yu.ended = true; else rev(qprev(rtwin(qprev(c))), yu);
+    rev(qprev(c), xv);
+    if (stops(c)) yv.ended = true; else fwd(qnext(rtwin(c)), yv);
+    unfold_window(xu.v, xu.ended, yu.v, yu.ended, d, w);
+    unfold_window(yu.v, yu.ended, xu.v, xu.ended, d, w + d);
+    unfold_window(xv.v, xv.ended, yv.v, yv.ended, d, w + 2 * d);
+    unfold_window(yv.v, yv.ended, xv.v, xv.ended, d, w + 3 * d);
+  }
+
+  // d intervals forward along a line from a point: `fwd` read forward (nearest first) and
+  // `back` backward, each ended by a wall or cut at d; beyond a wall the line is mirrored.
+  static void unfold_window(const std::vector<S>& fwd, bool fwd_end, const std::vector<S>& back,
+                            bool back_end, int d, S* out) {
+    const Index b = Index(back.size()), n = b + Index(fwd.size());
+    for (int i = 0; i < d; ++i) {
+      const Index pos = b + i;
+      Index idx = pos;
+      if (pos >= n) {
+        if (!fwd_end) throw std::logic_error("unfold_window: a window cut short");
+        if (back_end) {
+          const Index r = pos % (2 * n);
+          idx = r < n ? r : 2 * n - 1 - r;
+        } else {
+          idx = 2 * n - 1 - pos;
+        }
+      }
+      out[i] = idx < b ? back[std::size_t(b - 1 - idx)] : fwd[std::size_t(idx - b)];
+    }
   }
 };
 
@@ -195,9 +262,13 @@ struct PointScratch {
 // that is an input vertex). Sources are refined indices (the refine stage reads only input
 // vertices). Throws InputError when a row gets no usable weight. Rules that override rows or
 // add a final stage see and return double rows, so they are for S = double only.
+//
+// `plain` (per refined point, optional): sources that take no EV multiplier whatever their
+// valence (points on walls: boundaries and sharp lines, walls.hpp).
 template <class S>
 void point_rows(const PolyTopology& t, const RefinedIntervals<S>& ri, const EvRule& rule,
-                Index p, const Neighbourhood& nb, PointScratch<S>& sc, std::vector<RowOf<S>>& rows) {
+                Index p, const Neighbourhood& nb, PointScratch<S>& sc, std::vector<RowOf<S>>& rows,
+                const std::vector<char>* plain = nullptr) {
   const int d = ri.degree, m = (d - 1) / 2;
   const Index nV = t.vertex_count;
   const bool has_final = rule.has_final_stage(d);
@@ -244,7 +315,7 @@ void point_rows(const PolyTopology& t, const RefinedIntervals<S>& ri, const EvRu
         S wt = wt0[j];
         if (wt == 0) continue;
         const int val = refined_valence(t, sc.src[slot[j]]);
-        if (val != 4) {
+        if (val != 4 && !(plain && (*plain)[std::size_t(sc.src[slot[j]])])) {
           ev_source = true;
           EvTerm term;
           term.degree = d;

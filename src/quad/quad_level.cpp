@@ -17,7 +17,7 @@
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "charted_level.hpp"
-#include "crease_level.hpp"
+#include "walls.hpp"
 #include "parallel.hpp"
 #include "regular_tiles.hpp"
 #include "point_rules.hpp"
@@ -153,8 +153,11 @@ struct PlannedLevel {
 // with_output: whether QuadLevel::output is built (the planning itself reads only the input
 // topology: the refined links, intervals and rings are formulas of it). compact: see
 // PlannedLevel (only taken with uniform knots).
+// walls: the level's boundaries and sharp lines (walls.hpp), whose points take wall rows and
+// whose neighbours mirror their knot windows there; null for a closed mesh without them.
 PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int d,
-                             const EvRule& rule, bool with_output, bool compact = false) {
+                             const EvRule& rule, bool with_output, bool compact = false,
+                             const walls::LevelWalls* walls = nullptr) {
   if (d < 1 || d > kMaxDegree)
     throw InputError("degree " + std::to_string(d) + " is out of range (1 .. " +
                      std::to_string(kMaxDegree) + ")");
@@ -163,9 +166,16 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
     dual.level = plan_dual_level(t, knots, d, rule);
     return dual;
   }
-  // t is closed: plan_quad_level and prepare() send meshes with boundary to the charted level,
-  // and the refinement of a closed mesh is closed.
-  charted::check_rule(t, d, rule);
+  // t is closed or has walls: plan_quad_level and prepare() send other meshes with boundary to
+  // the charted level, and the refinement of a closed mesh is closed. Points on walls take no
+  // EV rule.
+  if (walls) {
+    std::vector<char> skip(walls->on_wall.begin(), walls->on_wall.begin() + t.vertex_count);
+    charted::check_rule(t, d, rule, &skip);
+    compact = false;
+  } else {
+    charted::check_rule(t, d, rule);
+  }
   const int m = (d - 1) / 2;
   PlannedLevel planned;
   QuadLevel& L = planned.level;
@@ -173,7 +183,11 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
   if (with_output) L.output = refine_topology(t);
   const Index nV = t.vertex_count, nE = t.edge_count, N = nV + nE + t.face_count();
   const Index nH = t.halfedge_count(), nE2 = 2 * nE + nH;  // refined edges
-  const per_face::RefinedIntervals<double> ri(t, d, knots.left, knots.right);
+  per_face::RefinedIntervals<double> ri(t, d, knots.left, knots.right);
+  if (walls) {
+    ri.wall = &walls->edge_wall;
+    ri.has_boundary = true;
+  }
   const bool uniform = ri.uniform;
   planned.compact = compact && uniform;
   // Compact form: the points with an extraordinary vertex or a non-quad face point among
@@ -250,6 +264,11 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
       }
       planned.listed.push_back(p);
     }
+    if (walls && walls::takes_wall_rows(t, *walls, p)) {
+      walls::wall_rows(t, ri, knots, *walls, rule, p, nb, scratch, point);
+      for (std::size_t s = 0; s < point.size(); ++s) append(stage_of(s), point[s]);
+      continue;
+    }
     per_face::neighbourhood(t, p, nb);
     bool regular = uniform && nb.ring.size() == 4 && per_face::refined_valence(t, p) == 4;
     for (std::size_t k = 0; k < nb.en.size() && regular; ++k)
@@ -273,7 +292,8 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
       }
       continue;
     }
-    per_face::point_rows<double>(t, ri, rule, p, nb, scratch, point);
+    per_face::point_rows<double>(t, ri, rule, p, nb, scratch, point, walls ? &walls->on_wall : nullptr);
+    if (walls && d == 3 && walls::smooth_triangle_row(t, *walls, p, point[1])) regular = false;
     for (std::size_t s = 0; s < point.size(); ++s) append(stage_of(s), point[s]);
     if (regular) {
       // The same rows by slot, for the next regular points of this type.
@@ -523,28 +543,26 @@ struct Prepared {
   bool creased = false;
 };
 
-// Refuses what the crease rules cannot take (they are the degree-3 rules of uniform knots).
-void check_crease_input(const Prepared& p) {
+// Refuses what the rules for sharp features (walls.hpp) cannot take.
+void check_wall_input(const Prepared& p) {
   const std::string what = p.sharp.any_sharp() ? std::string("sharp edges or corners")
                            : p.boundary && p.boundary_rule != BoundaryRule::clamped
                                ? "the " + to_string(p.boundary_rule) + " boundary rule"
                                : std::string("the smooth rule for triangles");
-  if (p.degree != 3)
-    throw InputError(what + " at degree " + std::to_string(p.degree) +
-                     ": the rules for boundaries, creases and corners are those of degree 3 so far "
-                     "(docs/quad-meshes.md); use --boundary clamped (B-spline ends)" +
-                     (p.sharp.any_sharp() ? ", and multiple knots (zero intervals) for sharp lines" : ""));
+  if (p.degree % 2 == 0)
+    throw InputError(what + " at even degree " + std::to_string(p.degree) +
+                     ": the rules for boundaries, creases and corners are those of odd degrees "
+                     "(docs/quad-meshes.md); use an odd degree" +
+                     (p.boundary ? std::string(" (even degrees take closed meshes only)") : ""));
   if (p.boundary && p.boundary_rule == BoundaryRule::clamped)
-    throw InputError("sharp edges or corners on a mesh whose boundary is clamped: the crease rules "
-                     "take edge-only or edge-and-corner boundaries (use --boundary edge-only)");
-  const double h0 = p.knots.interval.empty() ? 1.0 : p.knots.interval[0];
+    throw InputError("sharp edges or corners on a mesh whose boundary is clamped: the rules for "
+                     "sharp features take edge-only or edge-and-corner boundaries (use --boundary "
+                     "edge-only)");
   for (std::size_t e = 0; e < p.knots.interval.size(); ++e)
-    if (p.knots.interval[e] != h0 || p.knots.left[e] != p.knots.right[e] || !(h0 > 0))
-      throw InputError(what + " with knot intervals that are not all equal (edge " + std::to_string(e) +
-                       " has interval " + std::to_string(p.knots.interval[e]) + " split at " +
-                       std::to_string(p.knots.left[e]) + ", edge 0 " + std::to_string(h0) +
-                       "): non-uniform rules for these features are not implemented yet "
-                       "(docs/quad-meshes.md); use --boundary clamped without creases");
+    if (p.knots.interval[e] == 0)
+      throw InputError(what + " on a mesh with zero intervals (multiple knots, edge " + std::to_string(e) +
+                       "): the two are not combined (docs/quad-meshes.md); use --boundary clamped "
+                       "without sharp features, or intervals above 0");
 }
 
 Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
@@ -559,7 +577,7 @@ Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
   p.creased = p.sharp.any_sharp() || (p.boundary && p.boundary_rule != BoundaryRule::clamped) ||
               p.sharp.triangles == TriangleRule::smooth;
   if (p.creased) {
-    check_crease_input(p);
+    check_wall_input(p);
     return p;
   }
   if (p.degree % 2 == 1 && p.boundary &&
@@ -954,28 +972,34 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
   return res;
 }
 
-// `levels` (at least 1) levels of the crease rules; the last written to a mesh with the
-// child sharpness and the rules, so that it can be subdivided again.
+// `levels` (at least 1) levels with walls (walls.hpp: boundaries under edge-only or
+// edge-and-corner, sharp edges and vertices), planned in full; the last written to a mesh with
+// the sharpness its levels leave and the rules, so that it can be subdivided again.
 template <class P>
-Mesh subdivide_creased(Prepared& pr, std::vector<P> pts, const QuadOptions& opt,
-                       bool input_had_intervals) {
-  const creased::Rules rules{pr.boundary_rule == BoundaryRule::clamped ? BoundaryRule::edge_only
-                                                                       : pr.boundary_rule,
-                             pr.sharp.crease_method, pr.sharp.triangles};
+Mesh subdivide_walled(Prepared& pr, std::vector<P> pts, const QuadOptions& opt,
+                      bool input_had_intervals) {
+  const walls::Rules rules{pr.boundary_rule == BoundaryRule::clamped ? BoundaryRule::edge_only
+                                                                     : pr.boundary_rule,
+                           pr.sharp.crease_method, pr.sharp.triangles};
   std::vector<float> edge_sharp = std::move(pr.sharp.edge), vertex_sharp = std::move(pr.sharp.vertex);
-  double interval = pr.knots.interval.empty() ? 1.0 : pr.knots.interval[0];
   for (int l = 0;; ++l) {
-    creased::Level level = creased::plan(pr.topology, edge_sharp, vertex_sharp, rules);
-    pts = apply_stages<P>(level.stages, std::span<const P>(pts));
-    edge_sharp = std::move(level.child.edge);
-    vertex_sharp = std::move(level.child.vertex);
-    interval *= 0.5;
+    walls::LevelWalls w = walls::classify(pr.topology, edge_sharp, vertex_sharp, rules);
+    PlannedLevel planned = plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, true, false, &w);
+    const PolyTopology& out = planned.level.output;
+    std::vector<P> next(std::size_t(out.vertex_count));
+    apply_level<P>(pr.topology, planned, std::span<const P>(pts), opt.threads,
+                   [&next](Index r, const P& v) { next[std::size_t(r)] = v; });
+    pts = std::move(next);
+    edge_sharp = std::move(w.child_edge_sharpness);
+    vertex_sharp = std::move(w.child_vertex_sharpness);
+    std::vector<double> intervals = output_intervals(planned, out.edge_count);
     if (l + 1 < opt.levels) {
-      pr.topology = refine_topology(pr.topology);
+      pr.knots = next_knots(pr.topology, pr.knots, refined_edge_points(pr.topology, pr.degree), out,
+                            std::move(intervals), opt.ratio);
+      pr.topology = std::move(planned.level.output);
       continue;
     }
-    Mesh res = pr.boundary ? topology_connectivity(refine_topology(pr.topology), opt.threads)
-                           : refinement_connectivity(pr.topology, opt.threads);
+    Mesh res = topology_connectivity(out, opt.threads);
     static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
     double* xyz = res.property(res.points_pph()).data_vector().data()->data();
     std::vector<double> weights;
@@ -987,16 +1011,22 @@ Mesh subdivide_creased(Prepared& pr, std::vector<P> pts, const QuadOptions& opt,
         weights.push_back(pts[v][3]);
       }
     }
-    if (input_had_intervals) set_edge_intervals(res, interval);
+    const bool equal = std::all_of(intervals.begin(), intervals.end(), [&](double h) { return h == intervals[0]; });
+    if (opt.ratio != 0.5)  // the direction of every strip, for the next level
+      set_strip_directions(res, out,
+                           next_knots(pr.topology, pr.knots, refined_edge_points(pr.topology, pr.degree),
+                                      out, intervals, opt.ratio),
+                           opt.ratio);
+    if (!equal || input_had_intervals) set_edge_intervals(res, intervals);
     set_degree(res, pr.degree);
     if (!weights.empty()) set_weights(res, weights);
-    SharpFeatures out;
-    out.edge = std::move(edge_sharp);
-    out.vertex = std::move(vertex_sharp);
-    out.boundary = pr.boundary_rule;
-    out.crease_method = rules.crease_method;
-    out.triangles = rules.triangles;
-    write_sharp_features(res, out);
+    SharpFeatures sharp;
+    sharp.edge = std::move(edge_sharp);
+    sharp.vertex = std::move(vertex_sharp);
+    sharp.boundary = pr.boundary_rule;
+    sharp.crease_method = rules.crease_method;
+    sharp.triangles = rules.triangles;
+    write_sharp_features(res, sharp);
     return res;
   }
 }
@@ -1034,7 +1064,7 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
       const auto& q = mesh.point(v);
       pts[std::size_t(v.idx())] = {q[0], q[1], q[2]};
     }
-    if (pr.creased) return subdivide_creased(pr, std::move(pts), opt, had_intervals);
+    if (pr.creased) return subdivide_walled(pr, std::move(pts), opt, had_intervals);
     if (charted_levels) return subdivide_charted(pr, std::move(pts), opt);
     return subdivide_points(pr, std::move(pts), opt, had_intervals);
   }
@@ -1046,7 +1076,7 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt) {
     const double w = weights[std::size_t(v.idx())];
     pts[std::size_t(v.idx())] = {w * q[0], w * q[1], w * q[2], w};
   }
-  if (pr.creased) return subdivide_creased(pr, std::move(pts), opt, had_intervals);
+  if (pr.creased) return subdivide_walled(pr, std::move(pts), opt, had_intervals);
   if (charted_levels) return subdivide_charted(pr, std::move(pts), opt);
   return subdivide_points(pr, std::move(pts), opt, had_intervals);
 }

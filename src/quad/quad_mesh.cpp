@@ -443,7 +443,7 @@ BoundaryRule boundary_rule_of(const Mesh& mesh, std::optional<BoundaryRule> requ
   auto& m = const_cast<Mesh&>(mesh);
   const bool knot_data = has_knot_data(mesh) || stored_degree(mesh) ||
                          OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(m, kQuadIntervalProperty);
-  return knot_data || degree != 3 ? BoundaryRule::clamped : BoundaryRule::edge_only;
+  return knot_data || degree % 2 == 0 ? BoundaryRule::clamped : BoundaryRule::edge_only;
 }
 
 std::optional<int> stored_degree(const Mesh& mesh) {

@@ -26,8 +26,8 @@ struct QuadOptions {
   int threads = 1;                        // the result is the same for any number
   // How the boundary is subdivided; nullopt: boundary_rule_of the mesh (quad_mesh.hpp). With
   // edge-only or edge-and-corner, and on any mesh with sharp edges or vertices
-  // (sharp_features.hpp), degree 3 takes the crease rules of docs/quad-meshes.md ("Boundaries,
-  // creases and corners"), exactly OpenSubdiv's; other degrees refuse them for now.
+  // (sharp_features.hpp), the odd-degree levels take the rules for sharp features of
+  // docs/quad-meshes.md ("Boundaries, creases and corners"), at degree 3 exactly OpenSubdiv's.
   std::optional<BoundaryRule> boundary;
 };
 

@@ -91,9 +91,8 @@ void check_default_clamping(const PolyTopology& t, const std::vector<double>& iv
 
 // The boundary rule of a job on `mesh` at `degree`: `requested` when given; else the one the
 // mesh stores ("nurbsub:boundary"); else clamped for a mesh with knot data (files written
-// before boundary rules existed meant it) or a degree other than 3 (edge-only and
-// edge-and-corner are defined at degree 3 so far: docs/quad-meshes.md); else edge-only, the
-// convention of OpenSubdiv, Blender and MeshLab.
+// before boundary rules existed meant it) or an even degree (whose dual scheme takes closed
+// meshes only); else edge-only, the convention of OpenSubdiv, Blender and MeshLab.
 BoundaryRule boundary_rule_of(const Mesh& mesh, std::optional<BoundaryRule> requested, int degree);
 
 // The degree stored on the mesh, if any.
