@@ -1,6 +1,7 @@
 #include "nurbsub/mesh/sharp_features.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include <OpenMesh/Core/Utils/PropertyManager.hh>
 
@@ -61,12 +62,6 @@ std::optional<Enum> stored_rule(const Mesh& mesh, const char* name, int last) {
   return Enum(v);
 }
 
-void check_sharpness(float s, const std::string& element) {
-  if (!(s >= 0))  // NaN too
-    throw InputError(element + " has sharpness " + std::to_string(s) +
-                     ": sharpness is 0 (smooth) or more (10 or more: infinitely sharp)");
-}
-
 // Through the raw handle: PropertyManager's set_persistent does not compile for mesh
 // properties.
 void set_mesh_int(Mesh& mesh, const char* name, int v) {
@@ -78,19 +73,26 @@ void set_mesh_int(Mesh& mesh, const char* name, int v) {
 
 }  // namespace
 
+std::optional<BoundaryRule> stored_boundary_rule(const Mesh& mesh) {
+  return stored_rule<BoundaryRule>(mesh, kBoundaryRuleProperty, 2);
+}
+
 SharpFeatures read_sharp_features(const Mesh& mesh) {
   SharpFeatures f;
   Mesh& m = const_cast<Mesh&>(mesh);
   if (has<OpenMesh::EdgeHandle, float>(mesh, kSharpnessProperty)) {
-    auto p = OpenMesh::getProperty<OpenMesh::EdgeHandle, float>(m, kSharpnessProperty);
-    f.edge.resize(mesh.n_edges());
+    OpenMesh::EPropHandleT<float> p;
+    m.get_property_handle(p, kSharpnessProperty);
+    f.edge = m.property(p).data_vector();
     for (auto e : mesh.edges()) {
-      const float s = p[e];
-      const auto h = mesh.halfedge_handle(e, 0);
-      check_sharpness(s, "edge " + std::to_string(e.idx()) + " (vertices " +
-                             std::to_string(mesh.from_vertex_handle(h).idx()) + " - " +
-                             std::to_string(mesh.to_vertex_handle(h).idx()) + ")");
-      f.edge[std::size_t(e.idx())] = s;
+      const float s = f.edge[std::size_t(e.idx())];
+      if (!(s >= 0)) {  // NaN too
+        const auto h = mesh.halfedge_handle(e, 0);
+        throw InputError("edge " + std::to_string(e.idx()) + " (vertices " +
+                         std::to_string(mesh.from_vertex_handle(h).idx()) + " - " +
+                         std::to_string(mesh.to_vertex_handle(h).idx()) + ") has sharpness " +
+                         std::to_string(s) + ": sharpness is 0 (smooth) or more (10 or more: infinitely sharp)");
+      }
     }
   }
   if (has<OpenMesh::VertexHandle, float>(mesh, kCornerProperty)) {
@@ -105,7 +107,7 @@ SharpFeatures read_sharp_features(const Mesh& mesh) {
       f.vertex[std::size_t(v.idx())] = s;
     }
   }
-  f.boundary = stored_rule<BoundaryRule>(mesh, kBoundaryRuleProperty, 2);
+  f.boundary = stored_boundary_rule(mesh);
   f.crease_method = stored_rule<CreaseMethod>(mesh, kCreaseMethodProperty, 1).value_or(CreaseMethod::uniform);
   f.triangles = stored_rule<TriangleRule>(mesh, kTriangleRuleProperty, 1).value_or(TriangleRule::catmark);
   return f;
@@ -130,22 +132,24 @@ void remove_sharp_features(Mesh& mesh) {
     }
 }
 
-void write_sharp_features(Mesh& mesh, const SharpFeatures& f) {
+void write_sharp_features(Mesh& mesh, SharpFeatures f) {
   remove_sharp_features(mesh);
   bool edge_sharp = false, vertex_sharp = false;
   for (float s : f.edge) edge_sharp |= s != 0;
   for (float s : f.vertex) vertex_sharp |= s != 0;
   if (edge_sharp) {
+    if (f.edge.size() != mesh.n_edges()) throw std::logic_error("write_sharp_features: one sharpness per edge");
     OpenMesh::EPropHandleT<float> p;
     mesh.add_property(p, kSharpnessProperty);
     mesh.property(p).set_persistent(true);
-    for (auto e : mesh.edges()) mesh.property(p, e) = f.edge.at(std::size_t(e.idx()));
+    mesh.property(p).data_vector() = std::move(f.edge);
   }
   if (vertex_sharp) {
+    if (f.vertex.size() != mesh.n_vertices()) throw std::logic_error("write_sharp_features: one sharpness per vertex");
     OpenMesh::VPropHandleT<float> p;
     mesh.add_property(p, kCornerProperty);
     mesh.property(p).set_persistent(true);
-    for (auto v : mesh.vertices()) mesh.property(p, v) = f.vertex.at(std::size_t(v.idx()));
+    mesh.property(p).data_vector() = std::move(f.vertex);
   }
   if (f.boundary) set_mesh_int(mesh, kBoundaryRuleProperty, int(*f.boundary));
   if (f.crease_method != CreaseMethod::uniform)

@@ -172,7 +172,6 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
   if (walls) {
     std::vector<char> skip(walls->on_wall.begin(), walls->on_wall.begin() + t.vertex_count);
     charted::check_rule(t, d, rule, &skip);
-    compact = false;
   } else {
     charted::check_rule(t, d, rule);
   }
@@ -198,6 +197,7 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
     irregular.assign(std::size_t(N), 0);
     const Index E0 = nV, F0 = nV + nE;
     for (Index v = 0; v < nV; ++v) {
+      if (walls && walls->on_wall[std::size_t(v)]) continue;  // a wall point: marked below
       if (t.valence[v] == 4) continue;
       irregular[v] = 1;
       const Index h0 = t.vertex_halfedge[v];
@@ -217,6 +217,11 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
         irregular[t.from[h]] = 1;
       }
     }
+    // Points on walls take their own rows; every other point's row is its type's regular row
+    // (uniform knots, and no EV multiplier from a source on a wall).
+    if (walls)
+      for (Index p = 0; p < N; ++p)
+        if (walls::takes_wall_rows(t, *walls, p)) irregular[std::size_t(p)] = 1;
   }
   // Refined edges 2 e and 2 e + 1 are the parts of edge e, 2 nE + h the inner edge of quad h
   // (refine_topology's numbering), whose interval is the far part of the previous edge.
@@ -311,7 +316,20 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
     }
   }
   if (has_final) L.stages.push_back(std::move(final_stage));
-  if (planned.compact) planned.tiles = tiles::plan(t, d);
+  if (planned.compact) {
+    std::vector<char> blocked;  // vertices on walls, which no tile may hold
+    if (walls) {
+      blocked.assign(std::size_t(nV), 0);
+      for (Index e = 0; e < nE; ++e)
+        if (walls->edge_wall[std::size_t(e)]) {
+          const Index c = t.edge_halfedge[e];
+          blocked[std::size_t(t.from[c])] = blocked[std::size_t(t.to(c))] = 1;
+        }
+      for (Index v = 0; v < nV; ++v)
+        if (walls::takes_wall_rows(t, *walls, v)) blocked[std::size_t(v)] = 1;
+    }
+    planned.tiles = tiles::plan(t, d, walls ? &blocked : nullptr);
+  }
   return planned;
 }
 
@@ -804,9 +822,9 @@ Mesh topology_connectivity(const PolyTopology& t, int threads) {
   return m;
 }
 
-// The OpenMesh mesh of refine_topology(t) for a closed t (its callers have checked), its points
-// to be written, built by formula with `threads` threads; with `intervals` (one per refined edge,
-// moved in), its edge interval property too.
+// The OpenMesh mesh of refine_topology(t) (closed or with boundary), its points to be written,
+// built by formula with `threads` threads; with `intervals` (one per refined edge, moved in), its
+// edge interval property too.
 Mesh refinement_connectivity(const PolyTopology& t, int threads,
                              std::vector<double>* intervals = nullptr) {
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), nH = t.halfedge_count();
@@ -843,15 +861,35 @@ Mesh refinement_connectivity(const PolyTopology& t, int threads,
   };
   if (!halfedge_links_match_openmesh())
     throw std::logic_error("refinement_connectivity: OpenMesh's halfedge layout is not the expected one");
+  // A boundary edge (its canonical halfedge has no twin) keeps 4 e + 1 and 4 e + 3 outside,
+  // linked along the boundary: per boundary vertex, the boundary edge whose halfedge starts
+  // there and the one whose halfedge ends there.
+  std::vector<TopoIndex> starts, ends;
+  for (Index e = 0; e < nE; ++e) {
+    const Index c = t.edge_halfedge[e];
+    if (t.twin[c] >= 0) continue;
+    if (starts.empty()) starts.assign(std::size_t(nV), -1), ends.assign(std::size_t(nV), -1);
+    starts[std::size_t(t.from[c])] = TopoIndex(e);
+    ends[std::size_t(t.to(c))] = TopoIndex(e);
+  }
   // Every halfedge is written whole, once, in memory order: each loop below writes the elements
   // of its own edges, halfedges or faces, so the loops split among threads.
   parallel_for(threads, nE, [&](Index begin, Index end) {
     for (Index e = begin; e < end; ++e) {
-      const Index c = t.edge_halfedge[e], tw = t.twin[c], nc = t.next(c), ntw = t.next(tw);
+      const Index c = t.edge_halfedge[e], tw = t.twin[c], nc = t.next(c);
       const int ev = int(nV + e);
       set_halfedge_links(m, HH(int(4 * e)), {int(c), ev, inner(c, 0), second_half(t.prev(c))});
-      set_halfedge_links(m, HH(int(4 * e + 1)), {int(ntw), int(t.from[c]), first_half(ntw), inner(tw, 1)});
       set_halfedge_links(m, HH(int(4 * e + 2)), {int(nc), int(t.from[nc]), first_half(nc), inner(c, 1)});
+      if (tw < 0) {
+        // Outside, from the edge's end back to its start: 4 e + 3 to the edge point, 4 e + 1 on.
+        const Index a = t.from[c], b = t.to(c);
+        set_halfedge_links(m, HH(int(4 * e + 1)), {-1, int(a), int(4 * ends[std::size_t(a)] + 3), int(4 * e + 3)});
+        set_halfedge_links(m, HH(int(4 * e + 3)), {-1, ev, int(4 * e + 1), int(4 * starts[std::size_t(b)] + 1)});
+        m.set_halfedge_handle(VH(ev), HH(int(4 * e + 1)));  // a boundary vertex's is its boundary one
+        continue;
+      }
+      const Index ntw = t.next(tw);
+      set_halfedge_links(m, HH(int(4 * e + 1)), {int(ntw), int(t.from[c]), first_half(ntw), inner(tw, 1)});
       set_halfedge_links(m, HH(int(4 * e + 3)), {int(tw), ev, inner(tw, 0), second_half(t.prev(tw))});
       // The edge point's outgoing halfedge of lowest refined index, as refine_topology picks it.
       const Index lo = std::min({4 * c + 1, 4 * nc + 3, 4 * tw + 1, 4 * ntw + 3});
@@ -869,7 +907,10 @@ Mesh refinement_connectivity(const PolyTopology& t, int threads,
   });
   // Each input vertex's outgoing halfedge of lowest refined index; each face point's.
   parallel_for(threads, nV, [&](Index begin, Index end) {
-    for (Index v = begin; v < end; ++v) m.set_halfedge_handle(VH(int(v)), om(t.vertex_halfedge[v], 0));
+    for (Index v = begin; v < end; ++v)
+      m.set_halfedge_handle(VH(int(v)), !ends.empty() && ends[std::size_t(v)] >= 0
+                                            ? HH(int(4 * ends[std::size_t(v)] + 3))  // its boundary one
+                                            : om(t.vertex_halfedge[v], 0));
   });
   parallel_for(threads, nF, [&](Index begin, Index end) {
     for (Index f = begin; f < end; ++f)
@@ -973,7 +1014,7 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
 }
 
 // `levels` (at least 1) levels with walls (walls.hpp: boundaries under edge-only or
-// edge-and-corner, sharp edges and vertices), planned in full; the last written to a mesh with
+// edge-and-corner, sharp edges and vertices); the last written to a mesh with
 // the sharpness its levels leave and the rules, so that it can be subdivided again.
 template <class P>
 Mesh subdivide_walled(Prepared& pr, std::vector<P> pts, const QuadOptions& opt,
@@ -982,53 +1023,68 @@ Mesh subdivide_walled(Prepared& pr, std::vector<P> pts, const QuadOptions& opt,
                                                                      : pr.boundary_rule,
                            pr.sharp.crease_method, pr.sharp.triangles};
   std::vector<float> edge_sharp = std::move(pr.sharp.edge), vertex_sharp = std::move(pr.sharp.vertex);
-  for (int l = 0;; ++l) {
+  // One level's walls and plan, the sharpness moved on to what its output carries; the last
+  // level's output mesh is built by formula from its input's topology, without its own.
+  auto plan_next = [&](bool with_output) {
     walls::LevelWalls w = walls::classify(pr.topology, edge_sharp, vertex_sharp, rules);
-    PlannedLevel planned = plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, true, false, &w);
+    PlannedLevel planned = plan_level_impl(pr.topology, pr.knots, pr.degree, *pr.rule, with_output, true, &w);
+    edge_sharp = std::move(w.child_edge_sharpness);
+    vertex_sharp = std::move(w.child_vertex_sharpness);
+    return planned;
+  };
+  for (int l = 0; l + 1 < opt.levels; ++l) {
+    PlannedLevel planned = plan_next(true);
     const PolyTopology& out = planned.level.output;
-    std::vector<P> next(std::size_t(out.vertex_count));
+    std::vector<P> next(static_cast<std::size_t>(out.vertex_count));
     apply_level<P>(pr.topology, planned, std::span<const P>(pts), opt.threads,
                    [&next](Index r, const P& v) { next[std::size_t(r)] = v; });
     pts = std::move(next);
-    edge_sharp = std::move(w.child_edge_sharpness);
-    vertex_sharp = std::move(w.child_vertex_sharpness);
-    std::vector<double> intervals = output_intervals(planned, out.edge_count);
-    if (l + 1 < opt.levels) {
-      pr.knots = next_knots(pr.topology, pr.knots, refined_edge_points(pr.topology, pr.degree), out,
-                            std::move(intervals), opt.ratio);
-      pr.topology = std::move(planned.level.output);
-      continue;
-    }
-    Mesh res = topology_connectivity(out, opt.threads);
-    static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
-    double* xyz = res.property(res.points_pph()).data_vector().data()->data();
-    std::vector<double> weights;
-    for (std::size_t v = 0; v < pts.size(); ++v) {
-      if constexpr (std::tuple_size_v<P> == 3) {
-        for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = pts[v][k];
-      } else {
-        for (std::size_t k = 0; k < 3; ++k) xyz[3 * v + k] = pts[v][k] / pts[v][3];
-        weights.push_back(pts[v][3]);
-      }
-    }
-    const bool equal = std::all_of(intervals.begin(), intervals.end(), [&](double h) { return h == intervals[0]; });
-    if (opt.ratio != 0.5)  // the direction of every strip, for the next level
-      set_strip_directions(res, out,
-                           next_knots(pr.topology, pr.knots, refined_edge_points(pr.topology, pr.degree),
-                                      out, intervals, opt.ratio),
-                           opt.ratio);
-    if (!equal || input_had_intervals) set_edge_intervals(res, intervals);
-    set_degree(res, pr.degree);
-    if (!weights.empty()) set_weights(res, weights);
-    SharpFeatures sharp;
-    sharp.edge = std::move(edge_sharp);
-    sharp.vertex = std::move(vertex_sharp);
-    sharp.boundary = pr.boundary_rule;
-    sharp.crease_method = rules.crease_method;
-    sharp.triangles = rules.triangles;
-    write_sharp_features(res, sharp);
-    return res;
+    pr.knots = next_knots(pr.topology, pr.knots, refined_edge_points(pr.topology, pr.degree), out,
+                          output_intervals(planned, out.edge_count), opt.ratio);
+    pr.topology = std::move(planned.level.output);
   }
+  PlannedLevel planned = plan_next(false);
+  const Index out_edges = 2 * pr.topology.edge_count + pr.topology.halfedge_count();
+  const std::vector<double>& iv = planned.level.output_intervals;  // empty when compact
+  const bool equal = std::all_of(iv.begin(), iv.end(), [&](double h) { return h == iv[0]; });
+  const bool store = !equal || input_had_intervals;
+  std::vector<double> intervals, kept;
+  if (store) intervals = output_intervals(planned, out_edges);
+  if (store && opt.ratio != 0.5) kept = intervals;
+  Mesh res = refinement_connectivity(pr.topology, opt.threads, store ? &intervals : nullptr);
+  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+  double* xyz = res.property(res.points_pph()).data_vector().data()->data();
+  std::vector<double> weights;
+  if constexpr (std::tuple_size_v<P> == 3) {
+    apply_level<P>(pr.topology, planned, std::span<const P>(pts), opt.threads,
+                   [xyz](Index r, const P& v) {
+                     for (std::size_t k = 0; k < 3; ++k) xyz[3 * r + Index(k)] = v[k];
+                   });
+  } else {
+    weights.resize(res.n_vertices());
+    apply_level<P>(pr.topology, planned, std::span<const P>(pts), opt.threads,
+                   [xyz, wt = weights.data()](Index r, const P& v) {
+                     for (std::size_t k = 0; k < 3; ++k) xyz[3 * r + Index(k)] = v[k] / v[3];
+                     wt[r] = v[3];
+                   });
+  }
+  if (opt.ratio != 0.5) {  // the direction of every strip, for the next level
+    const PolyTopology out = refine_topology(pr.topology);
+    set_strip_directions(res, out,
+                         next_knots(pr.topology, pr.knots, refined_edge_points(pr.topology, pr.degree),
+                                    out, store ? std::move(kept) : edge_intervals(res), opt.ratio),
+                         opt.ratio);
+  }
+  set_degree(res, pr.degree);
+  if (!weights.empty()) set_weights(res, weights);
+  SharpFeatures sharp;
+  sharp.edge = std::move(edge_sharp);
+  sharp.vertex = std::move(vertex_sharp);
+  sharp.boundary = pr.boundary_rule;
+  sharp.crease_method = rules.crease_method;
+  sharp.triangles = rules.triangles;
+  write_sharp_features(res, std::move(sharp));
+  return res;
 }
 
 template <class P>

@@ -439,7 +439,7 @@ EdgeKnots read_edge_knots(const Mesh& mesh, const PolyTopology& t, double defaul
 
 BoundaryRule boundary_rule_of(const Mesh& mesh, std::optional<BoundaryRule> requested, int degree) {
   if (requested) return *requested;
-  if (const std::optional<BoundaryRule> stored = read_sharp_features(mesh).boundary) return *stored;
+  if (const std::optional<BoundaryRule> stored = stored_boundary_rule(mesh)) return *stored;
   auto& m = const_cast<Mesh&>(mesh);
   const bool knot_data = has_knot_data(mesh) || stored_degree(mesh) ||
                          OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(m, kQuadIntervalProperty);

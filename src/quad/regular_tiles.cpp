@@ -39,7 +39,7 @@ UniformRows uniform_rows(int degree) {
   return ur;
 }
 
-Plan plan(const PolyTopology& t, int degree) {
+Plan plan(const PolyTopology& t, int degree, const std::vector<char>* blocked) {
   Plan p;
   if (!t.all_quads() || degree % 2 == 0) return p;
   p.rows = uniform_rows(degree);
@@ -53,6 +53,8 @@ Plan plan(const PolyTopology& t, int degree) {
   const double spread = double(kMaxTileSize + 2 * r + 1) / kMaxTileSize;
   reserve_huge(p.vertices, std::size_t(1.05 * spread * spread * double(nF)) + 64);
   std::vector<TopoIndex> bottoms, taken;
+  // A step between quads that may leave the mesh (-1, only with a boundary), and stays off it.
+  auto step = [](Index h, auto f) { return h < 0 ? Index(-1) : Index(f(h)); };
   std::vector<Index> rows;
   // A quad is held as its bottom halfedge; right and up are grid_steps' u and v.
   // Gathers the grid of a tile of k x k quads whose lower-left quad has bottom halfedge b0 (its
@@ -67,18 +69,21 @@ Plan plan(const PolyTopology& t, int degree) {
     bottoms.resize(std::size_t(k * k));
     taken.clear();
     auto vertex = [&](Index x, Index y, Index h) {
+      if (h < 0) return false;  // off the mesh
       const TopoIndex v = t.from[std::size_t(h)];
       vtx[y * w + x] = v;
-      return t.valence[std::size_t(v)] == 4;
+      return t.valence[std::size_t(v)] == 4 && !(blocked && (*blocked)[std::size_t(v)]);
     };
     // The first quad of every row of the grid, then the rows side by side, column by column
     // (independent walks, whose loads overlap). Quad (x, y) gives vertex (x, y); the last
     // column also vertex (x + 1, y), the last row vertex (x, y + 1).
     Index corner = b0;
-    for (Index s = 0; s < r; ++s) corner = down_v(t, down_u(t, corner));
+    for (Index s = 0; s < r; ++s)
+      corner = step(step(corner, [&](Index h) { return down_u(t, h); }), [&](Index h) { return down_v(t, h); });
     rows.resize(std::size_t(w - 1));
     rows[0] = corner;
-    for (Index y = 1; y + 1 < w; ++y) rows[std::size_t(y)] = up_v(t, rows[std::size_t(y - 1)]);
+    for (Index y = 1; y + 1 < w; ++y)
+      rows[std::size_t(y)] = step(rows[std::size_t(y - 1)], [&](Index h) { return up_v(t, h); });
     bool ok = true;
     for (Index x = 0; x + 1 < w && ok; ++x)
       for (Index y = 0; y + 1 < w && ok; ++y) {
@@ -89,6 +94,7 @@ Plan plan(const PolyTopology& t, int degree) {
           ok = ok && vertex(x, y + 1, t.prev(b));
           if (x + 2 == w) ok = ok && vertex(x + 1, y + 1, t.next(t.next(b)));
         }
+        if (!ok) break;
         if (ok && x >= r && x < r + k && y >= r && y < r + k) {
           char& st = state[std::size_t(b / 4)];
           ok = st == 0;
@@ -98,7 +104,7 @@ Plan plan(const PolyTopology& t, int degree) {
             bottoms[std::size_t((y - r) * k + x - r)] = TopoIndex(b);
           }
         }
-        if (x + 2 < w) b = up_u(t, b);
+        if (x + 2 < w) b = step(b, [&](Index h) { return up_u(t, h); });
       }
     // In a regular region the walk comes back to b0.
     ok = ok && bottoms.front() == b0;
@@ -137,25 +143,26 @@ Plan plan(const PolyTopology& t, int degree) {
         const Index h = k / 2;
         Index right = b, up = b;
         for (Index s = 0; s < h; ++s) {
-          right = up_u(t, right);
-          up = up_v(t, up);
+          right = step(right, [&](Index x) { return up_u(t, x); });
+          up = step(up, [&](Index x) { return up_v(t, x); });
         }
         Index diagonal = right;
-        for (Index s = 0; s < h; ++s) diagonal = up_v(t, diagonal);
+        for (Index s = 0; s < h; ++s) diagonal = step(diagonal, [&](Index x) { return up_v(t, x); });
         for (Index q : {b, right, up, diagonal}) {
+          if (q < 0) continue;
           parts.push_back(TopoIndex(q));
           sizes.push_back(h);
         }
       }
       Index right = b0, up = b0, left = b0, down = b0;
       for (Index s = 0; s < kMaxTileSize; ++s) {
-        right = up_u(t, right);
-        up = up_v(t, up);
-        left = down_u(t, left);
-        down = down_v(t, down);
+        right = step(right, [&](Index x) { return up_u(t, x); });
+        up = step(up, [&](Index x) { return up_v(t, x); });
+        left = step(left, [&](Index x) { return down_u(t, x); });
+        down = step(down, [&](Index x) { return down_v(t, x); });
       }
       for (Index q : {right, up, left, down})
-        if (state[std::size_t(q / 4)] == 0) cells.push_back(TopoIndex(q));
+        if (q >= 0 && state[std::size_t(q / 4)] == 0) cells.push_back(TopoIndex(q));
     }
   }
   // In the order of their first quads, so that neighbouring tiles of a mesh numbered with

@@ -52,9 +52,10 @@ struct Plan {
   std::vector<char> owned;  // per refined point: a tile writes it
 };
 
-// Tiles for one level of t at odd degree d. t must be closed (plan_level_impl has checked); an
-// empty plan when it has a face that is not a quad.
-Plan plan(const PolyTopology& t, int degree);
+// Tiles for one level of t at odd degree d; an empty plan when it has a face that is not a
+// quad. `blocked` (per vertex, optional): vertices no tile's grid may hold (on walls: boundaries
+// and sharp lines, whose points take other rows); t must be closed without it.
+Plan plan(const PolyTopology& t, int degree, const std::vector<char>* blocked = nullptr);
 
 // dst[q] = sum_k weight[k] * src[q + step * offset[k]] for q in [0, n): one refinement row
 // applied to a run of points stored as flat doubles (step: doubles between neighbours).

@@ -61,7 +61,7 @@ double part_at(const PolyTopology& t, const EdgeKnots& k, Index e, Index v) {
 bool walk_line(const PolyTopology& t, const EdgeKnots& k, const LevelWalls& w, Index u, Index e,
                int d, std::vector<double>& out) {
   while (int(out.size()) < d) {
-    const VertexPlan& vp = w.parent[std::size_t(u)];
+    const VertexPlan& vp = w.parent(u);
     if (vp.rule != VertexRule::crease || (vp.along[0] != e && vp.along[1] != e)) return true;
     const Index next = vp.along[0] == e ? vp.along[1] : vp.along[0];
     out.push_back(part_at(t, k, next, u));
@@ -173,18 +173,31 @@ LevelWalls classify(const PolyTopology& t, const std::vector<float>& edge,
       if (on_boundary[std::size_t(v)] && t.valence[v] == 2) vs[std::size_t(v)] = kInfiniteSharpness;
 
   w.edge_wall.assign(std::size_t(nE), 0);
-  w.edge_weight.assign(std::size_t(nE), 0.0);
-  w.parent.assign(std::size_t(nV), VertexPlan{});
-  w.child.assign(std::size_t(nV), VertexPlan{});
-  w.vertex_weight.assign(std::size_t(nV), 1.0);
+  w.edge_weight.assign(std::size_t(nE), 0.0f);
+  w.feature_of.assign(std::size_t(nV), -1);
   w.on_wall.assign(std::size_t(nV + nE + nF), 0);
-  w.child_edge_sharpness.assign(std::size_t(2 * nE + t.halfedge_count()), 0.0f);
-  w.child_vertex_sharpness.assign(std::size_t(nV + nE + nF), 0.0f);
+  // The output's sharpness: edges when some edge that is not a boundary is sharp, vertices
+  // when some vertex was given a sharpness.
+  bool inner_sharp = false;
+  for (Index e = 0; e < nE && !inner_sharp; ++e)
+    inner_sharp = !edge_on_boundary[std::size_t(e)] && crease::is_sharp(es[std::size_t(e)]);
+  if (inner_sharp) w.child_edge_sharpness.assign(std::size_t(2 * nE + t.halfedge_count()), 0.0f);
+  if (!vertex.empty()) w.child_vertex_sharpness.assign(std::size_t(nV + nE + nF), 0.0f);
   std::vector<float> half(std::size_t(2 * nE), 0.0f);  // the rules' child sharpness per half
+  // Vertices with a sharp edge or sharpness of their own; every other one is smooth, with
+  // smooth children, and needs no look at its edges.
+  std::vector<char> featured(std::size_t(nV), 0);
+  for (Index e = 0; e < nE; ++e)
+    if (crease::is_sharp(es[std::size_t(e)])) {
+      const Index c = t.edge_halfedge[e];
+      featured[std::size_t(t.from[c])] = featured[std::size_t(t.to(c))] = 1;
+    }
+  for (Index v = 0; v < nV; ++v)
+    if (crease::is_sharp(vs[std::size_t(v)])) featured[std::size_t(v)] = 1;
   std::vector<Index> edges;
   std::vector<float> parent, child;
   for (Index v = 0; v < nV; ++v) {
-    if (t.vertex_halfedge[v] < 0) continue;  // isolated: topology_from_mesh refuses them
+    if (!featured[std::size_t(v)]) continue;  // smooth (the defaults), as is an isolated vertex
     edges_around(t, v, on_boundary[std::size_t(v)] != 0, edges);
     const std::size_t n = edges.size();
     parent.resize(n);
@@ -195,22 +208,25 @@ LevelWalls classify(const PolyTopology& t, const std::vector<float>& edge,
       const Index e = edges[k];
       const Index part = t.from[t.edge_halfedge[e]] == v ? 2 * e : 2 * e + 1;
       half[std::size_t(part)] = child[k];
-      if (!edge_on_boundary[std::size_t(e)]) w.child_edge_sharpness[std::size_t(part)] = child[k];
+      if (inner_sharp && !edge_on_boundary[std::size_t(e)]) w.child_edge_sharpness[std::size_t(part)] = child[k];
     }
     const float pv = vs[std::size_t(v)], cv = crease::decrement(pv);
     if (!vertex.empty()) w.child_vertex_sharpness[std::size_t(v)] = crease::decrement(vertex[std::size_t(v)]);
     const VertexRule pr = crease::vertex_rule(pv, parent), cr = crease::vertex_rule(cv, child);
     if (smooth_rule(pr) && on_boundary[std::size_t(v)])
       throw std::logic_error("walls: a boundary vertex without sharp boundary edges");
-    w.parent[std::size_t(v)] = plan_of(pr, edges, parent);
+    FeatureVertex f;
+    f.parent = plan_of(pr, edges, parent);
     if (smooth_rule(pr) || cr == pr) {
-      w.child[std::size_t(v)] = w.parent[std::size_t(v)];
+      f.child = f.parent;
     } else {
-      w.child[std::size_t(v)] = plan_of(cr, edges, child);
-      w.vertex_weight[std::size_t(v)] = crease::transition_weight(rules.crease_method, pv, cv, parent, child);
+      f.child = plan_of(cr, edges, child);
+      f.weight = crease::transition_weight(rules.crease_method, pv, cv, parent, child);
     }
     // A vertex that blends with its smooth rule keeps its EV multipliers (that rule is theirs).
-    w.on_wall[std::size_t(v)] = !smooth_rule(pr) && !smooth_rule(w.child[std::size_t(v)].rule);
+    w.on_wall[std::size_t(v)] = !smooth_rule(pr) && !smooth_rule(f.child.rule);
+    w.feature_of[std::size_t(v)] = TopoIndex(w.features.size());
+    w.features.push_back(f);
   }
   for (Index e = 0; e < nE; ++e) {
     const float s = es[std::size_t(e)];
@@ -221,7 +237,7 @@ LevelWalls classify(const PolyTopology& t, const std::vector<float>& edge,
     // Sharp through the level when both halves stay sharp; else blended with the smooth rule
     // by the edge's sharpness (OpenSubdiv's ComputeEdgeVertexMask).
     const bool stays = crease::is_sharp(half[std::size_t(2 * e)]) && crease::is_sharp(half[std::size_t(2 * e + 1)]);
-    w.edge_weight[std::size_t(e)] = stays ? 1.0 : double(s);
+    w.edge_weight[std::size_t(e)] = stays ? 1.0f : s;
   }
   for (Index v = 0; v < nV && !w.any_wall; ++v) w.any_wall = w.on_wall[std::size_t(v)] != 0;
   if (rules.triangles == TriangleRule::smooth) w.any_wall = true;  // the planner must see the rules
@@ -230,7 +246,7 @@ LevelWalls classify(const PolyTopology& t, const std::vector<float>& edge,
 
 bool takes_wall_rows(const PolyTopology& t, const LevelWalls& w, Index p) {
   const Index nV = t.vertex_count;
-  if (p < nV) return !smooth_rule(w.parent[std::size_t(p)].rule);
+  if (p < nV) return !smooth_rule(w.parent(p).rule);
   if (p < nV + t.edge_count) return w.edge_wall[std::size_t(p - nV)] != 0;
   return false;
 }
@@ -258,10 +274,11 @@ void wall_rows(const PolyTopology& t, const per_face::RefinedIntervals<double>& 
   std::vector<Row> sharp, other;
   double weight = 1.0;
   if (p < nV) {
-    const VertexPlan& pp = w.parent[std::size_t(p)];
-    const VertexPlan& cp = w.child[std::size_t(p)];
+    const FeatureVertex& f = w.features[std::size_t(w.feature_of[std::size_t(p)])];
+    const VertexPlan& pp = f.parent;
+    const VertexPlan& cp = f.child;
     plan_rows(&pp, sharp);
-    weight = w.vertex_weight[std::size_t(p)];
+    weight = f.weight;
     if (cp.rule != pp.rule) {
       if (smooth_rule(cp.rule)) {
         per_face::neighbourhood(t, p, nb);
@@ -274,7 +291,7 @@ void wall_rows(const PolyTopology& t, const per_face::RefinedIntervals<double>& 
     }
   } else {
     plan_rows(nullptr, sharp);
-    weight = w.edge_weight[std::size_t(p - nV)];
+    weight = double(w.edge_weight[std::size_t(p - nV)]);
     if (weight != 1.0) {
       per_face::neighbourhood(t, p, nb);
       per_face::point_rows<double>(t, ri, rule, p, nb, sc, other, &w.on_wall);

@@ -33,17 +33,25 @@ struct VertexPlan {
   std::array<Index, 2> along{-1, -1};
 };
 
+// A vertex with a sharp edge or a sharpness of its own: its rule, the rule it blends with when a
+// feature ends within the level (`child`, the same as `parent` otherwise) and the parent's
+// weight in that blend.
+struct FeatureVertex {
+  VertexPlan parent, child;
+  float weight = 1.0f;
+};
+
 struct LevelWalls {
   Rules rules;
   // Per input edge: whether it is a wall in this level (a boundary edge, or sharpness > 0), and
   // the weight of its sharp row for its edge point: 1 sharp, 0 smooth, else the blend (the
   // edge's sharpness, as OpenSubdiv blends an edge that turns smooth within the level).
   std::vector<char> edge_wall;
-  std::vector<double> edge_weight;
-  // Per input vertex: its rule, the rule it blends with when a feature ends within the level
-  // (`child`, the same as `parent` otherwise) and the parent's weight in that blend.
-  std::vector<VertexPlan> parent, child;
-  std::vector<double> vertex_weight;
+  std::vector<float> edge_weight;
+  // Per input vertex: its entry in `features`, or -1 for a smooth vertex (no sharp edge, no
+  // sharpness).
+  std::vector<TopoIndex> feature_of;
+  std::vector<FeatureVertex> features;
   // Per refined point (refine_topology's numbering): whether it takes wall rows alone (a point
   // of a wall edge, a crease or corner vertex that does not blend with its smooth rule), so a
   // source that takes no EV multiplier and a vertex the EV rule is not asked about.
@@ -52,9 +60,15 @@ struct LevelWalls {
   // sharp edge one level less (Chaikin: mixed at its vertex first), inner edges and new
   // vertices smooth, each old vertex's own sharpness one level less; boundary edges and the
   // corners edge-and-corner makes keep what they were given (0 unless set), as the rules make
-  // them sharp at every level.
+  // them sharp at every level. Empty when all of it is 0.
   std::vector<float> child_edge_sharpness, child_vertex_sharpness;
   bool any_wall = false;
+
+  const VertexPlan& parent(Index v) const {
+    static const VertexPlan smooth;
+    const TopoIndex k = feature_of[std::size_t(v)];
+    return k < 0 ? smooth : features[std::size_t(k)].parent;
+  }
 };
 
 // The walls of a level on `t` from the sharpness as given (`edge`, `vertex`: per input edge and

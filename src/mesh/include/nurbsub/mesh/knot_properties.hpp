@@ -68,7 +68,7 @@ struct GridKnotHeader {
 // takes the quad-mesh path.
 struct MeshDefaults {
   int degree_u = 3, degree_v = 3;
-  std::optional<BoundaryRule> boundary;
+  std::optional<BoundaryRule> boundary = std::nullopt;
 };
 
 // A fresh mesh: vertex i * nv + j is control point (i, j) (no duplicate seam vertices in

@@ -65,9 +65,11 @@ struct SharpFeatures {
 // Reads the properties; throws InputError naming the edge (as its two vertices) or vertex
 // whose sharpness is negative or NaN, or a stored rule that is out of range.
 SharpFeatures read_sharp_features(const Mesh& mesh);
+// The boundary rule the mesh stores, if any (InputError when out of range).
+std::optional<BoundaryRule> stored_boundary_rule(const Mesh& mesh);
 // Writes them, replacing what the mesh had: the per-element properties only when some value
 // is not 0, the boundary when set, the other rules when not the default.
-void write_sharp_features(Mesh& mesh, const SharpFeatures& f);
+void write_sharp_features(Mesh& mesh, SharpFeatures f);
 // Removes every property above.
 void remove_sharp_features(Mesh& mesh);
 

@@ -28,7 +28,7 @@ struct QuadOptions {
   // edge-only or edge-and-corner, and on any mesh with sharp edges or vertices
   // (sharp_features.hpp), the odd-degree levels take the rules for sharp features of
   // docs/quad-meshes.md ("Boundaries, creases and corners"), at degree 3 exactly OpenSubdiv's.
-  std::optional<BoundaryRule> boundary;
+  std::optional<BoundaryRule> boundary = std::nullopt;
 };
 
 struct QuadLevel {
