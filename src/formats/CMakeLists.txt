@@ -16,7 +16,7 @@ else()
 endif()
 nurbsub_layer(formats
   SOURCES documents.cpp model.cpp json_model.cpp obj_freeform.cpp svg.cpp area_colour.cpp atomic_file.cpp
-          mesh_files.cpp mesh_text.cpp mesh_om.cpp mesh_ply.cpp mesh_writers.cpp knot_codec.cpp json_read.cpp
+          mesh_files.cpp mesh_text.cpp mesh_om.cpp mesh_ply.cpp mesh_writers.cpp knot_codec.cpp json_read.cpp sharp_text.cpp
           cad.cpp ${_nurbsub_cad_source} ${_nurbsub_png_source} lsan_suppressions.cpp
   PUBLIC_DEPS nurbsub_mesh nurbsub_quad
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -12,6 +12,7 @@
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "json_read.hpp"
 #include "knot_json.hpp"
+#include "sharp_text.hpp"
 
 namespace nurbsub {
 
@@ -38,7 +39,8 @@ class Reader : public JsonReader {
   // The JSON mesh model: points and faces through mesh_from_polygons (which names non-manifold
   // edges, inconsistent orientation, non-orientable surfaces), then the quad knot data.
   std::shared_ptr<Mesh> mesh(const json& doc) const {
-    only_keys(doc, "", {"type", "note", "degree", "points", "faces", "intervals", "ratios", "weights"});
+    only_keys(doc, "", {"type", "note", "degree", "points", "faces", "intervals", "ratios", "weights",
+                        "boundary", "creases", "corners", "crease_method", "triangles"});
     const json& pts = array(require(doc, "", "points"), "points", "points [x, y, z]");
     std::vector<std::array<double, 3>> points;
     points.reserve(pts.size());
@@ -69,6 +71,7 @@ class Reader : public JsonReader {
       fail("", e.what());
     }
     apply_quad_knots(*m, doc, source_ + ": ");
+    sharp_features(*m, doc);
     return m;
   }
 
@@ -145,6 +148,59 @@ class Reader : public JsonReader {
       }
     }
     return g;
+  }
+
+  // "boundary", "crease_method", "triangles" (names), "creases" [[i, j, s], ...], "corners"
+  // [[v, s], ...]; each optional.
+  void sharp_features(Mesh& m, const json& doc) const {
+    SharpFeatures f;
+    auto rule = [&](const char* key, auto from_string, const char* names) {
+      const json* j = optional(doc, key);
+      if (!j) return decltype(from_string(std::string()))();
+      if (!j->is_string()) fail(key, std::string("expected ") + names + ", got " + json_what_is(*j));
+      auto r = from_string(j->get<std::string>());
+      if (!r) fail(key, "\"" + j->get<std::string>() + "\" is not one of " + names);
+      return r;
+    };
+    f.boundary = rule("boundary", boundary_rule_from_string, "\"clamped\", \"edge-only\", \"edge-and-corner\"");
+    f.crease_method = rule("crease_method", crease_method_from_string, "\"uniform\", \"chaikin\"")
+                          .value_or(CreaseMethod::uniform);
+    f.triangles = rule("triangles", triangle_rule_from_string, "\"catmark\", \"smooth\"")
+                      .value_or(TriangleRule::catmark);
+    const int nv = int(m.n_vertices());
+    auto sharpness = [&](const json& j, const std::string& where) {
+      if (!j.is_number()) fail(where, "expected a sharpness (a number), got " + json_what_is(j));
+      const float s = float_from_double_text(j.get<double>());
+      if (const std::string why = sharpness_problem(s); !why.empty()) fail(where, why);
+      return s;
+    };
+    if (const json* cs = optional(doc, "creases")) {
+      array(*cs, "creases", "creases [i, j, sharpness]");
+      f.edge.assign(m.n_edges(), 0.0f);
+      for (std::size_t k = 0; k < cs->size(); ++k) {
+        const std::string where = json_element("creases", k);
+        const json& c = array((*cs)[k], where, "[i, j, sharpness]");
+        if (c.size() != 3) fail(where, "expected [i, j, sharpness], got " + std::to_string(c.size()) + " values");
+        const int a = integer(c[0], json_element(where, 0), 0, nv - 1);
+        const int b = integer(c[1], json_element(where, 1), 0, nv - 1);
+        const auto h = m.find_halfedge(Mesh::VertexHandle(a), Mesh::VertexHandle(b));
+        if (!h.is_valid())
+          fail(where, "edge (" + std::to_string(a) + ", " + std::to_string(b) + ") is not an edge of the mesh");
+        f.edge[std::size_t(m.edge_handle(h).idx())] = sharpness(c[2], json_element(where, 2));
+      }
+    }
+    if (const json* cs = optional(doc, "corners")) {
+      array(*cs, "corners", "corners [v, sharpness]");
+      f.vertex.assign(m.n_vertices(), 0.0f);
+      for (std::size_t k = 0; k < cs->size(); ++k) {
+        const std::string where = json_element("corners", k);
+        const json& c = array((*cs)[k], where, "[v, sharpness]");
+        if (c.size() != 2) fail(where, "expected [v, sharpness], got " + std::to_string(c.size()) + " values");
+        const int v = integer(c[0], json_element(where, 0), 0, nv - 1);
+        f.vertex[std::size_t(v)] = sharpness(c[1], json_element(where, 1));
+      }
+    }
+    write_sharp_features(m, f);
   }
 
   double weight(const json& j, const std::string& where) const {
@@ -449,6 +505,7 @@ std::string write_json_mesh(const Mesh& mesh) {
   // The knot data first: data that cannot be written stops before anything is.
   std::string knots;
   append_quad_knots(knots, mesh, true, ",\n  ", false);
+  const SharpOut sharp = sharp_out(mesh);
   auto number = [&](double x) {
     const std::string s = shortest(x);
     out += s;
@@ -480,6 +537,30 @@ std::string write_json_mesh(const Mesh& mesh) {
   }
   out += "\n  ]";
   out += knots;
+  if (sharp.f.boundary) out += ",\n  \"boundary\": \"" + to_string(*sharp.f.boundary) + '"';
+  if (sharp.f.crease_method != CreaseMethod::uniform)
+    out += ",\n  \"crease_method\": \"" + to_string(sharp.f.crease_method) + '"';
+  if (sharp.f.triangles != TriangleRule::catmark)
+    out += ",\n  \"triangles\": \"" + to_string(sharp.f.triangles) + '"';
+  if (!sharp.edges.empty()) {
+    out += ",\n  \"creases\": [";
+    for (std::size_t k = 0; k < sharp.edges.size(); ++k) {
+      const SharpOut::Edge& e = sharp.edges[k];
+      out += (k ? ",\n    [" : "\n    [") + std::to_string(e.a) + ", " + std::to_string(e.b) + ", " +
+             shortest_float(e.s) + ']';
+    }
+    out += "\n  ]";
+  }
+  if (sharp.any_corner) {
+    out += ",\n  \"corners\": [";
+    bool first = true;
+    for (std::size_t v = 0; v < sharp.f.vertex.size(); ++v) {
+      if (sharp.f.vertex[v] == 0) continue;
+      out += (first ? "\n    [" : ",\n    [") + std::to_string(v) + ", " + shortest_float(sharp.f.vertex[v]) + ']';
+      first = false;
+    }
+    out += "\n  ]";
+  }
   out += "\n}\n";
   return out;
 }

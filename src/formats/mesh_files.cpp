@@ -21,6 +21,7 @@
 #include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_om.hpp"
 #include "nurbsub/mesh/grid_mesh.hpp"
+#include "nurbsub/mesh/sharp_features.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "mesh_text.hpp"
 
@@ -40,8 +41,9 @@ std::string lower_extension(const std::string& path) {
 
 std::string system_reason() { return std::strerror(errno); }
 
-// The quad knot properties and the legacy grid knot string of a mesh OpenMesh's own reader
-// made (it does not mark them persistent, so they would not be written again).
+// The quad knot properties, the sharp features and the legacy grid knot string of a mesh
+// OpenMesh's own reader made (it does not mark them persistent, so they would not be written
+// again).
 void make_other_knot_data_persistent(Mesh& m) {
   OpenMesh::MPropHandleT<std::string> legacy;
   if (m.get_property_handle(legacy, kLegacyKnotsProperty)) m.mproperty(legacy).set_persistent(true);
@@ -49,6 +51,14 @@ void make_other_knot_data_persistent(Mesh& m) {
   if (m.get_property_handle(r, kQuadRatioProperty)) m.property(r).set_persistent(true);
   OpenMesh::MPropHandleT<int> d;
   if (m.get_property_handle(d, kQuadDegreeProperty)) m.mproperty(d).set_persistent(true);
+  OpenMesh::EPropHandleT<float> sharpness;
+  if (m.get_property_handle(sharpness, kSharpnessProperty)) m.property(sharpness).set_persistent(true);
+  OpenMesh::VPropHandleT<float> corner;
+  if (m.get_property_handle(corner, kCornerProperty)) m.property(corner).set_persistent(true);
+  for (const char* rule : {kBoundaryRuleProperty, kCreaseMethodProperty, kTriangleRuleProperty}) {
+    OpenMesh::MPropHandleT<int> rule_handle;
+    if (m.get_property_handle(rule_handle, rule)) m.mproperty(rule_handle).set_persistent(true);
+  }
 }
 
 // OBJ, OFF and PLY go through our own parsers.
@@ -125,6 +135,7 @@ Mesh read_om(const std::string& path) {
   try {
     check_links(m);  // the file's links, as stored: before any circulator follows them
     convert_legacy_knot_data(m);  // files written before the typed layout
+    (void)read_sharp_features(m);  // their values: a negative sharpness, a rule out of range
   } catch (const InputError& e) {
     throw InputError(path + ": " + e.what());
   }

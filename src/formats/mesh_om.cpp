@@ -19,6 +19,7 @@
 #include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/mesh/knot_properties.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
+#include "nurbsub/mesh/sharp_features.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "out_buffer.hpp"
 
@@ -531,6 +532,27 @@ class OmReader {
       bytes(s.data(), len, "the knot data");
       return;
     }
+    // Sharp features: floats on edges and vertices, rules as ints on the mesh (their values are
+    // checked by read_sharp_features, which read_mesh runs on the result).
+    if (type == "float" && ((h.entity == kEdge && prop == kSharpnessProperty) ||
+                            (h.entity == kVertex && prop == kCornerProperty))) {
+      if (block != n * sizeof(float))
+        fail("property '" + prop + "' holds " + std::to_string(block) + " bytes, not the " +
+             std::to_string(n * sizeof(float)) + " of one float per element");
+      std::vector<float>* data = nullptr;
+      if (h.entity == kEdge) data = &new_property<OpenMesh::EPropHandleT<float>>(prop);
+      else data = &new_property<OpenMesh::VPropHandleT<float>>(prop);
+      bytes(data->data(), block, "a property");  // (little-endian, as the doubles above)
+      return;
+    }
+    if (h.entity == kMesh && (type == "int32_t" || type == "int") &&
+        (prop == kBoundaryRuleProperty || prop == kCreaseMethodProperty || prop == kTriangleRuleProperty)) {
+      if (block != sizeof(int))
+        fail("property '" + prop + "' holds " + std::to_string(block) + " bytes, not the " +
+             std::to_string(sizeof(int)) + " of one int");
+      new_mesh_property<int>(prop) = little<std::int32_t>("a property");
+      return;
+    }
     if (h.entity == kMesh && prop == kQuadDegreeProperty && (type == "int32_t" || type == "int")) {
       if (block != sizeof(int))
         fail("property '" + prop + "' holds " + std::to_string(block) + " bytes, not the " +
@@ -586,8 +608,9 @@ class OmReader {
     return m_.property(ph);
   }
 
+  // The property's values, as many as its elements.
   template <class Handle>
-  std::vector<double>& new_property(const std::string& prop) {
+  std::vector<typename Handle::Value>& new_property(const std::string& prop) {
     Handle ph;
     if (m_.get_property_handle(ph, prop)) fail("it has property '" + prop + "' twice");
     m_.add_property(ph, prop);

@@ -101,10 +101,12 @@ class Binary {
   bool swap_;
 };
 
-// The role of each property of the vertex and face elements.
+// The role of each property of the vertex, face and edge elements.
 struct Roles {
   int x = -1, y = -1, z = -1;  // property indices in the vertex element
+  int corner = -1;             // the vertex element's corner sharpness
   int indices = -1;            // list property index in the face element
+  int vertex1 = -1, vertex2 = -1, crease = -1;  // in the edge element (with a crease property)
 };
 
 }  // namespace
@@ -141,6 +143,8 @@ MeshText parse_ply(std::string_view bytes, const std::string& name) {
         t.knot_json = std::string(trim(rest.substr(tag.size())));
         if (t.knot_json.empty()) fail(name, ln, "malformed knot comment: no JSON after nurbsub-knots");
         t.knot_line = last_knot_line = ln;
+      } else {
+        parse_sharp_comment(rest, ln, name, t.sharp);
       }
     } else if (tok == "format") {
       std::string_view kind;
@@ -187,6 +191,7 @@ MeshText parse_ply(std::string_view bytes, const std::string& name) {
   Roles roles;
   const Element* vertices = nullptr;
   const Element* faces = nullptr;
+  const Element* edges = nullptr;  // with sharpness: "edge" with a crease property
   unsigned long long room = lines.remaining() + 1, needed = 0;
   for (const Element& e : elements) {
     unsigned long long least = 0;
@@ -200,11 +205,15 @@ MeshText parse_ply(std::string_view bytes, const std::string& name) {
     needed += e.count * least;
     if (e.name == "vertex") vertices = &e;
     if (e.name == "face") faces = &e;
+    if (e.name == "edge")
+      for (const Property& p : e.properties)
+        if (p.name == "crease") edges = &e;
   }
   if (!vertices) fail(name, lines.number(), "the PLY file has no vertex element");
   for (int k = 0; k < int(vertices->properties.size()); ++k) {
     const Property& p = vertices->properties[std::size_t(k)];
     int* role = p.name == "x" ? &roles.x : p.name == "y" ? &roles.y : p.name == "z" ? &roles.z : nullptr;
+    if (p.name == "corner") role = &roles.corner;
     if (role && !p.list) *role = k;
   }
   if (roles.x < 0 || roles.y < 0 || roles.z < 0)
@@ -219,6 +228,20 @@ MeshText parse_ply(std::string_view bytes, const std::string& name) {
     if (!integral(faces->properties[std::size_t(roles.indices)].type))
       fail(name, faces->line, "the face element's vertex indices are not of an integer type");
   }
+  if (edges) {
+    for (int k = 0; k < int(edges->properties.size()); ++k) {
+      const Property& p = edges->properties[std::size_t(k)];
+      int* role = p.name == "vertex1" ? &roles.vertex1 : p.name == "vertex2" ? &roles.vertex2
+                  : p.name == "crease" ? &roles.crease : nullptr;
+      if (role && p.list) fail(name, edges->line, cat("the edge element's ", p.name, " is a list, not one value"));
+      if (role) *role = k;
+    }
+    if (roles.vertex1 < 0 || roles.vertex2 < 0)
+      fail(name, edges->line, "the edge element has a crease property but lacks vertex1 or vertex2");
+    for (int k : {roles.vertex1, roles.vertex2})
+      if (!integral(edges->properties[std::size_t(k)].type))
+        fail(name, edges->line, "the edge element's vertex1 and vertex2 are not of an integer type");
+  }
   if (vertices->count > unsigned(INT_MAX) || (faces && faces->count > unsigned(INT_MAX)))
     fail(name, vertices->line, "too many elements for a mesh");
   t.points.reserve(std::size_t(vertices->count));
@@ -227,7 +250,7 @@ MeshText parse_ply(std::string_view bytes, const std::string& name) {
   // Entries: vertex coordinates and face indices are kept, other values checked and skipped.
   if (encoding == Encoding::ascii) {
     for (const Element& e : elements) {
-      const bool is_vertex = &e == vertices, is_face = &e == faces;
+      const bool is_vertex = &e == vertices, is_face = &e == faces, is_edge = &e == edges;
       for (unsigned long long k = 0; k < e.count; ++k) {
         std::string_view body;
         do {
@@ -239,6 +262,8 @@ MeshText parse_ply(std::string_view bytes, const std::string& name) {
         const int ln = lines.number();
         Tokens tokens(body);
         double xyz[3] = {0, 0, 0};
+        long long ends[2] = {0, 0};
+        float sharpness = 0;
         for (int p = 0; p < int(e.properties.size()); ++p) {
           const Property& prop = e.properties[std::size_t(p)];
           if (!tokens.next(tok)) fail(name, ln, cat("missing value for property ", quoted(prop.name)));
@@ -261,14 +286,30 @@ MeshText parse_ply(std::string_view bytes, const std::string& name) {
             }
           } else if (is_vertex && (p == roles.x || p == roles.y || p == roles.z)) {
             xyz[p == roles.x ? 0 : p == roles.y ? 1 : 2] = coordinate(tok, name, ln);
+          } else if ((is_vertex && p == roles.corner) || (is_edge && p == roles.crease)) {
+            const std::optional<float> x = parse_float_token(tok);
+            if (!x) fail(name, ln, cat(quoted(tok), " is not a number (in range for a float)"));
+            if (const std::string why = sharpness_problem(*x); !why.empty())
+              fail(name, ln, cat(is_vertex ? "corner " : "crease ", why));
+            sharpness = *x;
+          } else if (is_edge && (p == roles.vertex1 || p == roles.vertex2)) {
+            long long& v = ends[p == roles.vertex1 ? 0 : 1];
+            if (!parse_integer(tok, v)) fail(name, ln, cat(quoted(tok), " is not a vertex index"));
+            if (v < 0 || static_cast<unsigned long long>(v) >= vertices->count)
+              fail(name, ln, cat("vertex index ", v, " is out of range: the file has ",
+                                 vertices->count, " vertices (indices from 0)"));
           } else {
             double ignored = 0;
             if (parse_double(tok, ignored) != Number::ok) fail(name, ln, cat(quoted(tok), " is not a number"));
           }
         }
         if (tokens.next(tok)) fail(name, ln, cat("more values than the header declares: ", quoted(tok)));
-        if (is_vertex) add_vertex(t, xyz, ln, name);
+        if (is_vertex) {
+          if (sharpness != 0) t.sharp.corners.push_back({int(t.vertex_count()), sharpness, ln});
+          add_vertex(t, xyz, ln, name);
+        }
         if (is_face) end_face(t, ln, name);
+        if (is_edge) t.sharp.creases.push_back({int(ends[0]), int(ends[1]), sharpness, ln, (long long)k});
       }
     }
     while (lines.next(line))
@@ -277,12 +318,14 @@ MeshText parse_ply(std::string_view bytes, const std::string& name) {
   } else {
     Binary in(bytes, lines.offset(), (encoding == Encoding::big) != (std::endian::native == std::endian::big));
     for (const Element& e : elements) {
-      const bool is_vertex = &e == vertices, is_face = &e == faces;
+      const bool is_vertex = &e == vertices, is_face = &e == faces, is_edge = &e == edges;
       for (unsigned long long k = 0; k < e.count; ++k) {
         auto truncated = [&] {
           fail(name, 0, cat("the file ends inside ", e.name, " ", k, " of ", e.count));
         };
         double xyz[3] = {0, 0, 0}, x = 0;
+        double ends[2] = {0, 0};
+        float sharpness = 0;
         for (int p = 0; p < int(e.properties.size()); ++p) {
           const Property& prop = e.properties[std::size_t(p)];
           if (!prop.list) {
@@ -290,6 +333,15 @@ MeshText parse_ply(std::string_view bytes, const std::string& name) {
             if (is_vertex && (p == roles.x || p == roles.y || p == roles.z)) {
               if (!std::isfinite(x)) fail(name, 0, cat("vertex ", k, " has a non-finite coordinate"));
               xyz[p == roles.x ? 0 : p == roles.y ? 1 : 2] = x;
+            } else if ((is_vertex && p == roles.corner) || (is_edge && p == roles.crease)) {
+              sharpness = static_cast<float>(x);  // exact for a float property
+              if (const std::string why = sharpness_problem(sharpness); !why.empty())
+                fail(name, 0, cat(e.name, " ", k, ": ", is_vertex ? "corner " : "crease ", why));
+            } else if (is_edge && (p == roles.vertex1 || p == roles.vertex2)) {
+              if (x < 0 || x >= double(vertices->count))
+                fail(name, 0, cat("edge ", k, ": vertex index ", x, " is out of range: the file has ",
+                                  vertices->count, " vertices (indices from 0)"));
+              ends[p == roles.vertex1 ? 0 : 1] = x;
             }
             continue;
           }
@@ -306,7 +358,11 @@ MeshText parse_ply(std::string_view bytes, const std::string& name) {
             }
           }
         }
-        if (is_vertex) add_vertex(t, xyz, 0, name);
+        if (is_vertex) {
+          if (sharpness != 0) t.sharp.corners.push_back({int(t.vertex_count()), sharpness, 0});
+          add_vertex(t, xyz, 0, name);
+        }
+        if (is_edge) t.sharp.creases.push_back({int(ends[0]), int(ends[1]), sharpness, 0, (long long)k});
         if (is_face) {
           if (Index(t.corners.size()) - t.face_starts.back() < 3)
             fail(name, 0, cat("face ", k, " has fewer than 3 vertices"));

@@ -36,9 +36,10 @@ bool knot_comment(std::string_view body, std::string_view& json) {
   return true;
 }
 
-// Comment and blank lines are skipped; a knot comment is kept in `t`.
+// Comment and blank lines are skipped; a knot comment is kept in `t`, and (OBJ: `sharp`) a
+// comment naming a sharp-feature rule.
 bool skip_line(std::string_view line, int number, MeshText& t, const std::string& name,
-               std::string_view& body) {
+               std::string_view& body, bool sharp = false) {
   body = trim(line);
   if (body.empty()) return true;
   if (body[0] != '#') {
@@ -52,6 +53,8 @@ bool skip_line(std::string_view line, int number, MeshText& t, const std::string
     if (json.empty()) fail(name, number, "malformed knot comment: no JSON after nurbsub-knots");
     t.knot_json = std::string(json);
     t.knot_line = number;
+  } else if (sharp) {
+    parse_sharp_comment(body.substr(1), number, name, t.sharp);
   }
   return true;
 }
@@ -131,7 +134,7 @@ MeshText parse_obj(std::string_view text, const std::string& name) {
       }
       line = joined;
     }
-    if (skip_line(line, ln, t, name, body)) continue;
+    if (skip_line(line, ln, t, name, body, true)) continue;
     Tokens tokens(body);
     tokens.next(tok);
     if (tok == "v") {
@@ -174,6 +177,8 @@ MeshText parse_obj(std::string_view text, const std::string& name) {
         t.face_starts.reserve(faces + 1);
         t.corners.reserve(faces * corners_per_face);
       }
+    } else if (tok == "t") {
+      parse_obj_tag(body, ln, name, t.sharp);
     } else if (is_freeform_keyword(tok)) {
       fail(name, ln, cat("free-form geometry (", quoted(tok),
                          ") is not a polygonal mesh; read it as a free-form model"));
@@ -433,6 +438,7 @@ Mesh build_mesh(MeshText& t, const std::string& name, GridTopology* grid) {
       fail(name, t.knot_line, e.what());
     }
   }
+  apply_sharp_text(m, t.sharp, name);
   return m;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "nurbsub/mesh/grid_mesh.hpp"
+#include "sharp_text.hpp"
 
 namespace nurbsub {
 
@@ -51,6 +52,7 @@ struct MeshText {
   LineTable vertex_lines, face_lines;  // line defining each vertex and face
   std::string knot_json;             // the "# nurbsub-knots" comment's JSON, empty if none
   int knot_line = 0;
+  SharpText sharp;                   // OBJ `t` lines, PLY edge element and comments
 
   Index vertex_count() const { return Index(vertex_lines.size()); }
   Index face_count() const { return Index(face_lines.size()); }
@@ -58,7 +60,9 @@ struct MeshText {
 
 // Parsers. `name` (the file's path) starts every message: "name:line: what". They accept CRLF
 // line endings, a UTF-8 byte order mark, comments and blank lines; OBJ also `vt`/`vn`, `f a/b/c`
-// indices, negative (relative) indices and grouping/material lines, which are ignored.
+// indices, negative (relative) indices and grouping/material lines, which are ignored, and the
+// sharp features of OpenSubdiv's `t` tag lines and a "# nurbsub-boundary NAME" comment
+// (sharp_text.hpp).
 // Throws InputError for non-numeric or non-finite numbers, indices out of range, faces with
 // fewer than 3 vertices, a second knot comment, and (OFF) a missing or absurd header, a
 // truncated file or data after the last face.
@@ -66,7 +70,9 @@ MeshText parse_obj(std::string_view text, const std::string& name);
 MeshText parse_off(std::string_view text, const std::string& name);
 // PLY, ASCII or binary (either byte order): x, y, z of element "vertex" (any scalar type),
 // list "vertex_indices" (or "vertex_index") of element "face"; other elements and properties
-// are skipped, a "comment nurbsub-knots {JSON}" header line is the knot comment. Errors name
+// are skipped, a "comment nurbsub-knots {JSON}" header line is the knot comment; sharp features
+// from an element "edge" with vertex1, vertex2 and crease, a vertex property "corner" and
+// "comment nurbsub-boundary NAME" (and -crease-method, -triangles) lines. Errors name
 // the line (ASCII) or the element (binary); counts are checked against the file's size.
 MeshText parse_ply(std::string_view bytes, const std::string& name);
 
@@ -76,7 +82,8 @@ MeshText parse_ply(std::string_view bytes, const std::string& name);
 // (for messages that name lines). Throws InputError ("name:line: ...") for a face that repeats
 // a vertex, duplicates another face, or cannot be added because it would make an edge or vertex
 // non-manifold or its orientation disagrees with a neighbour's; errors from the knot comment
-// name the comment's line or the element's. `grid`, if given, receives the grid recovered for
+// name the comment's line or the element's; then the sharp features, errors naming their line.
+// `grid`, if given, receives the grid recovered for
 // a grid knot comment (as decode_knot_comment's).
 Mesh build_mesh(MeshText& text, const std::string& name, GridTopology* grid = nullptr);
 

@@ -21,6 +21,7 @@
 #include "nurbsub/formats/mesh_om.hpp"
 #include "area_colour.hpp"
 #include "out_buffer.hpp"
+#include "sharp_text.hpp"
 
 namespace nurbsub {
 
@@ -58,6 +59,7 @@ void write_mesh_obj(std::FILE* f, const Mesh& m, const GridTopology* grid) {
   require_compact(m);
   // The knot comment is computed first: a mesh whose knot data is inconsistent writes nothing.
   std::optional<std::string> knots = encode_knot_comment(m, grid);
+  const SharpOut sharp = sharp_out(m);  // (likewise)
   OutBuffer out(f);
   points_as_text(out, m, "v ");
   for (auto face : m.faces()) {
@@ -68,6 +70,7 @@ void write_mesh_obj(std::FILE* f, const Mesh& m, const GridTopology* grid) {
     }
     out.ch('\n');
   }
+  write_obj_tags(out, sharp);
   knot_comment(out, knots);
   out.flush();
 }
@@ -107,6 +110,7 @@ void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary, const GridTopology
     if (m.valence(face) > 255)
       throw InputError("face " + std::to_string(face.idx()) + " has more than 255 vertices");
   std::optional<std::string> knots = encode_knot_comment(m, grid);
+  const SharpOut sharp = sharp_out(m);
   OutBuffer out(f);
   out.text("ply\nformat ");
   out.text(binary ? "binary_little_endian" : "ascii");
@@ -122,6 +126,23 @@ void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary, const GridTopology
       out.ch('\n');
     }
   }
+  // Sharp features: the rules as comments, corner sharpness as a vertex property, the sharp
+  // edges as an edge element (vertex1, vertex2, crease).
+  if (sharp.f.boundary) {
+    out.text("comment nurbsub-boundary ");
+    out.text(to_string(*sharp.f.boundary));
+    out.ch('\n');
+  }
+  if (sharp.f.crease_method != CreaseMethod::uniform) {
+    out.text("comment nurbsub-crease-method ");
+    out.text(to_string(sharp.f.crease_method));
+    out.ch('\n');
+  }
+  if (sharp.f.triangles != TriangleRule::catmark) {
+    out.text("comment nurbsub-triangles ");
+    out.text(to_string(sharp.f.triangles));
+    out.ch('\n');
+  }
   // What MeshLab keeps of a PLY file's attributes: per-face quality (the face's parameter area
   // h_u x h_v, or the product of a quad's two adjacent strip intervals) and colour (a map of
   // that area), per-vertex quality (for even grid degrees).
@@ -136,16 +157,23 @@ void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary, const GridTopology
   out.integer(static_cast<long long>(m.n_vertices()));
   out.text("\nproperty double x\nproperty double y\nproperty double z\n");
   if (vertex_quality) out.text("property double quality\n");
+  if (sharp.any_corner) out.text("property float corner\n");
   out.text("element face ");
   out.integer(static_cast<long long>(m.n_faces()));
   out.text("\nproperty list uchar int vertex_indices\n");
   if (face_quality) out.text("property double quality\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n");
+  if (!sharp.edges.empty()) {
+    out.text("element edge ");
+    out.integer(static_cast<long long>(sharp.edges.size()));
+    out.text("\nproperty int vertex1\nproperty int vertex2\nproperty float crease\n");
+  }
   out.text("end_header\n");
   for (auto v : m.vertices()) {
     const auto& p = m.point(v);
     if (binary) {
       for (int c = 0; c < 3; ++c) out.little_endian(p[c]);
       if (vertex_quality) out.little_endian(areas.vertex[std::size_t(v.idx())]);
+      if (sharp.any_corner) out.little_endian(sharp.f.vertex[std::size_t(v.idx())]);
     } else {
       for (int c = 0; c < 3; ++c) {
         if (c) out.ch(' ');
@@ -154,6 +182,10 @@ void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary, const GridTopology
       if (vertex_quality) {
         out.ch(' ');
         out.number(areas.vertex[std::size_t(v.idx())]);
+      }
+      if (sharp.any_corner) {
+        out.ch(' ');
+        out.text(shortest_float(sharp.f.vertex[std::size_t(v.idx())]));
       }
       out.ch('\n');
     }
@@ -183,6 +215,20 @@ void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary, const GridTopology
           out.integer(c);
         }
       }
+      out.ch('\n');
+    }
+  }
+  for (const SharpOut::Edge& e : sharp.edges) {
+    if (binary) {
+      out.little_endian(std::int32_t(e.a));
+      out.little_endian(std::int32_t(e.b));
+      out.little_endian(e.s);
+    } else {
+      out.integer(e.a);
+      out.ch(' ');
+      out.integer(e.b);
+      out.ch(' ');
+      out.text(shortest_float(e.s));
       out.ch('\n');
     }
   }

@@ -181,7 +181,7 @@ TEST(MeshFiles, PlyFromOtherWriters_FloatBigEndianExtraProperties) {
       "property list char uint vertex_indices\nend_header\n" + body;
   TempDir dir;
   write_text(dir.file("big.ply"), text);
-  const Surface s = load_mesh_surface(dir.file("big.ply"), MeshDefaults{1, 1});
+  const Surface s = load_mesh_surface(dir.file("big.ply"), MeshDefaults{1, 1, std::nullopt});
   EXPECT_EQ(s.points.point(1, 1)[2], 0.5);
   EXPECT_EQ(s.points.point(1, 0)[0], 1.0);
 }
@@ -261,7 +261,7 @@ TEST(MeshFiles, ObjVariants_TexturesNormalsSlashesRelativeIndicesGroups) {
              "f -6/1 -3/2 -2/1 -5/2\n"
              "f 5 8 9 6\n"
              "l 1 2\n");
-  const Surface s = load_mesh_surface(path, MeshDefaults{2, 2});
+  const Surface s = load_mesh_surface(path, MeshDefaults{2, 2, std::nullopt});
   EXPECT_EQ(s.points.nu, 3);
   EXPECT_EQ(s.points.nv, 3);
   EXPECT_EQ(s.points.point(1, 0)[2], 0.5);
@@ -287,7 +287,7 @@ TEST(MeshFiles, OffVariants_CommentsBeforeCountsCountsOnHeaderNoHeaderColours) {
     const Mesh m = read_mesh(path);
     EXPECT_EQ(m.n_vertices(), 6u) << text;
     EXPECT_EQ(m.n_faces(), 2u) << text;
-    const Surface s = load_mesh_surface(path, MeshDefaults{2, 1});
+    const Surface s = load_mesh_surface(path, MeshDefaults{2, 1, std::nullopt});
     EXPECT_EQ(s.points.nu, 3);
     EXPECT_EQ(s.points.nv, 2);
   }
@@ -330,7 +330,7 @@ TEST(MeshFiles, PlainGridWithoutKnots_WritesNoComment) {
   TempDir dir;
   write_mesh(dir.file("p.obj"), grid_to_plain_mesh(g, false, false));
   EXPECT_EQ(read_text(dir.file("p.obj")).find('#'), std::string::npos);
-  const Surface s = load_mesh_surface(dir.file("p.obj"), MeshDefaults{2, 2});
+  const Surface s = load_mesh_surface(dir.file("p.obj"), MeshDefaults{2, 2, std::nullopt});
   EXPECT_EQ(s.points.coords, g.coords);
 }
 
