@@ -10,6 +10,7 @@
 #include "nurbsub/formats/cad.hpp"
 #include "nurbsub/formats/json_mesh.hpp"
 #include "nurbsub/formats/json_model.hpp"
+#include "nurbsub/mesh/sharp_features.hpp"
 #include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/formats/mesh_files.hpp"
 #include "nurbsub/formats/obj_freeform.hpp"
@@ -277,8 +278,13 @@ void write_document(const std::string& path, const Document& doc, const WriteOpt
       // A mesh with quad knot data, or without knot data and not a grid: the JSON mesh model
       // (a grid mesh is written as the surface it describes).
       if (format == Format::json && doc.is_mesh() && knot_kind(doc.mesh()) != KnotKind::grid) {
+        // (A plain grid with sharp features stays a mesh: the surface model has no place for them.)
         bool grid = false;
-        if (knot_kind(doc.mesh()) == KnotKind::none) {
+        const SharpFeatures sharp = read_sharp_features(doc.mesh());
+        const bool has_sharp = sharp.any_sharp() || sharp.boundary ||
+                               sharp.crease_method != CreaseMethod::uniform ||
+                               sharp.triangles != TriangleRule::catmark;
+        if (knot_kind(doc.mesh()) == KnotKind::none && !has_sharp) {
           try {
             (void)recover_grid(doc.mesh());
             grid = true;

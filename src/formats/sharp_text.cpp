@@ -271,7 +271,7 @@ SharpOut sharp_out(const Mesh& mesh) {
     if (a > b) std::swap(a, b);
     if (!std::isfinite(s))
       throw InputError(cat("edge (", a, ", ", b, ") has sharpness ", shortest_float(s),
-                           ", which a text format cannot hold (10 or more is infinitely sharp)"));
+                           ", which only .om files hold (10 or more is infinitely sharp)"));
     out.edges.push_back({a, b, s});
   }
   std::sort(out.edges.begin(), out.edges.end(),
@@ -281,7 +281,7 @@ SharpOut sharp_out(const Mesh& mesh) {
     if (s == 0) continue;
     if (!std::isfinite(s))
       throw InputError(cat("vertex ", v, " has corner sharpness ", shortest_float(s),
-                           ", which a text format cannot hold (10 or more is infinitely sharp)"));
+                           ", which only .om files hold (10 or more is infinitely sharp)"));
     out.any_corner = true;
   }
   return out;

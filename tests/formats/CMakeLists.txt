@@ -2,7 +2,7 @@
 # samples, and the mesh formats (OBJ, OFF, PLY, .om) with their parsers' errors.
 add_executable(formats_tests json_model_test.cpp obj_freeform_test.cpp atomic_file_test.cpp svg_test.cpp
                              samples_test.cpp mesh_files_test.cpp mesh_om_test.cpp parser_errors_test.cpp
-                             text_read_test.cpp quad_knots_test.cpp)
+                             text_read_test.cpp quad_knots_test.cpp sharp_features_test.cpp)
 # Some tests reach the layer's internal text reader (formats/mesh_text.hpp).
 target_link_libraries(formats_tests PRIVATE nurbsub_test_support)
 target_link_libraries(formats_tests PRIVATE nurbsub_formats nurbsub_sample_meshes OpenMeshCore
