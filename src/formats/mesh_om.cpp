@@ -534,8 +534,14 @@ class OmReader {
     }
     // Sharp features: floats on edges and vertices, rules as ints on the mesh (their values are
     // checked by read_sharp_features, which read_mesh runs on the result).
-    if (type == "float" && ((h.entity == kEdge && prop == kSharpnessProperty) ||
-                            (h.entity == kVertex && prop == kCornerProperty))) {
+    const bool sharp_float = (h.entity == kEdge && prop == kSharpnessProperty) ||
+                             (h.entity == kVertex && prop == kCornerProperty);
+    const bool sharp_rule = h.entity == kMesh && (prop == kBoundaryRuleProperty || prop == kCreaseMethodProperty ||
+                                                  prop == kTriangleRuleProperty);
+    if ((sharp_float && type != "float") || (sharp_rule && type != "int32_t" && type != "int"))
+      fail("property '" + prop + "' has type " + type + ", not the " + (sharp_float ? "float" : "int32_t") +
+           " it needs");
+    if (sharp_float) {
       if (block != n * sizeof(float))
         fail("property '" + prop + "' holds " + std::to_string(block) + " bytes, not the " +
              std::to_string(n * sizeof(float)) + " of one float per element");
@@ -545,8 +551,7 @@ class OmReader {
       bytes(data->data(), block, "a property");  // (little-endian, as the doubles above)
       return;
     }
-    if (h.entity == kMesh && (type == "int32_t" || type == "int") &&
-        (prop == kBoundaryRuleProperty || prop == kCreaseMethodProperty || prop == kTriangleRuleProperty)) {
+    if (sharp_rule) {
       if (block != sizeof(int))
         fail("property '" + prop + "' holds " + std::to_string(block) + " bytes, not the " +
              std::to_string(sizeof(int)) + " of one int");

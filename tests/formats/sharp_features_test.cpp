@@ -437,6 +437,20 @@ TEST(SharpFiles, Om_OpenMeshReadsOurProperties_AndOursValidatesThem) {
     EXPECT_NE(std::string(e.what()).find(dir.file("rule.om") + ": mesh property \"nurbsub:triangles\" holds 7"),
               std::string::npos) << e.what();
   }
+  // A sharpness of another type (a double) is refused, not dropped.
+  Mesh typed = open_mesh();
+  OpenMesh::EPropHandleT<double> wrong;
+  typed.add_property(wrong, kSharpnessProperty);
+  typed.property(wrong).set_persistent(true);
+  write_mesh(dir.file("double.om"), typed);
+  try {
+    (void)read_mesh(dir.file("double.om"));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("property 'nurbsub:sharpness' has type double, not the float it needs"),
+              std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind(dir.file("double.om"), 0), 0u) << e.what();
+  }
 }
 
 std::string json_error(const std::string& extra) {
