@@ -23,3 +23,31 @@ else()
   target_compile_definitions(quad_peer_tests PRIVATE NURBSUB_QUAD_HAVE_OSD=0)
 endif()
 gtest_discover_tests(quad_peer_tests DISCOVERY_TIMEOUT 60)
+
+# Boundaries, creases and corners at degree 3 against OpenSubdiv's Far: its regression shapes
+# (regression/shapes/catmark_*.h of OpenSubdiv 3.5.0, Apache-2.0, not vendored: .ci/install-deps
+# extracts them from Debian's source tarball into the cache directory below) and random sharp
+# features on closed meshes. Without the shapes the test fails saying to run .ci/install-deps.
+if(DEFINED ENV{XDG_CACHE_HOME} AND NOT "$ENV{XDG_CACHE_HOME}" STREQUAL "")
+  set(_nurbsub_cache "$ENV{XDG_CACHE_HOME}")
+else()
+  set(_nurbsub_cache "$ENV{HOME}/.cache")
+endif()
+set(NURBSUB_OSD_SHAPES_DIR "${_nurbsub_cache}/nurbsub/opensubdiv-3.5.0/shapes" CACHE PATH
+    "OpenSubdiv 3.5.0's regression/shapes (extracted by .ci/install-deps)")
+if(NOT IS_DIRECTORY "${NURBSUB_OSD_SHAPES_DIR}")
+  message(WARNING "OpenSubdiv's regression shapes not found at ${NURBSUB_OSD_SHAPES_DIR}: run "
+                  ".ci/install-deps; quad_osd_tests will fail until then")
+endif()
+if(NURBSUB_QUAD_OSD_INCLUDE_DIR AND NURBSUB_QUAD_OSD_CPU_LIBRARY)
+  add_executable(quad_osd_tests osd_shapes_test.cpp osd_random_test.cpp)
+  target_link_libraries(quad_osd_tests PRIVATE nurbsub_quad GTest::gtest_main nurbsub_warnings)
+  target_compile_definitions(quad_osd_tests PRIVATE NURBSUB_OSD_SHAPES_DIR="${NURBSUB_OSD_SHAPES_DIR}")
+  target_include_directories(quad_osd_tests SYSTEM PRIVATE ${NURBSUB_QUAD_OSD_INCLUDE_DIR})
+  target_link_libraries(quad_osd_tests PRIVATE ${NURBSUB_QUAD_OSD_CPU_LIBRARY})
+  gtest_discover_tests(quad_osd_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+else()
+  # The oracle is the point of the test: without OpenSubdiv it fails rather than skips.
+  message(WARNING "OpenSubdiv (libosd-dev) not found: quad_osd_tests fails until .ci/install-deps is run")
+  add_test(NAME OsdShapes.OpenSubdivMissing COMMAND ${CMAKE_COMMAND} -E false)
+endif()
