@@ -118,7 +118,7 @@ bool expect_equal_to_osd(const Mesh& ours, const osd::Case& c, int levels, const
 
 TEST(OsdRandom, RandomCreasesAndCornersOnClosedMeshesEqualOpenSubdiv) {
   int cases = 0, equal = 0;
-  for (std::uint64_t seed = 1; seed <= 4; ++seed)
+  for (std::uint64_t seed = 1; seed <= 8; ++seed)
     for (const Named& n : closed_meshes(seed))
       for (CreaseMethod method : {CreaseMethod::uniform, CreaseMethod::chaikin})
         for (TriangleRule tri : triangle_rules(n.poly)) {
@@ -150,7 +150,7 @@ float decremented(float s) { return s >= kInfiniteSharpness ? kInfiniteSharpness
 
 TEST(OsdRandom, OneLevelAtATimeEqualsSeveralAtOnce) {
   constexpr int kLevels = 3;
-  for (std::uint64_t seed = 11; seed <= 13; ++seed)
+  for (std::uint64_t seed = 11; seed <= 16; ++seed)
     for (const Named& n : closed_meshes(seed))
       for (CreaseMethod method : {CreaseMethod::uniform, CreaseMethod::chaikin})
         for (TriangleRule tri : triangle_rules(n.poly)) {

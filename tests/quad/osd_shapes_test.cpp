@@ -32,8 +32,8 @@ std::vector<Classified> all_shapes() {
   if (!std::filesystem::is_directory(dir)) {
     ADD_FAILURE() << "OpenSubdiv's regression shapes are not at " << dir
                   << ": run .ci/install-deps (it downloads Debian's opensubdiv_3.5.0.orig.tar.xz, "
-                     "checks its sha256 and extracts regression/shapes/ there), then configure again "
-                     "(or point -DNURBSUB_OSD_SHAPES_DIR at a copy)";
+                     "checks its sha256 and extracts regression/shapes/ there; "
+                     "or point -DNURBSUB_OSD_SHAPES_DIR at a copy)";
     return out;
   }
   for (const auto& h : osd::catmark_headers(dir)) {
@@ -117,15 +117,17 @@ TEST(OsdShapes, CatmarkShapesAtDegree3EqualOpenSubdiv) {
   EXPECT_GT(in_scope, 40) << "fewer shapes in scope than expected: " << summary;
 }
 
-// Degrees 5 and 7 have no OpenSubdiv counterpart: the counts of what the engine takes, and a
-// refusal of the crease rules (a boundary with edge-only or edge-and-corner, or sharp features)
-// must be an InputError that points to `--boundary clamped`.
+// Degrees 5 and 7 have no OpenSubdiv counterpart: the counts of what the engine takes. A shape
+// that needs the degree-3 rules (a boundary, here edge-only or edge-and-corner, sharp edges or
+// vertices, or TRI_SUB_SMOOTH) may be refused, with an InputError that points to
+// `--boundary clamped`; any other shape must be taken (the smooth closed rules exist at every
+// odd degree) and gives the refined topology's vertex count.
 TEST(OsdShapes, CatmarkShapesAtDegrees5And7AreTakenOrRefusedClearly) {
   const std::vector<Classified> shapes = all_shapes();
   if (shapes.empty()) return;
   for (int degree : {5, 7}) {
-    int in_scope = 0, accepted = 0, refused_creases = 0, refused_other = 0;
-    std::ostringstream other;
+    int in_scope = 0, accepted = 0, refused = 0;
+    std::string example;
     for (const Classified& s : shapes) {
       if (!s.skip.empty() || !s.shape.problems.empty()) continue;
       Mesh mesh;
@@ -135,31 +137,28 @@ TEST(OsdShapes, CatmarkShapesAtDegrees5And7AreTakenOrRefusedClearly) {
         continue;  // reported by the degree-3 test
       }
       ++in_scope;
-      const bool crease_rules = has_boundary(mesh) || read_sharp_features(mesh).any_sharp();
+      const bool degree3_rules = has_boundary(mesh) || read_sharp_features(mesh).any_sharp() ||
+                                 s.shape.c.triangles == TriangleRule::smooth;
+      const std::string what = s.shape.name + " at degree " + std::to_string(degree);
       try {
         const Mesh out = subdivide_quad_mesh(mesh, osd::options(kLevels, degree));
         ++accepted;
         const std::vector<P3> pts = points_of(out);
         EXPECT_EQ(pts.size(), osd::osd_points(s.shape.c, kLevels).size())
-            << s.shape.name << " at degree " << degree << ": not the refined topology's vertex count";
+            << what << ": not the refined topology's vertex count";
         for (const P3& p : pts)
-          ASSERT_TRUE(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) << s.shape.name;
+          ASSERT_TRUE(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) << what;
       } catch (const InputError& e) {
+        ++refused;
         const std::string msg = e.what();
-        if (crease_rules) {
-          ++refused_creases;
-          EXPECT_NE(msg.find("--boundary clamped"), std::string::npos)
-              << s.shape.name << " at degree " << degree << ": the refusal does not name --boundary clamped: " << msg;
-        } else {
-          ++refused_other;
-          other << "  " << s.shape.name << ": " << msg << "\n";
-        }
+        if (example.empty()) example = s.shape.name + ": " + msg;
+        EXPECT_TRUE(degree3_rules) << what << ": refused, but it needs no boundary, crease or corner rule: " << msg;
+        EXPECT_NE(msg.find("--boundary clamped"), std::string::npos)
+            << what << ": the refusal does not name --boundary clamped: " << msg;
       }
     }
     std::cout << "degree " << degree << ": " << in_scope << " shapes in scope, " << accepted << " accepted, "
-              << refused_creases << " refused for boundaries/creases/corners, " << refused_other
-              << " refused otherwise\n"
-              << other.str();
+              << refused << " refused naming --boundary clamped\n  e.g. " << example << "\n";
   }
 }
 
