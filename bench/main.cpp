@@ -4,7 +4,7 @@
 //   nurbsub-bench                 the full run (docs/performance.md)
 //   nurbsub-bench --quick         the smoke size (ctest: bench_quick)
 //   nurbsub-bench --json FILE     also write the records as JSON
-//   nurbsub-bench --only kernel,torus,...   some cases only (kernel, occt, torus, mesh, quadmesh, cli, io)
+//   nurbsub-bench --only kernel,torus,...   some cases only (kernel, occt, torus, mesh, quadmesh, creased, cli, io)
 //   nurbsub-bench --trials N --threads T --no-peak
 //   (internal: --child KEY for a stage's peak memory, --io-floor IN OUT for the cli case)
 #include <sys/utsname.h>
@@ -566,6 +566,7 @@ void report(std::ostream& o, const std::vector<Record>& rs, const Plan& p, const
   }
 
   report_quadmesh(o, rs);  // its own table and targets
+  report_creased(o, rs);
   o << "\n### Targets\n\n";
   Table tt;
   tt.head = {"target", "measured", "status"};
@@ -654,7 +655,7 @@ int main(int argc, char** argv) {
     }
     else if (a == "--help" || a == "-h") {
       std::printf(
-          "usage: nurbsub-bench [--quick] [--json FILE] [--only kernel,occt,torus,mesh,quadmesh,cli,io]\n"
+          "usage: nurbsub-bench [--quick] [--json FILE] [--only kernel,occt,torus,mesh,quadmesh,creased,cli,io]\n"
           "                     [--trials N] [--threads T] [--no-peak] [--cli PATH]\n"
           "                     [--grids N,N,...] [--degrees D,D,...]\n");
       return 0;
@@ -709,6 +710,7 @@ int main(int argc, char** argv) {
     }
   if (wanted(s, "quadmesh"))
     run(r, [&](Runner& x) { job_quadmesh(x, s.quick ? 2 : 9, s.quick ? 16 : 1254, s.threads); });
+  if (wanted(s, "creased")) run(r, [&](Runner& x) { job_creased(x, s.quick ? 2 : 9); });
   if (wanted(s, "cli")) run(r, [&](Runner& x) { job_cli(x, p.cli_grid); });
   if (wanted(s, "cli")) run(r, [&](Runner& x) { job_meshlab(x, p.cli_grid); });
   if (wanted(s, "io")) run(r, [&](Runner& x) { job_io(x, p.io_grid); });

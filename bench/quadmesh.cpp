@@ -270,8 +270,10 @@ void job_quadmesh(Runner& r, int cube_levels, Index torus_n, int threads) {
     std::unique_ptr<Mesh> a, b;
     Record rc = quad_record("nurbsub", 3, cup, 0);
     rc.variant = "charted (cup)";
-    rc.note = "subdivide_quad_mesh on a cup of " + std::to_string(cup.n_faces()) + " quads (boundary, clamped strip), rule catmull-clark";
-    Record& timed = r.time(rc, trials, [&] { a.reset(new Mesh(subdivide_quad_mesh(cup, {}))); });
+    rc.note = "subdivide_quad_mesh on a cup of " + std::to_string(cup.n_faces()) + " quads (boundary, --boundary clamped), rule catmull-clark";
+    const QuadOptions clamped{.levels = 1, .degree = 3, .ev_rule = nullptr, .ratio = 0.5, .threads = 1,
+                              .boundary = BoundaryRule::clamped};
+    Record& timed = r.time(rc, trials, [&] { a.reset(new Mesh(subdivide_quad_mesh(cup, clamped))); });
     if (a) {  // zero strips are not split: fewer output points than the closed mesh's formula
       timed.out_points = std::int64_t(a->n_vertices());
       timed.out_bytes = timed.out_points * 24;
@@ -287,7 +289,7 @@ void job_quadmesh(Runner& r, int cube_levels, Index torus_n, int threads) {
       rp.variant = "charted (cup), " + std::to_string(threads) + " threads";
       rp.threads = threads;
       rp.note = "the same, QuadOptions::threads = " + std::to_string(threads);
-      r.time(rp, trials, [&] { b.reset(new Mesh(subdivide_quad_mesh(cup, {.levels = 1, .degree = 0, .ev_rule = nullptr, .ratio = 0.5, .threads = threads}))); });
+      r.time(rp, trials, [&] { b.reset(new Mesh(subdivide_quad_mesh(cup, {.levels = 1, .degree = 0, .ev_rule = nullptr, .ratio = 0.5, .threads = threads, .boundary = BoundaryRule::clamped}))); });
       if (r.checking() && a && b && points_of(*b) != points_of(*a)) r.fail("quadmesh: threads change the charted level's result");
     }
   }
@@ -308,6 +310,151 @@ void job_quadmesh(Runner& r, int cube_levels, Index torus_n, int threads) {
       r.check("nurbsub", "torus", dev < 0 ? "DIFFERENT" : format_difference(dev));
       if (dev < 0 || dev > 1e-15) r.fail("quadmesh: the quad path differs from the grid path on a torus");
     }
+  }
+}
+
+namespace {
+
+// The quadmesh case's cube with one face removed (one boundary loop, under edge-only) and
+// about 1 % of its edges sharp along whole edge loops, as a modeller's crease lines run: every
+// other loop infinitely sharp (10), the others semi-sharp (2.5). Loops are walked straight on
+// through vertices of valence 4 from edges drawn at random (fixed seed), each stopping at an
+// extraordinary vertex, the boundary or an edge already sharp.
+Mesh creased_mesh(const Mesh& closed) {
+  std::vector<P3> pts = points_of(closed);
+  std::vector<std::vector<int>> faces;
+  for (auto f : closed.faces()) {
+    if (f.idx() == 0) continue;
+    std::vector<int> fv;
+    for (auto v : closed.fv_range(f)) fv.push_back(v.idx());
+    faces.push_back(fv);
+  }
+  Mesh m = mesh_from_polygons(pts, faces);
+  SharpFeatures sf;
+  sf.edge.assign(m.n_edges(), 0.0f);
+  std::uint64_t seed = 12345;
+  auto next = [&seed] { return (seed = seed * 6364136223846793005ull + 1442695040888963407ull) >> 33; };
+  std::size_t count = 0;
+  for (int loop = 0; count < m.n_edges() / 100; ++loop) {
+    auto h = m.halfedge_handle(Mesh::EdgeHandle(int(next() % m.n_edges())), 0);
+    const float s = loop % 2 == 0 ? kInfiniteSharpness : 2.5f;
+    while (true) {
+      float& e = sf.edge[std::size_t(m.edge_handle(h).idx())];
+      if (e != 0 || m.is_boundary(m.edge_handle(h))) break;
+      e = s;
+      ++count;
+      const auto b = m.to_vertex_handle(h);
+      if (m.valence(b) != 4 || m.is_boundary(b)) break;
+      h = m.next_halfedge_handle(m.opposite_halfedge_handle(m.next_halfedge_handle(h)));
+    }
+  }
+  write_sharp_features(m, sf);
+  return m;
+}
+
+}  // namespace
+
+void job_creased(Runner& r, int cube_levels) {
+  const Mesh closed = cube_mesh(cube_levels);
+  const Mesh creased = creased_mesh(closed);
+  const int trials = 5;
+  std::unique_ptr<Mesh> ours, ref;
+  const std::size_t out_n = creased.n_vertices() + creased.n_edges() + creased.n_faces();
+  Record rec = quad_record("nurbsub", 3, creased, out_n);
+  rec.case_name = "creased";
+  rec.note = "subdivide_quad_mesh, edge-only boundary, 1 % of edges sharp along loops (half 10, half 2.5)";
+  r.time(rec, trials, [&] { ours.reset(new Mesh(subdivide_quad_mesh(creased, {.levels = 1, .degree = 3}))); });
+  {  // the closed quadmesh mesh, timed beside it, for the cost per output point
+    Record rc = quad_record("nurbsub", 3, closed, closed.n_vertices() + closed.n_edges() + closed.n_faces());
+    rc.case_name = "creased";
+    rc.variant = "closed";
+    rc.note = "subdivide_quad_mesh on the quadmesh case's closed cube";
+    r.time(rc, trials, [&] { ref.reset(new Mesh(subdivide_quad_mesh(closed, {.levels = 1, .degree = 3}))); },
+           [&] { ref.reset(); });
+    ref.reset();
+  }
+  namespace Far = OpenSubdiv::Far;
+  namespace Sdc = OpenSubdiv::Sdc;
+  std::vector<int> counts, idx, crease_verts;
+  std::vector<float> crease_weights;
+  for (auto f : creased.faces()) {
+    counts.push_back(int(creased.valence(f)));
+    for (auto v : creased.fv_range(f)) idx.push_back(v.idx());
+  }
+  const SharpFeatures sf = read_sharp_features(creased);
+  for (auto e : creased.edges())
+    if (sf.edge[std::size_t(e.idx())] > 0) {
+      const auto h = creased.halfedge_handle(e, 0);
+      crease_verts.push_back(creased.from_vertex_handle(h).idx());
+      crease_verts.push_back(creased.to_vertex_handle(h).idx());
+      crease_weights.push_back(sf.edge[std::size_t(e.idx())]);
+    }
+  Far::TopologyDescriptor desc;
+  desc.numVertices = int(creased.n_vertices());
+  desc.numFaces = int(creased.n_faces());
+  desc.numVertsPerFace = counts.data();
+  desc.vertIndicesPerFace = idx.data();
+  desc.numCreases = int(crease_weights.size());
+  desc.creaseVertexIndexPairs = crease_verts.data();
+  desc.creaseWeights = crease_weights.data();
+  Sdc::Options options;
+  options.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+  std::vector<OsdVertex> src(creased.n_vertices()), dst;
+  for (auto v : creased.vertices())
+    for (int k = 0; k < 3; ++k) src[std::size_t(v.idx())].p[k] = creased.point(v)[k];
+  std::unique_ptr<Far::TopologyRefiner> refiner;
+  Record ro = quad_record("opensubdiv", 3, creased, out_n);
+  ro.case_name = "creased";
+  ro.note = "TopologyRefinerFactory::Create (creases, VTX_BOUNDARY_EDGE_ONLY) + RefineUniform(1) + PrimvarRefinerReal<double>::Interpolate";
+  r.time(ro, trials, [&] {
+    refiner.reset(Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, options)));
+    refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(1));
+    dst.resize(std::size_t(refiner->GetLevel(1).GetNumVertices()));
+    OsdVertex* out = dst.data();
+    Far::PrimvarRefinerReal<double>(*refiner).Interpolate(1, src.data(), out);
+  }, [&] { refiner.reset(); });
+  if (r.checking() && ours) {
+    std::vector<P3> pts;
+    for (const auto& v : dst) pts.push_back({v.p[0], v.p[1], v.p[2]});
+    const double dev = set_difference(points_of(*ours), pts, std::sqrt(3.0), 1e-9);
+    r.check("opensubdiv", "creased", dev < 0 ? "DIFFERENT" : format_difference(dev));
+    if (dev < 0 || dev > 1e-12) r.fail("creased: opensubdiv differs from ours");
+  }
+  // OpenMesh's CatmullClarkT and CGAL's CatmullClark_subdivision have no creases: they do not
+  // take this mesh.
+}
+
+void report_creased(std::ostream& o, const std::vector<Record>& rs) {
+  auto get = [&](const std::string& impl, const std::string& variant) -> const Record* {
+    for (const Record& x : rs)
+      if (x.case_name == "creased" && x.impl == impl && x.variant == variant) return &x;
+    return nullptr;
+  };
+  const Record* ours = get("nurbsub", "");
+  const Record* closed = get("nurbsub", "closed");
+  const Record* osd = get("opensubdiv", "");
+  if (!ours) return;
+  char buf[256];
+  o << "\n### creased: the quadmesh cube with a boundary loop and 1 % of its edges sharp (" << ours->grid
+    << " quads), one level, degree 3\n\n| impl | out pts | median | ns/pt | check |\n| --- | --- | --- | --- | --- |\n";
+  for (const Record& x : rs) {
+    if (x.case_name != "creased") continue;
+    std::snprintf(buf, sizeof buf, "| %s%s | %lld | %.4g s | %.1f | %s |\n", x.impl.c_str(),
+                  x.variant.empty() ? "" : (" (" + x.variant + ")").c_str(), static_cast<long long>(x.out_points),
+                  x.median_s, x.median_s / double(x.out_points) * 1e9, x.check.c_str());
+    o << buf;
+  }
+  o << "\nTargets (issue 22):\n";
+  if (osd) {
+    const double ratio = osd->median_s / ours->median_s;
+    std::snprintf(buf, sizeof buf, "- at least 2x faster than opensubdiv: %.2fx (%s)\n", ratio, ratio >= 2 ? "met" : "missed");
+    o << buf;
+  }
+  if (closed) {
+    const double ratio = (ours->median_s / double(ours->out_points)) / (closed->median_s / double(closed->out_points));
+    std::snprintf(buf, sizeof buf, "- at most 1.2x the closed mesh per output point: %.2fx (%s)\n", ratio, ratio <= 1.2 ? "met" : "missed");
+    o << buf;
   }
 }
 

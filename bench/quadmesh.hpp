@@ -13,5 +13,9 @@ namespace bench {
 void job_quadmesh(Runner& r, int cube_levels, Index torus_n, int threads);
 // Its table and targets, if the case ran.
 void report_quadmesh(std::ostream& o, const std::vector<Record>& rs);
+// The creased case: the cube of `cube_levels` with one boundary loop and 1 % of its edges
+// sharp, against OpenSubdiv with the same tags, and the closed cube per output point.
+void job_creased(Runner& r, int cube_levels);
+void report_creased(std::ostream& o, const std::vector<Record>& rs);
 
 }  // namespace bench

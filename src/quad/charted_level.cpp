@@ -377,7 +377,8 @@ class Charter {
         msg.precision(17);
         msg << edge_name(t_, t_.edge[h]) << " has interval " << iv[std::size_t(q)] << " but is one of the "
             << m_ << " strips along the boundary, which the quad-mesh path clamps at degree " << d_
-            << ": their intervals must be 0 (the grid path's clamped ends; see docs/quad-meshes.md)";
+            << ": their intervals must be 0 (the grid path's clamped ends; see docs/quad-meshes.md), "
+               "or the boundary edge-only (--boundary edge-only)";
         throw MeshElementError(MeshElementError::Element::vertex, int(t_.from[h]), msg.str());
       }
   }
@@ -795,8 +796,9 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
       throw MeshElementError(MeshElementError::Element::vertex, int(v),
                              "vertex " + std::to_string(v) + " is on the boundary with " +
                                  std::to_string(t.valence[v]) +
-                                 " edges (extraordinary): extraordinary vertices on a boundary are not "
-                                 "covered by the published rules (see docs/quad-meshes.md)");
+                                 " edges (extraordinary): extraordinary vertices on a clamped boundary "
+                                 "are not covered by the published rules (see docs/quad-meshes.md); "
+                                 "--boundary edge-only takes them");
   check_rule(t, d, rule, &bnd);
   const Index nV = t.vertex_count, nE = t.edge_count, nF = t.face_count(), N = nV + nE + nF;
   const auto& iv = knots.interval;
@@ -1019,8 +1021,9 @@ Level plan(const PolyTopology& t, const EdgeKnots& knots, int d, const EvRule& r
                                  std::to_string(d) + " (" + point_name(t, p) +
                                  " needs the per-face rules there, and " + why +
                                  "): extraordinary vertices and faces that are not quads must lie farther "
-                                 "from the boundary and from zero intervals than the degree's stencils "
-                                 "reach, see docs/quad-meshes.md");
+                                 "from a clamped boundary and from zero intervals than the degree's "
+                                 "stencils reach, see docs/quad-meshes.md" +
+                                 (zero ? std::string() : "; --boundary edge-only takes them"));
     }
   if (first) std::rethrow_exception(first);
   return L;

@@ -554,6 +554,7 @@ struct Prepared {
   PolyTopology topology;
   EdgeKnots knots;
   bool boundary = false;
+  bool default_knots = false;  // no knot data: the intervals are the clamped defaults
   BoundaryRule boundary_rule = BoundaryRule::clamped;
   SharpFeatures sharp;
   // Whether the levels take the crease rules (crease_level.hpp): a boundary under edge-only or
@@ -602,6 +603,7 @@ Prepared prepare(const Mesh& mesh, const QuadOptions& opt) {
       !OpenMesh::hasProperty<OpenMesh::EdgeHandle, double>(const_cast<Mesh&>(mesh),
                                                            kQuadIntervalProperty)) {
     // No knot data on a mesh with boundary: clamped ends, as the grid path's defaults.
+    p.default_knots = true;
     const std::vector<double> iv = default_edge_intervals(p.topology, p.degree);
     check_default_clamping(p.topology, iv, p.degree);
     for (std::size_t e = 0; e < iv.size(); ++e)
@@ -688,6 +690,11 @@ Mesh subdivide_charted(Prepared& pr, std::vector<P> pts, const QuadOptions& opt)
     try {
       cl = charted::plan(pr.topology, pr.knots, pr.degree, *pr.rule, apply, opt.threads);
     } catch (const MeshElementError& e) {
+      if (l == 0 && pr.default_knots)  // said about the mesh, not about intervals it did not give
+        throw MeshElementError(e.element, e.index,
+                               std::string("the mesh has no knot data, and the clamped ends that "
+                                           "--boundary clamped gives it do not fit: ") +
+                                   e.what() + "; the default boundary rule, edge-only, takes the mesh");
       if (l == 0) throw;
       // Elements of a refined mesh: no line of the input names them.
       throw InputError("level " + std::to_string(l + 1) + ", on the input refined " + std::to_string(l) +

@@ -251,8 +251,8 @@ void check_default_clamping(const PolyTopology& t, const std::vector<double>& iv
   const int m = (degree - 1) / 2;
   const std::string why = "at degree " + std::to_string(degree) + " the quad-mesh path clamps the " +
                           (m == 1 ? std::string("strip") : std::to_string(m) + " strips") +
-                          " along each boundary (the grid path's clamped ends, the default for a "
-                          "mesh without knot data; docs/quad-meshes.md)";
+                          " along each boundary under --boundary clamped (the grid path's clamped "
+                          "ends; docs/quad-meshes.md; the default edge-only takes the mesh)";
   for (Index f = 0; f < t.face_count(); ++f) {
     const Index h0 = t.first_halfedge(f), n = t.face_size(f);
     if (n == 4) continue;

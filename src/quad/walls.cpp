@@ -183,7 +183,8 @@ LevelWalls classify(const PolyTopology& t, const std::vector<float>& edge,
     inner_sharp = !edge_on_boundary[std::size_t(e)] && crease::is_sharp(es[std::size_t(e)]);
   if (inner_sharp) w.child_edge_sharpness.assign(std::size_t(2 * nE + t.halfedge_count()), 0.0f);
   if (!vertex.empty()) w.child_vertex_sharpness.assign(std::size_t(nV + nE + nF), 0.0f);
-  std::vector<float> half(std::size_t(2 * nE), 0.0f);  // the rules' child sharpness per half
+  // Per edge: whether a half of it turns smooth over the level (its point then blends).
+  std::vector<char> ends_here(std::size_t(nE), 0);
   // Vertices with a sharp edge or sharpness of their own; every other one is smooth, with
   // smooth children, and needs no look at its edges.
   std::vector<char> featured(std::size_t(nV), 0);
@@ -207,7 +208,7 @@ LevelWalls classify(const PolyTopology& t, const std::vector<float>& edge,
     for (std::size_t k = 0; k < n; ++k) {
       const Index e = edges[k];
       const Index part = t.from[t.edge_halfedge[e]] == v ? 2 * e : 2 * e + 1;
-      half[std::size_t(part)] = child[k];
+      if (!crease::is_sharp(child[k])) ends_here[std::size_t(e)] = 1;
       if (inner_sharp && !edge_on_boundary[std::size_t(e)]) w.child_edge_sharpness[std::size_t(part)] = child[k];
     }
     const float pv = vs[std::size_t(v)], cv = crease::decrement(pv);
@@ -236,8 +237,7 @@ LevelWalls classify(const PolyTopology& t, const std::vector<float>& edge,
     w.on_wall[std::size_t(nV + e)] = 1;
     // Sharp through the level when both halves stay sharp; else blended with the smooth rule
     // by the edge's sharpness (OpenSubdiv's ComputeEdgeVertexMask).
-    const bool stays = crease::is_sharp(half[std::size_t(2 * e)]) && crease::is_sharp(half[std::size_t(2 * e + 1)]);
-    w.edge_weight[std::size_t(e)] = stays ? 1.0f : s;
+    w.edge_weight[std::size_t(e)] = ends_here[std::size_t(e)] ? s : 1.0f;
   }
   for (Index v = 0; v < nV && !w.any_wall; ++v) w.any_wall = w.on_wall[std::size_t(v)] != 0;
   if (rules.triangles == TriangleRule::smooth) w.any_wall = true;  // the planner must see the rules

@@ -4,8 +4,7 @@
 // PrimvarRefinerReal<double>) with the shape's creases, corners, boundary rule, crease method
 // and triangle rule: the two point sets agree to 1e-12 of the bounding-box diagonal. Shapes out
 // of scope are skipped with their reason: non-manifold (detected), holes, hierarchical edits,
-// interpolateboundary 0. Degrees 5 and 7: what the engine accepts, and that what it refuses for
-// the crease rules is refused naming `--boundary clamped`.
+// interpolateboundary 0. Degrees 5 and 7: every shape in scope is accepted.
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -117,17 +116,15 @@ TEST(OsdShapes, CatmarkShapesAtDegree3EqualOpenSubdiv) {
   EXPECT_GT(in_scope, 40) << "fewer shapes in scope than expected: " << summary;
 }
 
-// Degrees 5 and 7 have no OpenSubdiv counterpart: the counts of what the engine takes. A shape
-// that needs the degree-3 rules (a boundary, here edge-only or edge-and-corner, sharp edges or
-// vertices, or TRI_SUB_SMOOTH) may be refused, with an InputError that points to
-// `--boundary clamped`; any other shape must be taken (the smooth closed rules exist at every
-// odd degree) and gives the refined topology's vertex count.
-TEST(OsdShapes, CatmarkShapesAtDegrees5And7AreTakenOrRefusedClearly) {
+// Degrees 5 and 7 have no OpenSubdiv counterpart: every shape in scope, with its boundary rule,
+// creases, corners and triangle rule, is taken (the rules for sharp features exist at every odd
+// degree, walls.hpp) and gives the refined topology's vertex count with finite points. What the
+// boundary curves are is checked against the curve kernel elsewhere (walls_oracle_test.cpp).
+TEST(OsdShapes, CatmarkShapesAtDegrees5And7AreTaken) {
   const std::vector<Classified> shapes = all_shapes();
   if (shapes.empty()) return;
   for (int degree : {5, 7}) {
-    int in_scope = 0, accepted = 0, refused = 0;
-    std::string example;
+    int in_scope = 0, accepted = 0;
     for (const Classified& s : shapes) {
       if (!s.skip.empty() || !s.shape.problems.empty()) continue;
       Mesh mesh;
@@ -137,8 +134,6 @@ TEST(OsdShapes, CatmarkShapesAtDegrees5And7AreTakenOrRefusedClearly) {
         continue;  // reported by the degree-3 test
       }
       ++in_scope;
-      const bool degree3_rules = has_boundary(mesh) || read_sharp_features(mesh).any_sharp() ||
-                                 s.shape.c.triangles == TriangleRule::smooth;
       const std::string what = s.shape.name + " at degree " + std::to_string(degree);
       try {
         const Mesh out = subdivide_quad_mesh(mesh, osd::options(kLevels, degree));
@@ -149,16 +144,12 @@ TEST(OsdShapes, CatmarkShapesAtDegrees5And7AreTakenOrRefusedClearly) {
         for (const P3& p : pts)
           ASSERT_TRUE(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) << what;
       } catch (const InputError& e) {
-        ++refused;
-        const std::string msg = e.what();
-        if (example.empty()) example = s.shape.name + ": " + msg;
-        EXPECT_TRUE(degree3_rules) << what << ": refused, but it needs no boundary, crease or corner rule: " << msg;
-        EXPECT_NE(msg.find("--boundary clamped"), std::string::npos)
-            << what << ": the refusal does not name --boundary clamped: " << msg;
+        ADD_FAILURE() << what << ": refused: " << e.what();
       }
     }
-    std::cout << "degree " << degree << ": " << in_scope << " shapes in scope, " << accepted << " accepted, "
-              << refused << " refused naming --boundary clamped\n  e.g. " << example << "\n";
+    std::cout << "degree " << degree << ": " << in_scope << " shapes in scope, " << accepted << " accepted\n";
+    EXPECT_EQ(accepted, in_scope);
+    EXPECT_GT(in_scope, 40);
   }
 }
 
