@@ -131,31 +131,119 @@ std::string default_sides(const Document& doc) {
   return "clamped open sides";
 }
 
+// The sharp edges and corners of a mesh, in words ("3 sharp edges (1 infinitely sharp) and 1
+// sharp corner"); empty when it has none.
+std::string sharp_counts(const Mesh& mesh) {
+  const SharpFeatures f = read_sharp_features(mesh);
+  long edges = 0, infinite_edges = 0, corners = 0, infinite_corners = 0;
+  for (float x : f.edge) {
+    edges += x > 0 ? 1 : 0;
+    infinite_edges += x >= kInfiniteSharpness ? 1 : 0;
+  }
+  for (float x : f.vertex) {
+    corners += x > 0 ? 1 : 0;
+    infinite_corners += x >= kInfiniteSharpness ? 1 : 0;
+  }
+  auto count = [](long n, long infinite, const char* what) {
+    std::string t = std::to_string(n) + " sharp " + what + (n == 1 ? "" : "s");
+    if (infinite != n) t += " (" + std::to_string(infinite) + " infinitely sharp)";
+    return t;
+  };
+  std::string out;
+  if (edges > 0) out = count(edges, infinite_edges, "edge");
+  if (corners > 0) out += (out.empty() ? "" : " and ") + count(corners, infinite_corners, "corner");
+  return out;
+}
+
+bool has_boundary(const Mesh& mesh) {
+  for (auto e : mesh.edges())
+    if (mesh.is_boundary(e)) return true;
+  return false;
+}
+
+// Where the boundary rule of a job on the mesh comes from.
+std::string boundary_source(const Mesh& mesh, const MeshDefaults& m) {
+  return m.boundary ? "--boundary" : read_sharp_features(mesh).boundary ? "from the file" : "the default; --boundary to change";
+}
+
+// The boundary rule a job on the mesh uses (default_boundary_rule: boundary_rule_of, the one
+// place that decides it) in words, with what it does and where it comes from:
+// "edge-only (boundary edges infinitely sharp; the default, --boundary to change)".
+std::string boundary_words(const Mesh& mesh, const MeshDefaults& m) {
+  const BoundaryRule rule = default_boundary_rule(mesh, m);
+  std::string what;
+  switch (rule) {
+    case BoundaryRule::clamped: {
+      // The intervals a mesh without knot data gets (default_edge_intervals): the (d - 1) / 2
+      // strips nearest the boundary are 0, which makes full-multiplicity end knots.
+      const int degree = m.degree_u == m.degree_v || stored_degree(mesh) ? quad_degree(mesh, m) : 0;
+      if (knot_kind(mesh) == KnotKind::none && degree % 2 == 1 && degree > 1) {
+        const int n = (degree - 1) / 2;
+        what = n == 1 ? "B-spline ends: the strip nearest the boundary has interval 0"
+                      : "B-spline ends: the " + std::to_string(n) + " strips nearest the boundary have interval 0";
+      } else {
+        what = "B-spline ends";
+      }
+      break;
+    }
+    case BoundaryRule::edge_only:
+      what = "boundary edges infinitely sharp";
+      break;
+    case BoundaryRule::edge_and_corner:
+      what = "boundary edges infinitely sharp, boundary vertices of two edges corners";
+      break;
+  }
+  return to_string(rule) + " (" + what + "; " + boundary_source(mesh, m) + ")";
+}
+
+// The defaults the options ask for, before they are checked against the input.
+MeshDefaults asked_defaults(const DegreeArgs& d) {
+  MeshDefaults m;
+  if (d.u) m.degree_u = *d.u;
+  if (d.v) m.degree_v = *d.v;
+  m.boundary = d.boundary;
+  return m;
+}
+
 // The degrees for a mesh without knot data. --degree for an input that carries its own knots is
 // an error: the file's degrees are the ones used, and silently ignoring the option would mislead.
 // `path`: the mesh's path when the caller has it (mesh_path scans the mesh).
 MeshDefaults mesh_defaults(const Document& doc, const DegreeArgs& d, bool announce,
                            std::optional<MeshPath> path = std::nullopt) {
-  MeshDefaults m;
+  const MeshDefaults m = asked_defaults(d);
   const bool given = d.u || d.v;
   const bool own_knots = !doc.is_mesh() || knot_kind(doc.mesh()) != KnotKind::none;
-  if (d.u) m.degree_u = *d.u;
-  if (d.v) m.degree_v = *d.v;
-  if (doc.is_mesh() && (path ? *path : mesh_path(doc.mesh())) == MeshPath::quad) {
+  if (d.boundary && !doc.is_mesh())
+    throw UsageError(doc.source + " holds a " + content_name(doc) + " model, whose knots say what its ends "
+                     "are: --boundary is for meshes");
+  if (d.boundary && *d.boundary != BoundaryRule::clamped && knot_kind(doc.mesh()) == KnotKind::grid &&
+      has_boundary(doc.mesh()))
+    throw UsageError(doc.source + " carries a grid surface's knot data, whose open sides are clamped: "
+                     "--boundary " + to_string(*d.boundary) + " is for meshes without knot data or with "
+                     "quad-mesh knot data");
+  if (doc.is_mesh() && (path ? *path : mesh_path(doc.mesh(), m)) == MeshPath::quad) {
     if (given && own_knots)
       throw UsageError(doc.source + " carries its own knot data (degree included): --degree is for meshes "
                        "without knot data");
     if (announce && !own_knots) {
-      const int degree = quad_degree(doc.mesh(), m);
-      bool open = false;
-      for (auto e : doc.mesh().edges()) open = open || doc.mesh().is_boundary(e);
-      note(doc.source + " has no knot data and is not a grid: uniform intervals" +
-           (open && degree % 2 == 1 && degree > 1
-                ? ", the " + std::to_string((degree - 1) / 2) + " strip" + (degree > 3 ? "s" : "") +
-                      " along the boundary 0 (clamped ends)"
-                : std::string()) +
-           ", degree " + std::to_string(degree) + (given ? "" : " (the default; --degree to change)") +
-           ", through the quad-mesh path");
+      const Mesh& mesh = doc.mesh();
+      const int degree = quad_degree(mesh, m);
+      const std::string sharp = sharp_counts(mesh);
+      bool grid = false;
+      try {
+        (void)recover_grid(mesh);
+        grid = true;
+      } catch (const InputError&) {
+      }
+      // Why the quad-mesh path: not a grid, or a grid the grid path cannot take (its open
+      // sides are clamped, and it has no creases).
+      const std::string why = !grid ? "not a grid"
+                              : !sharp.empty() ? "a grid with sharp features"
+                                               : "a grid, but the grid path's open sides are clamped";
+      note(doc.source + " has no knot data: uniform intervals, degree " + std::to_string(degree) +
+           (given ? "" : " (the default; --degree to change)") +
+           (has_boundary(mesh) ? ", boundary " + boundary_words(mesh, m) : std::string(", closed")) +
+           (sharp.empty() ? "" : ", " + sharp) + ", through the quad-mesh path (" + why + ")");
     }
     return m;
   }
@@ -167,7 +255,11 @@ MeshDefaults mesh_defaults(const Document& doc, const DegreeArgs& d, bool announ
     const std::string sides = default_sides(doc);
     note(doc.source + " has no knot data: uniform intervals, degree " + std::to_string(m.degree_u) +
          (m.degree_u == m.degree_v ? "" : " x " + std::to_string(m.degree_v)) +
-         (given ? "" : " (the default; --degree to change)") + (sides.empty() ? "" : ", " + sides));
+         (given ? "" : " (the default; --degree to change)") + (sides.empty() ? "" : ", " + sides) +
+         (doc.is_mesh() && has_boundary(doc.mesh())
+              ? " (the boundary rule " + to_string(default_boundary_rule(doc.mesh(), m)) + ": " +
+                    boundary_source(doc.mesh(), m) + ")"
+              : std::string()));
   }
   return m;
 }
@@ -288,14 +380,14 @@ void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
   const Mesh& mesh = doc.mesh();
   const bool own = knot_kind(mesh) == KnotKind::quad;
   const int degree = quad_degree(mesh, defaults);
-  bool open = false;
-  for (auto e : mesh.edges()) open = open || mesh.is_boundary(e);
-  const bool clamped = !own && open && degree % 2 == 1 && degree > 1;
+  const bool clamped = default_boundary_rule(mesh, defaults) == BoundaryRule::clamped;
   if (own)
     std::printf("knots: from the file (quad-mesh knot data, per strip)\n");
-  else if (clamped)
-    std::printf("knots: none in the file; defaults: uniform intervals, the %d strip%s along the boundary 0 "
-                "(clamped ends), degree %d\n", (degree - 1) / 2, degree > 3 ? "s" : "", degree);
+  else if (clamped && has_boundary(mesh) && degree % 2 == 1 && degree > 1)
+    std::printf("knots: none in the file; defaults: uniform intervals, %s 0 (clamped boundary), degree %d\n",
+                degree > 3 ? ("the " + std::to_string((degree - 1) / 2) + " strips nearest the boundary").c_str()
+                           : "the strip nearest the boundary",
+                degree);
   else
     std::printf("knots: none in the file; defaults: uniform intervals, degree %d\n", degree);
   std::printf("degree: %d%s; rule at extraordinary vertices by default: %s\n", degree,
@@ -308,7 +400,11 @@ void print_quad_knots(const Document& doc, const MeshDefaults& defaults) {
     return;
   }
   const Strips s = find_strips(t);
-  const std::vector<double> iv = own ? edge_intervals(mesh) : default_edge_intervals(t, degree);
+  // Without knot data: 1 everywhere, but under clamped the strips along the boundary
+  // (default_edge_intervals).
+  const std::vector<double> iv = own       ? edge_intervals(mesh)
+                                 : clamped ? default_edge_intervals(t, degree)
+                                           : std::vector<double>(std::size_t(t.edge_count), 1.0);
   std::map<double, long> by_interval;
   for (Index k = 0; k < s.count; ++k) ++by_interval[iv[std::size_t(s.first_edge[std::size_t(k)])]];
   std::printf("strips: %ld; intervals:", long(s.count));
@@ -343,12 +439,20 @@ Mesh::HalfedgeHandle named_edge(const Mesh& mesh, double fi, double fj, std::str
 }
 
 // Refuses, as a usage error, a format or command that needs a grid surface for a mesh that takes
-// the quad-mesh path (extraordinary vertices, faces that are not quads, quad knot data).
-void refuse_non_grid(const Document& doc, const std::string& what) {
-  if (!doc.is_mesh() || mesh_path(doc.mesh()) != MeshPath::quad) return;
-  throw UsageError(doc.source + " is a mesh that is not a grid (extraordinary vertices, faces that are not quads "
-                   "or per-strip knot data): " + what + " needs a grid surface; it can be subdivided and written as "
-                   ".obj, .off, .om, .ply or .json");
+// the quad-mesh path (extraordinary vertices, faces that are not quads, quad knot data, sharp
+// features, or an open grid whose boundary rule is not clamped).
+void refuse_non_grid(const Document& doc, const std::string& what, const MeshDefaults& defaults) {
+  if (!doc.is_mesh() || mesh_path(doc.mesh(), defaults) != MeshPath::quad) return;
+  const Mesh& mesh = doc.mesh();
+  if (knot_kind(mesh) == KnotKind::none && !read_sharp_features(mesh).any_sharp() &&
+      mesh_path(mesh, MeshDefaults{defaults.degree_u, defaults.degree_v, BoundaryRule::clamped}) == MeshPath::grid)
+    throw UsageError(doc.source + " is a grid mesh without knot data whose boundary rule is " +
+                     boundary_words(mesh, defaults) + ": " + what + " needs a grid surface, whose open sides "
+                     "are clamped; pass --boundary clamped for that surface (or write the mesh as .obj, .off, "
+                     ".om, .ply or .json)");
+  throw UsageError(doc.source + " is a mesh that is not a grid (extraordinary vertices, faces that are not quads, "
+                   "per-strip knot data or sharp features): " + what + " needs a grid surface; it can be "
+                   "subdivided and written as .obj, .off, .om, .ply or .json");
 }
 
 // Sample counts as points along each direction: one number for a curve, one or two for a surface.
@@ -375,9 +479,10 @@ int run_subdivide(const SubdivideArgs& a) {
   job.levels = a.levels;
   job.level = a.level;
   job.threads = a.threads;
-  const bool quad_path = doc.is_mesh() && mesh_path(doc) == MeshPath::quad;
+  const MeshDefaults asked = asked_defaults(a.degree);
+  const bool quad_path = doc.is_mesh() && mesh_path(doc, asked) == MeshPath::quad;
   if (quad_path && !is_mesh_format(out_format) && out_format != Format::json)
-    refuse_non_grid(doc, std::string(to_string(out_format)) + " output");
+    refuse_non_grid(doc, std::string(to_string(out_format)) + " output", asked);
   job.defaults = mesh_defaults(doc, a.degree, true, quad_path ? MeshPath::quad : MeshPath::grid);
   if (quad_path) note_own_ratios(doc, a.level.ratio);
   job.validate = a.validate;
@@ -436,9 +541,10 @@ int run_convert(const Files& f, const DegreeArgs& d) {
   const WriteOptions w = write_options(f);
   const Format out = output_format(f.output, doc, w);
   // A mesh that is not a grid to JSON: the JSON mesh model, knot data as they are.
-  const bool quad_json = doc.is_mesh() && out == Format::json && mesh_path(doc.mesh()) == MeshPath::quad;
+  const MeshDefaults asked = asked_defaults(d);
+  const bool quad_json = doc.is_mesh() && out == Format::json && mesh_path(doc.mesh(), asked) == MeshPath::quad;
   if (doc.is_mesh() && !is_mesh_format(out) && !quad_json) {
-    refuse_non_grid(doc, std::string(to_string(out)) + " output");
+    refuse_non_grid(doc, std::string(to_string(out)) + " output", asked);
     // A grid mesh to a model format: its surface, with defaults if it has no knot data.
     const MeshDefaults defaults = mesh_defaults(doc, d, true);
     Document model{doc.format, document_surface(doc, defaults), doc.source};
@@ -493,7 +599,14 @@ int run_info(const Files& f, const DegreeArgs& d) {
   const Mesh& mesh = doc.mesh();
   print_mesh_topology(mesh);
   const MeshDefaults defaults = mesh_defaults(doc, d, false);
-  if (mesh_path(mesh) == MeshPath::quad) {
+  const MeshPath path = mesh_path(mesh, defaults);
+  std::printf("boundary rule: %s\n", has_boundary(mesh) ? boundary_words(mesh, defaults).c_str() : "none needed (closed)");
+  const std::string sharp = sharp_counts(mesh);
+  const SharpFeatures features = read_sharp_features(mesh);
+  std::printf("sharp features: %s\n", sharp.empty() ? "none"
+                                                    : (sharp + ", creases " + to_string(features.crease_method)).c_str());
+  std::printf("path: %s\n", path == MeshPath::quad ? "quad-mesh" : "grid");
+  if (path == MeshPath::quad) {
     print_quad_knots(doc, defaults);
     return 0;
   }
@@ -526,13 +639,15 @@ int run_validate(const Files& f, const DegreeArgs& d, bool self_intersections) {
     std::printf("ok   %s: %s\n", doc.source.c_str(), describe(Model(std::get<Curve>(doc.content))).c_str());
     return 0;
   }
-  if (doc.is_mesh() && mesh_path(doc.mesh()) == MeshPath::quad) {
+  if (doc.is_mesh() && mesh_path(doc.mesh(), asked_defaults(d)) == MeshPath::quad) {
     // A mesh for the quad-mesh path: what subdividing it would check (boundary, strips, knot
     // data, the default rule's valences), then the mesh itself against its own topology.
     const Mesh& mesh = doc.mesh();
-    check_quad_input(doc);
+    const MeshDefaults defaults = mesh_defaults(doc, d, false, MeshPath::quad);
+    check_quad_input(doc, defaults);
     QuadOptions q;
-    q.degree = quad_degree(mesh, mesh_defaults(doc, d, false));
+    q.degree = quad_degree(mesh, defaults);
+    q.boundary = defaults.boundary;
     try {
       (void)plan_quad_level(mesh, q);
     } catch (const InputError& e) {
@@ -595,7 +710,7 @@ int run_evaluate(const EvaluateArgs& a) {
     write_output(out, text);
     return 0;
   }
-  refuse_non_grid(doc, "evaluate (the exact limit surface)");
+  refuse_non_grid(doc, "evaluate (the exact limit surface)", asked_defaults(a.degree));
   const Surface s = document_surface(doc, mesh_defaults(doc, a.degree, true));
   const auto [su, sv] = sample_counts(a.samples, false);
   if (su < 2 || sv < 2) throw UsageError("--samples needs at least 2 points in each direction");
@@ -644,9 +759,16 @@ int run_knots(const KnotsArgs& a) {
     doc = std::move(result);
   }
   Mesh& target = *std::get<MeshPtr>(doc.content);
-  if (!a.set_intervals.empty() && mesh_path(target) == MeshPath::quad) {
+  if (!a.set_intervals.empty() && mesh_path(target, asked_defaults(a.degree)) == MeshPath::quad) {
     // A mesh that is not a grid: the strip through each named edge, as quad knot data.
     const MeshDefaults defaults = mesh_defaults(doc, a.degree, true, MeshPath::quad);
+    // Knot data make a mesh without a boundary rule of its own clamped (boundary_rule_of): the
+    // rule in use now is stored with them, so that the file is subdivided as before.
+    SharpFeatures features = read_sharp_features(target);
+    if (has_boundary(target) && (!features.boundary || defaults.boundary)) {
+      features.boundary = default_boundary_rule(target, defaults);
+      write_sharp_features(target, features);
+    }
     if (!stored_degree(target)) set_degree(target, quad_degree(target, defaults));
     for (const auto& [fi, fj, h] : a.set_intervals) {
       std::string edge;

@@ -9,6 +9,7 @@
 
 #include "nurbsub/formats/documents.hpp"
 #include "nurbsub/kernel/level.hpp"
+#include "nurbsub/mesh/sharp_features.hpp"
 
 namespace nurbsub::cli {
 
@@ -26,9 +27,11 @@ struct Files {
   int png_width = 1600;                     // --png-width
 };
 
-// --degree, --degree-u, --degree-v: for meshes without knot data only.
+// --degree, --degree-u, --degree-v: for meshes without knot data only; --boundary: the boundary
+// rule of a mesh (nullopt: the mesh's own, else boundary_rule_of's default).
 struct DegreeArgs {
   std::optional<int> u, v;
+  std::optional<BoundaryRule> boundary;
 };
 
 struct SubdivideArgs {

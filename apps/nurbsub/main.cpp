@@ -79,6 +79,13 @@ void add_degree_options(CLI::App* cmd, DegreeArgs& d) {
       ->check(whole_number(1, kMaxDegree));
   cmd->add_option_function<int>("--degree-v", [&d](int x) { d.v = x; }, "Degree along v, for meshes without knot data")
       ->check(whole_number(1, kMaxDegree));
+  cmd->add_option_function<std::string>(
+         "--boundary", [&d](const std::string& x) { d.boundary = boundary_rule_from_string(x); },
+         "Meshes: how an open boundary is subdivided, clamped (B-spline ends, as the grid path's tensor "
+         "products), edge-only (boundary edges infinitely sharp, as OpenSubdiv, Blender and MeshLab) or "
+         "edge-and-corner (and every boundary vertex of two edges a corner) (default: the mesh's own, else "
+         "edge-only for a mesh without knot data at degree 3, else clamped)")
+      ->check(CLI::IsMember({"clamped", "edge-only", "edge-and-corner"}));
 }
 
 const char* kFormats = "json, obj, off, om, ply, svg, png, step or iges";

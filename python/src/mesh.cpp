@@ -6,6 +6,7 @@
 // path (subdivide_quad_mesh) with its extraordinary-vertex rule.
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <limits>
 #include <map>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "nurbsub/mesh/grid_mesh.hpp"
 #include "nurbsub/mesh/knot_properties.hpp"
 #include "nurbsub/mesh/mesh_build.hpp"
+#include "nurbsub/mesh/sharp_features.hpp"
 #include "nurbsub/quad/quad_level.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "nurbsub/resources/resources.hpp"
@@ -185,10 +187,101 @@ std::shared_ptr<const EvRule> ev_rule_arg(const py::object& ev_rule) {
 
 namespace {
 
+// The type name and repr of an argument, for messages.
+std::string got(const py::handle& x) {
+  return std::string(py::str(py::type::of(x).attr("__name__"))) + " " + std::string(py::repr(x));
+}
+
+// A rule by name: None gives nullopt; TypeError for anything but None or a str, ValueError for
+// an unknown name (`names`: the known ones, for the message).
+template <class Rule>
+std::optional<Rule> rule_arg(const py::object& x, const char* what, const char* names,
+                             std::optional<Rule> (*from_string)(const std::string&)) {
+  if (x.is_none()) return std::nullopt;
+  if (!py::isinstance<py::str>(x))
+    throw py::type_error(std::string(what) + ": expected None or one of " + names + ", got " + got(x));
+  const std::optional<Rule> r = from_string(x.cast<std::string>());
+  if (!r) throw py::value_error(std::string(what) + ": expected one of " + names + ", got " + std::string(py::repr(x)));
+  return r;
+}
+
+// A sharpness value of row `row`: a number, 0 or more (kInfiniteSharpness or more: infinitely
+// sharp), stored as the single-precision float OpenSubdiv uses.
+float sharpness_value(const py::handle& x, const std::string& row) {
+  if (!py::isinstance<py::float_>(x) && !py::isinstance<py::int_>(x) && !py::hasattr(x, "__float__"))
+    throw py::type_error(row + ": the sharpness must be a number, got " + got(x));
+  const double s = x.cast<double>();
+  if (!(s >= 0) || std::isinf(s))
+    throw py::value_error(row + ": the sharpness must be a finite number 0 or more (" +
+                          std::to_string(int(kInfiniteSharpness)) + " or more: infinitely sharp), got " +
+                          std::string(py::repr(x)));
+  return float(s);
+}
+
+// A row of `creases` or `corners`: a sequence of `n` items.
+py::sequence row_of(const py::handle& x, const std::string& row, std::size_t n, const char* shape) {
+  if (!py::isinstance<py::sequence>(x) || py::isinstance<py::str>(x) || py::len(x) != n)
+    throw py::value_error(row + ": expected " + shape + ", got " + std::string(py::repr(x)));
+  return py::reinterpret_borrow<py::sequence>(x);
+}
+
+// A vertex index of row `row`.
+int vertex_value(const py::handle& x, const std::string& row, std::size_t n_vertices) {
+  if (!py::isinstance<py::int_>(x) && !py::hasattr(x, "__index__"))
+    throw py::type_error(row + ": a vertex index must be an int, got " + got(x));
+  const long long v = x.cast<long long>();
+  if (v < 0 || v >= (long long)n_vertices)
+    throw py::value_error(row + ": vertex " + std::to_string(v) + " is not a vertex of the mesh (0 to " +
+                          std::to_string((long long)n_vertices - 1) + ")");
+  return int(v);
+}
+
+// The keywords creases=[(i, j, s), ...], corners=[(v, s), ...] and crease_method= as the
+// mesh's sharp features (sharp_features.hpp; nothing written when all are None).
+void set_sharp_keywords(Mesh& mesh, const py::object& creases, const py::object& corners,
+                        const py::object& crease_method) {
+  const std::optional<CreaseMethod> method =
+      rule_arg<CreaseMethod>(crease_method, "crease_method", "'uniform', 'chaikin'", &crease_method_from_string);
+  if (creases.is_none() && corners.is_none() && !method) return;
+  SharpFeatures f = read_sharp_features(mesh);
+  if (method) f.crease_method = *method;
+  auto rows = [](const py::object& x, const char* what) {
+    if (!py::isinstance<py::sequence>(x) || py::isinstance<py::str>(x))
+      throw py::type_error(std::string(what) + ": expected None or a sequence of rows, got " + got(x));
+    return py::reinterpret_borrow<py::sequence>(x);
+  };
+  if (!creases.is_none()) {
+    f.edge.assign(mesh.n_edges(), 0.0f);
+    std::size_t k = 0;
+    for (py::handle r : rows(creases, "creases")) {
+      const std::string row = "creases[" + std::to_string(k++) + "]";
+      const py::sequence c = row_of(r, row, 3, "(i, j, sharpness)");
+      const int i = vertex_value(c[0], row, mesh.n_vertices()), j = vertex_value(c[1], row, mesh.n_vertices());
+      const auto he = mesh.find_halfedge(Mesh::VertexHandle(i), Mesh::VertexHandle(j));
+      if (!he.is_valid())
+        throw py::value_error(row + ": vertices " + std::to_string(i) + " and " + std::to_string(j) +
+                              " share no edge");
+      f.edge[std::size_t(mesh.edge_handle(he).idx())] = sharpness_value(c[2], row);
+    }
+  }
+  if (!corners.is_none()) {
+    f.vertex.assign(mesh.n_vertices(), 0.0f);
+    std::size_t k = 0;
+    for (py::handle r : rows(corners, "corners")) {
+      const std::string row = "corners[" + std::to_string(k++) + "]";
+      const py::sequence c = row_of(r, row, 2, "(vertex, sharpness)");
+      const int v = vertex_value(c[0], row, mesh.n_vertices());
+      f.vertex[std::size_t(v)] = sharpness_value(c[1], row);
+    }
+  }
+  write_sharp_features(mesh, f);
+}
+
 // The quad-mesh path: any polygon mesh, strip intervals by edge, the EV rule by name.
-py::tuple subdivide_quad_py(Document& doc, const py::object& intervals, int degree, int levels,
-                            const py::object& ev_rule, double ratio, const std::string& multiplicity,
+py::tuple subdivide_quad_py(Document& doc, const py::object& intervals, const MeshDefaults& defaults,
+                            int levels, const py::object& ev_rule, double ratio, const std::string& multiplicity,
                             const std::optional<double>& max_points) {
+  const int degree = defaults.degree_u;
   if (multiplicity != "preserve")
     throw py::value_error("multiplicity: the quad-mesh path (meshes that are not structured grids) "
                           "has no zero intervals, so only 'preserve' applies");
@@ -199,9 +292,8 @@ py::tuple subdivide_quad_py(Document& doc, const py::object& intervals, int degr
   opt.degree = degree;
   opt.ratio = ratio;
   opt.ev_rule = ev_rule_arg(ev_rule);
-  check_quad_input(doc);
-  MeshDefaults defaults;
-  defaults.degree_u = defaults.degree_v = degree;
+  opt.boundary = defaults.boundary;
+  check_quad_input(doc, defaults);
   check_resources(doc, levels, max_points, defaults, MeshPath::quad, kMaxPointsName);
   std::shared_ptr<Mesh> out;
   {
@@ -258,27 +350,42 @@ void set_grid_intervals(Mesh& mesh, const GridTopology& grid, const py::object& 
 
 py::tuple subdivide_mesh_py(const py::object& points, const py::object& faces, const py::object& intervals,
                             int degree, int levels, const py::object& ev_rule, double ratio,
-                            const std::string& multiplicity, const py::object& max_points_arg) {
+                            const std::string& multiplicity, const py::object& max_points_arg,
+                            const py::object& boundary, const py::object& creases, const py::object& corners,
+                            const py::object& crease_method) {
   if (levels < 0) throw py::value_error("levels must be 0 or more, got " + std::to_string(levels));
   if (degree < 1 || degree > kMaxDegree)
     throw py::value_error("degree " + std::to_string(degree) + " is outside 1.." + std::to_string(kMaxDegree));
   (void)ev_rule_arg(ev_rule);  // a known name, before any work
+  MeshDefaults defaults;
+  defaults.degree_u = defaults.degree_v = degree;
+  defaults.boundary = rule_arg<BoundaryRule>(boundary, "boundary", "'clamped', 'edge-only', 'edge-and-corner'",
+                                             &boundary_rule_from_string);
   const std::optional<double> max_points = max_points_value(max_points_arg);
   const LevelOptions level = level_options(ratio, multiplicity, "three-point");
   // The CLI's checks of a face list (the JSON mesh reader's), before any other OpenMesh call.
   Document doc{Format::om, mesh_from_arrays(points, faces), "subdivide_mesh"};
-  // A structured grid of quads takes the grid path, anything else the quad-mesh path.
-  if (mesh_path(doc) == MeshPath::quad)
-    return subdivide_quad_py(doc, intervals, degree, levels, ev_rule, ratio, multiplicity, max_points);
   Mesh& mesh = *std::get<MeshPtr>(doc.content);
+  set_sharp_keywords(mesh, creases, corners, crease_method);
+  if (!intervals.is_none() && !defaults.boundary) {
+    // Intervals are knot data: the rule is the one boundary_rule_of gives the mesh with them (as
+    // the CLI takes a file that carries knot data), asked for explicitly from here on so that
+    // the path and the level agree.
+    set_interval_rows(mesh, intervals);
+    defaults.boundary = boundary_rule_of(mesh, std::nullopt, degree);
+    OpenMesh::EPropHandleT<double> h;
+    if (mesh.get_property_handle(h, kQuadIntervalProperty)) mesh.remove_property(h);
+  }
+  // A structured grid of quads whose boundary is clamped (or that is closed), without sharp
+  // features, takes the grid path; anything else the quad-mesh path.
+  if (mesh_path(doc, defaults) == MeshPath::quad)
+    return subdivide_quad_py(doc, intervals, defaults, levels, ev_rule, ratio, multiplicity, max_points);
   const GridTopology grid = *doc.grid;
   set_grid_intervals(mesh, grid, intervals, degree);
   doc.grid.reset();  // as the knot data stores it
   SubdivideOptions opt;
   opt.levels = levels;
   opt.level = level;
-  MeshDefaults defaults;
-  defaults.degree_u = defaults.degree_v = degree;
   check_resources(doc, levels, max_points, defaults, MeshPath::grid, kMaxPointsName);
   std::shared_ptr<Mesh> out;
   {
@@ -317,6 +424,8 @@ void bind_mesh(py::module_& m) {
         py::arg("intervals") = py::none(), py::arg("degree") = 3, py::arg("levels") = 1,
         py::arg("ev_rule") = py::none(), py::kw_only(), py::arg("ratio") = 0.5,
         py::arg("multiplicity") = "preserve", py::arg("max_points") = py::none(),
+        py::arg("boundary") = py::none(), py::arg("creases") = py::none(), py::arg("corners") = py::none(),
+        py::arg("crease_method") = py::none(),
         R"(Subdivides a mesh given as arrays; returns (points, faces, intervals).
 
 points: (n, 3) vertex positions; faces: (m, k) vertex indices of each face, or a list of index
@@ -331,6 +440,16 @@ with clamped open sides). ev_rule: the rule at extraordinary vertices ("unmodifi
 ratio and multiplicity as for Curve.subdivide (the quad-mesh path takes "preserve" only).
 max_points: the limit on the result's control points, as the CLI's --max-points (None: what
 fits in the memory available); a job above it raises MemoryError before any work.
+boundary: how an open boundary is subdivided, as the CLI's --boundary: "clamped" (B-spline
+ends), "edge-only" (boundary edges infinitely sharp, as OpenSubdiv, Blender and MeshLab) or
+"edge-and-corner" (and every boundary vertex of two edges a corner); None: edge-only for a mesh
+without intervals at degree 3, else clamped (given intervals are knot data). Only a clamped
+(or closed) structured grid takes the grid path; edge-only and edge-and-corner are degree 3.
+creases: rows (i, j, s), the edge between vertices i and j gets sharpness s (0 smooth, s > 0
+sharp for s levels, 10 or more infinitely sharp); corners: rows (v, s), vertex v gets sharpness
+s; crease_method: "uniform" (default: s - 1 per level) or "chaikin", as OpenSubdiv's. A mesh
+with sharp features takes the quad-mesh path (degree 3). An unknown name, a vertex out of
+range, two vertices that share no edge or a negative sharpness raise ValueError naming the row.
 
 Returns the new points ((N, 3), a read-only view of the new mesh's own storage), faces ((M, 4)
 int64, or a list of index arrays when not every face is a quad) and intervals (one row

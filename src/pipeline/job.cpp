@@ -110,11 +110,12 @@ JobResult quad_job(Document in, const JobOptions& opt) {
       !opt.level.ratios.empty())
     throw UsageError(in.source + ": --variant, --multiplicity and per-interval ratios apply to grids and "
                      "models; the quad-mesh path (for meshes that are not grids) has one scheme");
-  check_quad_input(in);
+  check_quad_input(in, opt.defaults);
   const ValidationOptions expect = topology_expectations(mesh);
   QuadOptions q;
   q.levels = opt.levels;
   q.degree = quad_degree(mesh, opt.defaults);
+  q.boundary = opt.defaults.boundary;  // nullopt: boundary_rule_of the mesh, in the level
   q.ev_rule = opt.ev_rule;
   q.ratio = opt.level.ratio;
   q.threads = opt.threads;
@@ -140,6 +141,13 @@ JobResult quad_job(Document in, const JobOptions& opt) {
 
 JobResult mesh_job(Document in, const JobOptions& opt, MeshPath path) {
   if (path == MeshPath::quad) return quad_job(std::move(in), opt);
+  // The grid path clamps its open sides: a mesh whose knot data make it a grid surface cannot
+  // be asked for another rule (a mesh without knot data under another rule took the quad path).
+  if (opt.defaults.boundary && *opt.defaults.boundary != BoundaryRule::clamped && has_knot_data(in.mesh()) &&
+      boundary_loop_count(in.mesh()) > 0)
+    throw UsageError(in.source + " carries a grid surface's knot data, whose open sides are clamped: the "
+                     "boundary rule " + to_string(*opt.defaults.boundary) + " is for meshes without knot "
+                     "data or with quad-mesh knot data");
   JobResult r;
   const ValidationOptions expect = topology_expectations(in.mesh());
   MeshPtr cur = std::get<MeshPtr>(in.content);
@@ -236,7 +244,7 @@ void check_resources(const Document& input, const JobOptions& opt) {
 
 JobResult run_job(Document input, const JobOptions& opt) {
   const std::optional<MeshPath> path =
-      input.is_mesh() ? std::optional<MeshPath>(mesh_path(input)) : std::nullopt;
+      input.is_mesh() ? std::optional<MeshPath>(mesh_path(input, opt.defaults)) : std::nullopt;
   check_resources(input, opt.levels, opt.max_points, opt.defaults, path);
   if (input.is_curve()) return curve_job(std::move(input), opt);
   if (input.is_surface()) return surface_job(std::move(input), opt);

@@ -9,6 +9,7 @@
 
 #include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/mesh/sharp_features.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 
 namespace nurbsub {
@@ -44,7 +45,7 @@ ResourceEstimate estimate(const Document& input, int levels, std::optional<MeshP
     const Surface& s = std::get<Surface>(input.content);
     e.points = double(s.points.nu + s.u.degree) * double(s.points.nv + s.v.degree) * growth * growth;
     e.bytes = e.points * (8 * (s.points.dim + 1) * 3 + kMeshBytesPerVertex);
-  } else if ((path ? *path : mesh_path(input.mesh())) == MeshPath::quad) {
+  } else if (path == MeshPath::quad) {
     // The first level makes a quad of every corner of every face (as many as the halfedges
     // with a face), each later one four of every quad; a closed quad mesh has F + chi vertices
     // (V - E + F = chi and E = 2 F); the even-degree dual mesh has one per quad of the last
@@ -99,8 +100,10 @@ void check(const Document& input, int levels, std::optional<double> max_points,
 
 namespace {
 
-// mesh_path; `grid`, when given, receives the grid of a mesh without knot data that is one.
-MeshPath path_of(const Mesh& m, std::shared_ptr<const GridTopology>* grid) {
+// mesh_path; `grid`, when given, receives the grid of a mesh without knot data that is one;
+// `known`: that grid, when the reader found it already.
+MeshPath path_of(const Mesh& m, const MeshDefaults& defaults, std::shared_ptr<const GridTopology>* grid,
+                 const std::shared_ptr<const GridTopology>& known = nullptr) {
   switch (knot_kind(m)) {
     case KnotKind::grid:
       return MeshPath::grid;
@@ -109,6 +112,17 @@ MeshPath path_of(const Mesh& m, std::shared_ptr<const GridTopology>* grid) {
     case KnotKind::none:
       break;
   }
+  // Sharp edges or corners: the quad-mesh path's crease rules (the grid path has none).
+  if (read_sharp_features(m).any_sharp()) return MeshPath::quad;
+  // An open mesh under a rule other than clamped: the quad-mesh path (the grid path clamps).
+  bool boundary = false;
+  for (auto e : m.edges())
+    if (m.is_boundary(e)) {
+      boundary = true;
+      break;
+    }
+  if (boundary && default_boundary_rule(m, defaults) != BoundaryRule::clamped) return MeshPath::quad;
+  if (known) return MeshPath::grid;
   // Without knot data: a grid has quads only, valence 4 inside and at most 3 on the boundary
   // (one pass through the halfedge arrays, in memory order), and is one structured grid, which
   // recover_grid decides (a closed mesh of valence 4 can be a torus whose rows do not close).
@@ -140,18 +154,28 @@ MeshPath path_of(const Mesh& m, std::shared_ptr<const GridTopology>* grid) {
 
 }  // namespace
 
-MeshPath mesh_path(const Mesh& m) { return path_of(m, nullptr); }
-
-MeshPath mesh_path(Document& doc) {
-  if (doc.grid) return MeshPath::grid;
-  return path_of(doc.mesh(), &doc.grid);
+BoundaryRule default_boundary_rule(const Mesh& mesh, const MeshDefaults& defaults) {
+  const int degree = stored_degree(mesh) ? *stored_degree(mesh)
+                     : defaults.degree_u == defaults.degree_v ? defaults.degree_u
+                                                               : 0;
+  return boundary_rule_of(mesh, defaults.boundary, degree);
 }
 
-void check_quad_input(const Document& input) {
+MeshPath mesh_path(const Mesh& m, const MeshDefaults& defaults) { return path_of(m, defaults, nullptr); }
+
+MeshPath mesh_path(Document& doc, const MeshDefaults& defaults) {
+  if (doc.grid && knot_kind(doc.mesh()) != KnotKind::none) return MeshPath::grid;
+  return path_of(doc.mesh(), defaults, &doc.grid, doc.grid);
+}
+
+void check_quad_input(const Document& input, const MeshDefaults& defaults) {
   const Mesh& m = input.mesh();
-  // An extraordinary vertex on the boundary (a boundary vertex of a quad mesh is regular with
-  // 3 edges, or 2 at a corner): named before any work. Extraordinary vertices near the
-  // boundary are refused by the level itself, which knows how far its stencils reach.
+  // Under edge-only and edge-and-corner the boundary is a crease, and the level takes an
+  // extraordinary vertex on it (degree 3) or names what it refuses.
+  if (default_boundary_rule(m, defaults) != BoundaryRule::clamped) return;
+  // Clamped: an extraordinary vertex on the boundary (a boundary vertex of a quad mesh is
+  // regular with 3 edges, or 2 at a corner): named before any work. Extraordinary vertices near
+  // the boundary are refused by the level itself, which knows how far its stencils reach.
   for (auto v : m.vertices())
     if (m.is_boundary(v) && m.valence(v) > 3) {
       std::ostringstream msg;
@@ -177,16 +201,17 @@ int quad_degree(const Mesh& mesh, const MeshDefaults& defaults) {
   return defaults.degree_u;
 }
 
-ResourceEstimate estimate_resources(const Document& input, int levels) {
-  // A mesh for the quad-mesh path: its own degree, else the default 3.
-  const bool quad = input.is_mesh() && mesh_path(input.mesh()) == MeshPath::quad;
-  return estimate(input, levels, std::nullopt, quad ? quad_degree(input.mesh(), MeshDefaults{}) : 0);
+ResourceEstimate estimate_resources(const Document& input, int levels, const MeshDefaults& defaults) {
+  // A mesh for the quad-mesh path: its own degree, else the defaults'.
+  std::optional<MeshPath> path;
+  if (input.is_mesh()) path = mesh_path(input.mesh(), defaults);
+  return estimate(input, levels, path, path == MeshPath::quad ? quad_degree(input.mesh(), defaults) : 0);
 }
 
 void check_resources(const Document& input, int levels, std::optional<double> max_points,
                      const MeshDefaults& defaults, std::optional<MeshPath> path,
                      const std::string& limit_name) {
-  if (input.is_mesh() && !path) path = mesh_path(input.mesh());
+  if (input.is_mesh() && !path) path = mesh_path(input.mesh(), defaults);
   check(input, levels, max_points, defaults, path, limit_name);
 }
 

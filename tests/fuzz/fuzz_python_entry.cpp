@@ -64,9 +64,9 @@ void quad_path(nurbsub::Document& doc, Bytes& in, int degree, int levels, bool i
   QuadOptions opt;
   opt.levels = levels;
   opt.degree = degree;
-  check_quad_input(doc);
   MeshDefaults defaults;
   defaults.degree_u = defaults.degree_v = degree;
+  check_quad_input(doc, defaults);
   check_resources(doc, levels, 2e4, defaults, MeshPath::quad);
   require_finite(subdivide_quad_mesh(mesh, opt));
 }
@@ -112,7 +112,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     Document doc{Format::om, MeshPtr(new Mesh(mesh_from_polygons(points, faces))), "fuzz"};
-    if (mesh_path(doc) == MeshPath::quad)
+    MeshDefaults defaults;
+    defaults.degree_u = defaults.degree_v = degree;
+    if (mesh_path(doc, defaults) == MeshPath::quad)
       quad_path(doc, in, degree, levels, intervals);
     else
       grid_path(doc, in, degree, levels, intervals);
