@@ -1,6 +1,6 @@
 # Type hints for nurbsub._core (the compiled module); nurbsub re-exports all of it.
 from os import PathLike
-from typing import List, Optional, Sequence, Tuple, TypedDict, Union
+from typing import List, Literal, Optional, Sequence, Tuple, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -100,10 +100,16 @@ def subdivide_mesh(points: ArrayLike, faces: Union[ArrayLike, Sequence[Sequence[
                    intervals: Optional[ArrayLike] = None,
                    degree: int = 3, levels: int = 1, ev_rule: Optional[str] = None, *,
                    ratio: float = 0.5, multiplicity: str = "preserve",
-                   max_points: Optional[float] = None
+                   max_points: Optional[float] = None,
+                   boundary: Optional[Literal["clamped", "edge-only", "edge-and-corner"]] = None,
+                   creases: Optional[Sequence[Tuple[int, int, float]]] = None,
+                   corners: Optional[Sequence[Tuple[int, float]]] = None,
+                   crease_method: Optional[Literal["uniform", "chaikin"]] = None
                    ) -> Tuple[FloatArray, Union[npt.NDArray[np.int64], List[npt.NDArray[np.int64]]], FloatArray]:
     """Returns (points (N, 3) read-only view, faces ((M, 4) int64, or a list of index arrays when
-    not every face is a quad), intervals (K, 3) rows (i, j, h), one per strip)."""
+    not every face is a quad), intervals (K, 3) rows (i, j, h), one per strip). boundary: the
+    CLI's --boundary (None: edge-only at degree 3 without intervals, else clamped); creases
+    (i, j, sharpness) and corners (vertex, sharpness) with OpenSubdiv's meaning."""
 
 IntArray = npt.NDArray[np.int64]
 

@@ -14,7 +14,8 @@ CASES = json.loads((HERE / "catalogue.json").read_text())
 def test_catalogue(run, case):
     # `validate` reads the file as the main job does (a mesh as the grid surface it describes);
     # `info` describes any mesh, grid or not.
-    p = run("validate", HERE / case["file"])
+    # "args": options the case needs (the boundary rule of a refusal that is clamped's only).
+    p = run("validate", HERE / case["file"], *case.get("args", []))
     assert p.returncode == case["exit"], p.stderr
     for w in case["words"]:
         assert w.lower() in p.stderr.lower(), f"'{w}' not in: {p.stderr}"

@@ -121,8 +121,9 @@ def test_a_grid_open_in_one_direction_says_which_sides_are_clamped(run, tmp_path
     assert len(kept) == nf - 16
     tube = tmp_path / "tube.off"
     tube.write_text("OFF\n%d %d 0\n" % (nv, len(kept)) + "\n".join(verts + kept) + "\n")
-    p = run("subdivide", tube, "-o", tmp_path / "t.obj", check=0)
-    info = run("info", tube, check=0).stdout
+    # Clamped open sides are the grid path's: asked for (the default at degree 3 is edge-only).
+    p = run("subdivide", tube, "-o", tmp_path / "t.obj", "--boundary", "clamped", check=0)
+    info = run("info", tube, "--boundary", "clamped", check=0).stdout
     periodic = "u" if "u: degree 3, periodic" in info else "v"
     open_dir = "v" if periodic == "u" else "u"
     assert f"{open_dir}: degree 3, open, clamped" in info, info

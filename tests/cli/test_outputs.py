@@ -218,7 +218,9 @@ def test_info_says_where_the_knots_came_from_and_how_the_grid_lies(run):
     assert "knots: from the file" in own
     assert "node (0,0) is vertex 0" in own and "u runs from it to vertex" in own
     assert "0.40000000000000002" not in own
-    plain = run("info", DATA / "plain-grid.obj", check=0).stdout
+    # Its grid surface under the boundary rule clamped (the default at degree 3 is edge-only,
+    # which the quad-mesh path takes).
+    plain = run("info", DATA / "plain-grid.obj", "--boundary", "clamped", check=0).stdout
     assert "defaults: uniform intervals, degree 3 x 3" in plain
     assert "valences:" in plain
 

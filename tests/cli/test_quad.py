@@ -363,11 +363,13 @@ def boundary_loop(faces):
 def test_mesh_with_boundary_cup(run, tmp_path):
     # data/cup-5.obj: extraordinary vertices inside, one boundary loop of valence-3 vertices.
     pts, faces = read_input("cup-5.obj")
-    p = run("info", DATA / "cup-5.obj", check=0)
+    # Clamped ends (not the default at degree 3 for a mesh without knot data, edge-only).
+    p = run("info", DATA / "cup-5.obj", "--boundary", "clamped", check=0)
     assert "1 boundary loops, Euler characteristic 1" in p.stdout
-    assert "the 1 strip along the boundary 0 (clamped ends)" in p.stdout
+    assert "the strip nearest the boundary 0 (clamped boundary)" in p.stdout
+    assert "boundary rule: clamped (B-spline ends: the strip nearest the boundary has interval 0; --boundary)" in p.stdout
     out = tmp_path / "cup-1.obj"
-    run("subdivide", DATA / "cup-5.obj", "-o", out, check=0)
+    run("subdivide", DATA / "cup-5.obj", "-o", out, "--boundary", "clamped", check=0)
     p = run("validate", out, check=0)
     assert "open, as expected" in p.stdout and "euler: 1, as expected" in p.stdout
     opts, ofaces, knots = read_obj(out)
@@ -397,7 +399,7 @@ def test_mesh_with_boundary_cup(run, tmp_path):
     # The knot data of the output (zero strips included) comes back from OBJ and .om alike:
     # both subdivide again to the same points.
     om = tmp_path / "cup-1.om"
-    run("subdivide", DATA / "cup-5.obj", "-o", om, check=0)
+    run("subdivide", DATA / "cup-5.obj", "-o", om, "--boundary", "clamped", check=0)
     a, b = tmp_path / "a.obj", tmp_path / "b.obj"
     run("subdivide", out, "-o", a, check=0)
     run("subdivide", om, "-o", b, check=0)
@@ -408,7 +410,7 @@ def test_mesh_with_boundary_cup(run, tmp_path):
     assert "intervals: 0 (1 strip), 0.25" in run("info", a, check=0).stdout
     for ext in ("json", "ply", "off"):
         mid, again = tmp_path / f"cup-1.{ext}", tmp_path / f"again-{ext}.obj"
-        run("subdivide", DATA / "cup-5.obj", "-o", mid, check=0)
+        run("subdivide", DATA / "cup-5.obj", "-o", mid, "--boundary", "clamped", check=0)
         run("subdivide", mid, "-o", again, check=0)
         pc, fc, kc = read_obj(again)
         assert fc == fa and kc == ka, ext

@@ -11,9 +11,9 @@ import nurbsub
 from conftest import DATA, run_cli
 
 
-def cli_info(path):
+def cli_info(path, *options):
     """The CLI's `info` as (kind, sizes, bounds)."""
-    out = run_cli("info", path).stdout
+    out = run_cli("info", path, *options).stdout
     bounds = [tuple(map(float, b)) for b in re.findall(r"\[([-\d.e+]+), ([-\d.e+]+)\]", out.split("bounds:")[1])]
     return out, np.array(bounds)
 
@@ -37,7 +37,9 @@ def test_read_json_matches_the_file():
                                   "nurbs-cylinder.obj", "plain-grid.obj", "torus.off", "tube.obj"])
 def test_read_agrees_with_cli_info(name):
     m = nurbsub.read(DATA / name)
-    out, bounds = cli_info(DATA / name)
+    # read() gives a grid mesh's surface, whose open sides are clamped: the CLI's grid path,
+    # which takes an open grid without knot data under the boundary rule clamped only.
+    out, bounds = cli_info(DATA / name, "--boundary", "clamped")
     if isinstance(m, nurbsub.Curve):
         assert f"curve{', rational' if m.rational else ''}, {m.points.shape[0]} points, {m.dim}D" in out
     else:

@@ -120,7 +120,7 @@ def test_write_mesh_refuses_bad_data_and_leaves_no_file(tmp_path):
 def test_read_mesh_refuses_what_it_cannot_carry(tmp_path):
     # A grid mesh the CLI wrote with its surface's knot data: read() gives the Surface.
     out = tmp_path / "grid.om"
-    run_cli("subdivide", DATA / "plain-grid.obj", "-o", out)
+    run_cli("subdivide", DATA / "plain-grid.obj", "-o", out, "--boundary", "clamped")
     with pytest.raises(ValueError, match="grid surface's knot data.*nurbsub.read"):
         nurbsub.read_mesh(out)
     assert isinstance(nurbsub.read(out), nurbsub.Surface)
