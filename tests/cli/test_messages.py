@@ -129,6 +129,6 @@ def test_a_grid_open_in_one_direction_says_which_sides_are_clamped(run, tmp_path
     assert f"{open_dir}: degree 3, open, clamped" in info, info
     words = f"periodic in {periodic}, clamped open sides in {open_dir}"
     assert words in p.stderr and words in info, (p.stderr, info)
-    # A plain open grid keeps the old words.
-    p = run("subdivide", DATA / "plain-grid.obj", "-o", tmp_path / "g.obj", check=0)
+    # A plain open grid keeps the old words (under clamped, the grid path's).
+    p = run("subdivide", DATA / "plain-grid.obj", "-o", tmp_path / "g.obj", "--boundary", "clamped", check=0)
     assert "clamped open sides" in p.stderr and "periodic" not in p.stderr

@@ -11,6 +11,7 @@
 #include "nurbsub/formats/documents.hpp"
 #include "nurbsub/formats/knot_codec.hpp"
 #include "nurbsub/kernel/errors.hpp"
+#include "nurbsub/mesh/sharp_features.hpp"
 #include "nurbsub/pipeline/job.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 // After the mesh type: CatmullClarkT needs OpenMesh's core headers first.
@@ -28,26 +29,81 @@ Document open_cube() {
   return Document{Format::om, MeshPtr(new Mesh(mesh_from_polygons(p, faces))), "open-cube"};
 }
 
+MeshDefaults clamped_defaults() {
+  MeshDefaults d;
+  d.boundary = BoundaryRule::clamped;
+  return d;
+}
+
 TEST(Job, MeshPath_GridsKeepTheGridPath) {
-  EXPECT_EQ(mesh_path(read_document(data("torus.off")).mesh()), MeshPath::grid);
-  EXPECT_EQ(mesh_path(read_document(data("plain-grid.obj")).mesh()), MeshPath::grid);
-  EXPECT_EQ(mesh_path(read_document(data("grid-crease.obj")).mesh()), MeshPath::grid);
-  EXPECT_EQ(mesh_path(read_document(data("cube.obj")).mesh()), MeshPath::quad);
-  EXPECT_EQ(mesh_path(read_document(data("icosahedron.obj")).mesh()), MeshPath::quad);
-  EXPECT_EQ(mesh_path(read_document(data("cube-strip.obj")).mesh()), MeshPath::quad);
+  const MeshDefaults clamped = clamped_defaults();
+  EXPECT_EQ(mesh_path(read_document(data("torus.off")).mesh(), clamped), MeshPath::grid);
+  EXPECT_EQ(mesh_path(read_document(data("plain-grid.obj")).mesh(), clamped), MeshPath::grid);
+  EXPECT_EQ(mesh_path(read_document(data("grid-crease.obj")).mesh(), clamped), MeshPath::grid);
+  EXPECT_EQ(mesh_path(read_document(data("cube.obj")).mesh(), clamped), MeshPath::quad);
+  EXPECT_EQ(mesh_path(read_document(data("icosahedron.obj")).mesh(), clamped), MeshPath::quad);
+  EXPECT_EQ(mesh_path(read_document(data("cube-strip.obj")).mesh(), clamped), MeshPath::quad);
+}
+
+// The boundary rule decides the path of a grid without knot data: an open one takes the grid
+// path under clamped only (the default at degree 3 is edge-only; at degree 5 clamped), a closed
+// one under any rule; a grid with knot data keeps its path; sharp features take the quad path.
+TEST(Job, MeshPath_FollowsTheBoundaryRule) {
+  const Mesh plain = read_document(data("plain-grid.obj")).mesh();
+  EXPECT_EQ(mesh_path(plain, MeshDefaults{}), MeshPath::quad);
+  MeshDefaults d5;
+  d5.degree_u = d5.degree_v = 5;
+  EXPECT_EQ(mesh_path(plain, d5), MeshPath::grid);
+  d5.boundary = BoundaryRule::edge_and_corner;
+  EXPECT_EQ(mesh_path(plain, d5), MeshPath::quad);
+  MeshDefaults mixed;
+  mixed.degree_v = 5;  // 3 x 5: clamped unless asked
+  EXPECT_EQ(mesh_path(plain, mixed), MeshPath::grid);
+  for (BoundaryRule r : {BoundaryRule::clamped, BoundaryRule::edge_only, BoundaryRule::edge_and_corner}) {
+    MeshDefaults d;
+    d.boundary = r;
+    EXPECT_EQ(mesh_path(read_document(data("torus.off")).mesh(), d), MeshPath::grid);
+    EXPECT_EQ(mesh_path(read_document(data("grid-crease.obj")).mesh(), d), MeshPath::grid);
+  }
+  Mesh creased = plain;
+  SharpFeatures f;
+  f.edge.assign(creased.n_edges(), 0.0f);
+  f.edge[7] = 2.0f;
+  write_sharp_features(creased, f);
+  EXPECT_EQ(mesh_path(creased, clamped_defaults()), MeshPath::quad);
+  // A mesh that stores its rule: the stored one, unless asked otherwise.
+  Mesh stored = plain;
+  SharpFeatures g;
+  g.boundary = BoundaryRule::clamped;
+  write_sharp_features(stored, g);
+  EXPECT_EQ(mesh_path(stored, MeshDefaults{}), MeshPath::grid);
+  MeshDefaults edge;
+  edge.boundary = BoundaryRule::edge_only;
+  EXPECT_EQ(mesh_path(stored, edge), MeshPath::quad);
+}
+
+// A grid with a grid surface's knot data cannot be asked for another rule than clamped.
+TEST(Job, GridKnotData_RefusesOtherBoundaryRules) {
+  JobOptions opt;
+  opt.validate = false;
+  opt.defaults.boundary = BoundaryRule::edge_only;
+  EXPECT_THROW((void)run_job(read_document(data("grid-crease.obj")), opt), UsageError);
+  opt.defaults.boundary = BoundaryRule::clamped;
+  EXPECT_NO_THROW((void)run_job(read_document(data("grid-crease.obj")), opt));
 }
 
 // A mesh without knot data found to be a grid keeps the grid it was recovered as, for the job.
 TEST(Job, MeshPath_KeepsTheGridItRecovers) {
   Document doc = read_document(data("plain-grid.obj"));
   ASSERT_FALSE(doc.grid);
-  EXPECT_EQ(mesh_path(doc), MeshPath::grid);
+  EXPECT_EQ(mesh_path(doc, clamped_defaults()), MeshPath::grid);
   ASSERT_TRUE(doc.grid);
   const GridTopology g = recover_grid(doc.mesh());
   EXPECT_EQ(doc.grid->nodes, g.nodes);
   EXPECT_EQ(doc.grid->u_edges, g.u_edges);
   EXPECT_EQ(doc.grid->v_edges, g.v_edges);
   JobOptions opt;
+  opt.defaults = clamped_defaults();
   const JobResult with = run_job(doc, opt);
   doc.grid.reset();
   const JobResult without = run_job(doc, opt);
@@ -55,7 +111,7 @@ TEST(Job, MeshPath_KeepsTheGridItRecovers) {
   for (auto v : with.result.mesh().vertices())
     EXPECT_EQ(with.result.mesh().point(v), without.result.mesh().point(v));
   Document cube = read_document(data("cube.obj"));
-  EXPECT_EQ(mesh_path(cube), MeshPath::quad);
+  EXPECT_EQ(mesh_path(cube, MeshDefaults{}), MeshPath::quad);
   EXPECT_FALSE(cube.grid);
 }
 
@@ -161,7 +217,7 @@ TEST(Job, MeshPath_HelicalTorusTakesTheQuadPath) {
     for (int i = 0; i < nu; ++i) faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
   const auto mesh = std::make_shared<Mesh>(mesh_from_polygons(p, faces));
   EXPECT_THROW((void)recover_grid(*mesh), InputError);
-  EXPECT_EQ(mesh_path(*mesh), MeshPath::quad);
+  EXPECT_EQ(mesh_path(*mesh, MeshDefaults{}), MeshPath::quad);
   const JobResult r = run_job(Document{Format::obj_mesh, mesh, "helical"}, JobOptions{});
   ASSERT_TRUE(r.report);
   EXPECT_TRUE(r.report->ok()) << r.report->summary();

@@ -33,8 +33,9 @@ def assert_same_point_set(got, expected, tol=1e-12):
 def test_uniform_grid_is_exact_insertion():
     nu, nv, d = 6, 5, 3
     pts, faces = grid_mesh(nu, nv)
-    new_pts, new_faces, intervals = nurbsub.subdivide_mesh(pts, faces)
-    # No knot data: uniform intervals of 1 with clamped open sides.
+    # No knot data, asked for clamped ends (the default at degree 3 is edge-only): uniform
+    # intervals of 1 with clamped open sides, the grid path.
+    new_pts, new_faces, intervals = nurbsub.subdivide_mesh(pts, faces, boundary="clamped")
     ku = [0] * 4 + list(range(1, nu - 3)) + [nu - 3] * 4
     kv = [0] * 4 + list(range(1, nv - 3)) + [nv - 3] * 4
     expected, Uu, Uv = exact_grid(pts.reshape(nu, nv, 3), ku, kv, d)
