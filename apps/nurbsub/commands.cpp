@@ -179,8 +179,8 @@ std::string boundary_words(const Mesh& mesh, const MeshDefaults& m) {
       const int degree = m.degree_u == m.degree_v || stored_degree(mesh) ? quad_degree(mesh, m) : 0;
       if (knot_kind(mesh) == KnotKind::none && degree % 2 == 1 && degree > 1) {
         const int n = (degree - 1) / 2;
-        what = n == 1 ? "B-spline ends: the strip nearest the boundary has interval 0"
-                      : "B-spline ends: the " + std::to_string(n) + " strips nearest the boundary have interval 0";
+        what = n == 1 ? "B-spline ends: interval 0 on the strip nearest the boundary"
+                      : "B-spline ends: interval 0 on the " + std::to_string(n) + " strips nearest the boundary";
       } else {
         what = "B-spline ends";
       }
@@ -648,8 +648,18 @@ int run_validate(const Files& f, const DegreeArgs& d, bool self_intersections) {
     QuadOptions q;
     q.degree = quad_degree(mesh, defaults);
     q.boundary = defaults.boundary;
+    // A mesh whose level has walls (a boundary under edge-only or edge-and-corner, sharp
+    // features) is planned by subdivide_quad_mesh only (plan_quad_level plans the clamped and
+    // closed levels): one level of it checks what subdividing checks.
+    const bool walls = (has_boundary(mesh) && default_boundary_rule(mesh, defaults) != BoundaryRule::clamped) ||
+                       read_sharp_features(mesh).any_sharp();
     try {
-      (void)plan_quad_level(mesh, q);
+      if (walls) {
+        q.levels = 1;
+        (void)subdivide_quad_mesh(mesh, q);
+      } else {
+        (void)plan_quad_level(mesh, q);
+      }
     } catch (const InputError& e) {
       throw located(doc, e);
     }

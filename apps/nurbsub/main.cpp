@@ -84,7 +84,7 @@ void add_degree_options(CLI::App* cmd, DegreeArgs& d) {
          "Meshes: how an open boundary is subdivided, clamped (B-spline ends, as the grid path's tensor "
          "products), edge-only (boundary edges infinitely sharp, as OpenSubdiv, Blender and MeshLab) or "
          "edge-and-corner (and every boundary vertex of two edges a corner) (default: the mesh's own, else "
-         "edge-only for a mesh without knot data at degree 3, else clamped)")
+         "edge-only for a mesh without knot data at an odd degree, else clamped)")
       ->check(CLI::IsMember({"clamped", "edge-only", "edge-and-corner"}));
 }
 

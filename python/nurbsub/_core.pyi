@@ -108,7 +108,7 @@ def subdivide_mesh(points: ArrayLike, faces: Union[ArrayLike, Sequence[Sequence[
                    ) -> Tuple[FloatArray, Union[npt.NDArray[np.int64], List[npt.NDArray[np.int64]]], FloatArray]:
     """Returns (points (N, 3) read-only view, faces ((M, 4) int64, or a list of index arrays when
     not every face is a quad), intervals (K, 3) rows (i, j, h), one per strip). boundary: the
-    CLI's --boundary (None: edge-only at degree 3 without intervals, else clamped); creases
+    CLI's --boundary (None: edge-only at an odd degree without intervals, else clamped); creases
     (i, j, sharpness) and corners (vertex, sharpness) with OpenSubdiv's meaning."""
 
 IntArray = npt.NDArray[np.int64]

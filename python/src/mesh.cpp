@@ -443,12 +443,12 @@ fits in the memory available); a job above it raises MemoryError before any work
 boundary: how an open boundary is subdivided, as the CLI's --boundary: "clamped" (B-spline
 ends), "edge-only" (boundary edges infinitely sharp, as OpenSubdiv, Blender and MeshLab) or
 "edge-and-corner" (and every boundary vertex of two edges a corner); None: edge-only for a mesh
-without intervals at degree 3, else clamped (given intervals are knot data). Only a clamped
-(or closed) structured grid takes the grid path; edge-only and edge-and-corner are degree 3.
+without intervals at an odd degree, else clamped (given intervals are knot data). Only a clamped
+(or closed) structured grid takes the grid path; edge-only and edge-and-corner are for odd degrees.
 creases: rows (i, j, s), the edge between vertices i and j gets sharpness s (0 smooth, s > 0
 sharp for s levels, 10 or more infinitely sharp); corners: rows (v, s), vertex v gets sharpness
 s; crease_method: "uniform" (default: s - 1 per level) or "chaikin", as OpenSubdiv's. A mesh
-with sharp features takes the quad-mesh path (degree 3). An unknown name, a vertex out of
+with sharp features takes the quad-mesh path (odd degrees). An unknown name, a vertex out of
 range, two vertices that share no edge or a negative sharpness raise ValueError naming the row.
 
 Returns the new points ((N, 3), a read-only view of the new mesh's own storage), faces ((M, 4)

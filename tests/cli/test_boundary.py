@@ -25,7 +25,7 @@ def test_a_bad_value_names_the_choices(run, tmp_path):
 def test_help_says_the_default(run):
     text = " ".join(run("subdivide", "--help").stdout.split())
     assert "--boundary" in text
-    assert "default: the mesh's own, else edge-only for a mesh without knot data at degree 3, else clamped" in text
+    assert "default: the mesh's own, else edge-only for a mesh without knot data at an odd degree, else clamped" in text
 
 
 def test_an_open_grid_takes_the_quad_path_under_edge_only_and_the_grid_path_clamped(run, tmp_path):
@@ -46,8 +46,9 @@ def test_an_open_grid_takes_the_quad_path_under_edge_only_and_the_grid_path_clam
     assert "knots: from the file\n" in out and "grid: node (0,0)" in out
 
 
-def test_degree_5_defaults_to_clamped(run, tmp_path):
-    p = run("subdivide", DATA / "plain-grid.obj", "-o", tmp_path / "o.obj", "--degree", "5", check=0)
+def test_even_degree_defaults_to_clamped(run, tmp_path):
+    # The even degrees' dual scheme takes closed meshes only: an open grid is clamped, the grid path.
+    p = run("subdivide", DATA / "plain-grid.obj", "-o", tmp_path / "o.obj", "--degree", "4", check=0)
     assert "the boundary rule clamped: the default; --boundary to change" in p.stderr, p.stderr
 
 
@@ -60,7 +61,7 @@ def test_a_closed_grid_keeps_the_grid_path_under_any_rule(run):
 def test_the_note_names_the_rule_of_a_mesh_that_is_not_a_grid(run, tmp_path):
     cup = DATA / "cup-5.obj"
     p = run("subdivide", cup, "-o", tmp_path / "a.obj", "--boundary", "clamped", check=0)
-    assert ("boundary clamped (B-spline ends: the strip nearest the boundary has interval 0; --boundary), "
+    assert ("boundary clamped (B-spline ends: interval 0 on the strip nearest the boundary; --boundary), "
             "through the quad-mesh path (not a grid)") in p.stderr, p.stderr
     info = run("info", cup, check=0).stdout
     assert "boundary rule: edge-only (boundary edges infinitely sharp; the default; --boundary to change)" in info
@@ -73,7 +74,7 @@ def test_a_boundary_ev_is_refused_under_clamped_only(run, tmp_path):
     ev = DATA.parent / "tests" / "cli" / "invalid" / "quad-ev-on-boundary.obj"
     p = run("subdivide", ev, "-o", tmp_path / "a.obj", "--boundary", "clamped")
     assert p.returncode == INPUT and "vertex 0 is extraordinary (4 edges) and on the boundary" in p.stderr
-    # Under edge-only the pipeline lets it through: the level takes it (degree 3).
+    # Under edge-only the pipeline lets it through: the level takes it.
     p = run("subdivide", ev, "-o", tmp_path / "b.obj", "--boundary", "edge-only")
     assert "vertex 0 is extraordinary (4 edges) and on the boundary" not in p.stderr
 

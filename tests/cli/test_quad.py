@@ -367,7 +367,7 @@ def test_mesh_with_boundary_cup(run, tmp_path):
     p = run("info", DATA / "cup-5.obj", "--boundary", "clamped", check=0)
     assert "1 boundary loops, Euler characteristic 1" in p.stdout
     assert "the strip nearest the boundary 0 (clamped boundary)" in p.stdout
-    assert "boundary rule: clamped (B-spline ends: the strip nearest the boundary has interval 0; --boundary)" in p.stdout
+    assert "boundary rule: clamped (B-spline ends: interval 0 on the strip nearest the boundary; --boundary)" in p.stdout
     out = tmp_path / "cup-1.obj"
     run("subdivide", DATA / "cup-5.obj", "-o", out, "--boundary", "clamped", check=0)
     p = run("validate", out, check=0)
@@ -416,7 +416,7 @@ def test_mesh_with_boundary_cup(run, tmp_path):
         assert fc == fa and kc == ka, ext
         assert all(math.dist(x, y) <= tol for x, y in zip(pc, pa)), ext
     # Degree 5 needs its extraordinary vertices farther inside: refused, naming one.
-    p = run("subdivide", DATA / "cup-5.obj", "-o", tmp_path / "c5.obj", "--degree", "5")
+    p = run("subdivide", DATA / "cup-5.obj", "-o", tmp_path / "c5.obj", "--degree", "5", "--boundary", "clamped")
     assert p.returncode == INPUT and "extraordinary vertex " in p.stderr
     assert "too close to the boundary" in p.stderr and "cup-5.obj" in p.stderr
     # Named by the input's elements only, at the vertex's line of the file (vertex 61, line 64).
@@ -426,12 +426,13 @@ def test_mesh_with_boundary_cup(run, tmp_path):
 
 
 def test_refusals(run, tmp_path):
-    # An open quad mesh with extraordinary vertices next to its boundary: the vertex is named.
+    # An open quad mesh with extraordinary vertices next to its boundary: the vertex is named
+    # (under clamped; edge-only, the default, takes it).
     open_mesh = tmp_path / "open.obj"
     pts, faces = read_input("cube.obj")
     open_mesh.write_text("".join("v %r %r %r\n" % p for p in pts) +
                          "".join("f " + " ".join(str(i + 1) for i in f) + "\n" for f in faces[1:]))
-    p = run("subdivide", open_mesh, "-o", tmp_path / "o.obj")
+    p = run("subdivide", open_mesh, "-o", tmp_path / "o.obj", "--boundary", "clamped")
     assert p.returncode == INPUT and "too close to the boundary" in p.stderr
     assert "extraordinary vertex " in p.stderr
     assert not (tmp_path / "o.obj").exists()

@@ -62,8 +62,9 @@ def test_even_degree_with_a_valence_2_vertex_is_refused_up_front(run, tmp_path):
     ("hexagon-boundary.obj", "hexagon-boundary.obj:32:", "face 10 has 6 sides and lies next to the boundary"),
 ])
 def test_defaults_never_make_an_input_invalid(run, tmp_path, name, where, words):
-    # No knot data: the refusal is about the mesh, never about intervals the user did not give.
-    p = run("subdivide", INVALID / name, "-o", tmp_path / "out.obj")
+    # No knot data: the refusal is about the mesh, never about intervals the user did not give
+    # (clamped's refusals: edge-only, the default at odd degrees, takes these meshes).
+    p = run("subdivide", INVALID / name, "-o", tmp_path / "out.obj", "--boundary", "clamped")
     assert p.returncode == INPUT, p.stderr
     error = p.stderr[p.stderr.index("error:"):]
     assert where in error and words in error, error
@@ -71,7 +72,7 @@ def test_defaults_never_make_an_input_invalid(run, tmp_path, name, where, words)
 
 
 def test_an_ev_near_the_boundary_is_refused_for_the_boundary_not_for_default_knots(run, tmp_path):
-    p = run("subdivide", INVALID / "ev-near-boundary.obj", "-o", tmp_path / "out.obj")
+    p = run("subdivide", INVALID / "ev-near-boundary.obj", "-o", tmp_path / "out.obj", "--boundary", "clamped")
     assert p.returncode == INPUT, p.stderr
     assert "ev-near-boundary.obj:3: extraordinary vertex 0 (valence 5) is too close to the boundary" in p.stderr
     assert "clamped strip along the boundary" in p.stderr

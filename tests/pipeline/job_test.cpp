@@ -46,16 +46,19 @@ TEST(Job, MeshPath_GridsKeepTheGridPath) {
 }
 
 // The boundary rule decides the path of a grid without knot data: an open one takes the grid
-// path under clamped only (the default at degree 3 is edge-only; at degree 5 clamped), a closed
+// path under clamped only (the default at odd degrees is edge-only; at even ones clamped), a closed
 // one under any rule; a grid with knot data keeps its path; sharp features take the quad path.
 TEST(Job, MeshPath_FollowsTheBoundaryRule) {
   const Mesh plain = read_document(data("plain-grid.obj")).mesh();
   EXPECT_EQ(mesh_path(plain, MeshDefaults{}), MeshPath::quad);
   MeshDefaults d5;
   d5.degree_u = d5.degree_v = 5;
-  EXPECT_EQ(mesh_path(plain, d5), MeshPath::grid);
-  d5.boundary = BoundaryRule::edge_and_corner;
   EXPECT_EQ(mesh_path(plain, d5), MeshPath::quad);
+  MeshDefaults d4;
+  d4.degree_u = d4.degree_v = 4;
+  EXPECT_EQ(mesh_path(plain, d4), MeshPath::grid);
+  d4.boundary = BoundaryRule::edge_and_corner;
+  EXPECT_EQ(mesh_path(plain, d4), MeshPath::quad);
   MeshDefaults mixed;
   mixed.degree_v = 5;  // 3 x 5: clamped unless asked
   EXPECT_EQ(mesh_path(plain, mixed), MeshPath::grid);
@@ -138,12 +141,13 @@ TEST(Job, QuadPath_CountsValidationAndKnotData) {
 TEST(Job, QuadPath_MeshWithBoundary) {
   // data/cup-5.obj: one boundary loop of 10 edges, EVs inside. Degree 1 splits every quad
   // (nothing is clamped), so the estimate F + chi + B / 2 is the count; degree 3 leaves the
-  // clamped strip along the boundary unsplit, below the estimate. Validation holds either way.
+  // clamped strip along the boundary unsplit, below the estimate (clamped asked for: the default
+  // at odd degrees is edge-only). Validation holds either way.
   for (int d : {1, 3})
     for (int levels : {1, 2}) {
       JobOptions opt;
       opt.levels = levels;
-      opt.defaults = {d, d};
+      opt.defaults = {d, d, BoundaryRule::clamped};
       const JobResult r = run_job(read_document(data("cup-5.obj")), opt);
       const Mesh& m = r.result.mesh();
       ASSERT_TRUE(r.report);
@@ -178,6 +182,7 @@ TEST(Job, QuadPath_PolygonMeshEstimateAndEvenDegree) {
 
 TEST(Job, QuadPath_Refusals) {
   JobOptions opt;
+  opt.defaults.boundary = BoundaryRule::clamped;  // the refusal near the boundary is clamped's
   try {
     run_job(open_cube(), opt);
     ADD_FAILURE() << "no error";

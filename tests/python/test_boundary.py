@@ -81,7 +81,7 @@ def test_intervals_are_knot_data_hence_clamped():
 
 
 def test_creases_on_a_closed_mesh_run():
-    # The cube with one crease loop and a corner: the quad-mesh path (degree 3) takes them.
+    # The cube with one crease loop and a corner: the quad-mesh path takes them.
     pts = np.array([[i & 1, (i >> 1) & 1, (i >> 2) & 1] for i in range(8)], dtype=float)
     faces = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]]
     new, new_faces, _ = nurbsub.subdivide_mesh(pts, faces, creases=[(0, 1, 10.0), (1, 3, 2.5)],

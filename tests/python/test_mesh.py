@@ -86,8 +86,8 @@ def test_errors():
         nurbsub.subdivide_mesh(pts, faces, intervals=[[0, 5, 1.0]])
     with pytest.raises(ValueError, match="integer"):
         nurbsub.subdivide_mesh(pts, faces.astype(float))
-    with pytest.raises(ValueError):  # a hole: not one structured grid
-        nurbsub.subdivide_mesh(pts, np.delete(faces, 4, axis=0))
+    with pytest.raises(ValueError):  # a hole: not one structured grid, refused under clamped
+        nurbsub.subdivide_mesh(pts, np.delete(faces, 4, axis=0), boundary="clamped")
 
 
 def catmull_clark(points, faces):

@@ -33,7 +33,7 @@ BoundaryRule default_boundary_rule(const Mesh& mesh, const MeshDefaults& default
 // knows better than the quad layer: under the boundary rule clamped, an extraordinary vertex on
 // the boundary (the message names it and, for a mesh without knot data, why it is not a grid
 // either), with the document's source and lines. Under edge-only and edge-and-corner the
-// level takes boundary extraordinary vertices (degree 3) or names what it refuses.
+// level takes boundary extraordinary vertices or names what it refuses.
 void check_quad_input(const Document& input, const MeshDefaults& defaults);
 
 // The degree of the quad-mesh path for a mesh: its stored degree, else the defaults' (which
