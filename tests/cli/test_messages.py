@@ -121,13 +121,14 @@ def test_a_grid_open_in_one_direction_says_which_sides_are_clamped(run, tmp_path
     assert len(kept) == nf - 16
     tube = tmp_path / "tube.off"
     tube.write_text("OFF\n%d %d 0\n" % (nv, len(kept)) + "\n".join(verts + kept) + "\n")
-    p = run("subdivide", tube, "-o", tmp_path / "t.obj", check=0)
-    info = run("info", tube, check=0).stdout
+    # Clamped open sides are the grid path's: asked for (the default at degree 3 is edge-only).
+    p = run("subdivide", tube, "-o", tmp_path / "t.obj", "--boundary", "clamped", check=0)
+    info = run("info", tube, "--boundary", "clamped", check=0).stdout
     periodic = "u" if "u: degree 3, periodic" in info else "v"
     open_dir = "v" if periodic == "u" else "u"
     assert f"{open_dir}: degree 3, open, clamped" in info, info
     words = f"periodic in {periodic}, clamped open sides in {open_dir}"
     assert words in p.stderr and words in info, (p.stderr, info)
-    # A plain open grid keeps the old words.
-    p = run("subdivide", DATA / "plain-grid.obj", "-o", tmp_path / "g.obj", check=0)
+    # A plain open grid keeps the old words (under clamped, the grid path's).
+    p = run("subdivide", DATA / "plain-grid.obj", "-o", tmp_path / "g.obj", "--boundary", "clamped", check=0)
     assert "clamped open sides" in p.stderr and "periodic" not in p.stderr
