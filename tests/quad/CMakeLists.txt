@@ -51,3 +51,11 @@ else()
   message(WARNING "OpenSubdiv (libosd-dev) not found: quad_osd_tests fails until .ci/install-deps is run")
   add_test(NAME OsdShapes.OpenSubdivMissing COMMAND ${CMAKE_COMMAND} -E false)
 endif()
+
+# The walls (boundaries under edge-only and edge-and-corner, sharp edges) against independent
+# oracles: exact knot insertion in rationals (tests/oracle) on boundary loops, reflected-ghost
+# tensor products on grids, and the rows of the walled levels.
+add_executable(quad_walls_tests walls_oracle_test.cpp)
+target_link_libraries(quad_walls_tests PRIVATE nurbsub_quad nurbsub_surface nurbsub_oracle
+                      nurbsub_test_support GTest::gtest_main nurbsub_warnings)
+gtest_discover_tests(quad_walls_tests DISCOVERY_TIMEOUT 60)

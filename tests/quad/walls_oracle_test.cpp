@@ -1,0 +1,477 @@
+// Walls (boundaries under edge-only and edge-and-corner, sharp edges: src/quad/walls.hpp)
+// against oracles that share no code with the engine:
+// - every boundary loop of the output against exact knot insertion in rationals
+//   (tests/oracle/bspline_oracle.hpp) on the loop polygon, closed (periodic) or, between the
+//   corners edge-and-corner makes, open with point-reflected ghost ends;
+// - open grids and a creased torus against the tensor product of the same 1D oracle;
+// - the rows of the walled levels (convex with the unmodified rule), from the internals and
+//   from the level as a black box (subdivide_quad_mesh applied to unit points).
+// Points are compared by numbering: output vertices keep refine_topology's numbering (input
+// vertices first, then one per input edge, then one per face), so a vertex of the input keeps
+// its index and a boundary loop is walked from it.
+#include <gmpxx.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "bspline_oracle.hpp"
+#include "nurbsub/mesh/sharp_features.hpp"
+#include "nurbsub/quad/ev_rule.hpp"
+#include "nurbsub/quad/quad_level.hpp"
+#include "nurbsub/quad/quad_mesh.hpp"
+#include "nurbsub/quad/topology.hpp"
+#include "quad/point_rules.hpp"
+#include "quad/walls.hpp"
+#include "quad_support.hpp"
+
+namespace nurbsub {
+namespace {
+
+using Q = mpq_class;
+using QP = std::vector<Q>;
+using test::P3;
+using test::Poly;
+
+// ---------------------------------------------------------------------------------------------
+// The 1D oracle: one level of a degree-d line by exact knot insertion.
+// ---------------------------------------------------------------------------------------------
+
+// A control polygon with knot intervals. Closed: n points, edge j from point j to j + 1 (mod n).
+// Open: n + 1 points whose ends are corners, the line beyond each end point-reflected there
+// (ghost G_k = 2 P_0 - P_k, intervals mirrored): the end condition of a wall's corner.
+struct Polyline {
+  std::vector<QP> p;
+  std::vector<Q> h, r;  // per edge: interval, new knot as a fraction of it from point j
+  bool closed = true;
+  long edges() const { return long(h.size()); }
+};
+
+QP reflect(const QP& centre, const QP& q) {
+  QP out(q.size());
+  for (std::size_t k = 0; k < q.size(); ++k) out[k] = Q(2 * centre[k] - q[k]);
+  return out;
+}
+
+long mod(long a, long n) { return ((a % n) + n) % n; }
+
+// Point j of the unfolded line, any integer j.
+QP point_at(const Polyline& L, long j) {
+  const long n = L.edges();
+  if (L.closed) return L.p[std::size_t(mod(j, n))];
+  if (j >= 0 && j <= n) return L.p[std::size_t(j)];
+  if (j < 0) return reflect(L.p[0], point_at(L, -j));
+  return reflect(L.p[std::size_t(n)], point_at(L, 2 * n - j));
+}
+
+// Edge (j, j + 1) of the unfolded line: interval and ratio from j.
+std::pair<Q, Q> edge_at(const Polyline& L, long j) {
+  const long n = L.edges();
+  if (L.closed) return {L.h[std::size_t(mod(j, n))], L.r[std::size_t(mod(j, n))]};
+  if (j >= 0 && j < n) return {L.h[std::size_t(j)], L.r[std::size_t(j)]};
+  const auto e = j < 0 ? edge_at(L, -j - 1) : edge_at(L, 2 * n - j - 1);
+  return {e.first, Q(1 - e.second)};
+}
+
+// One level at odd degree d: a new knot in every nonzero span, by Boehm's insertion on a long
+// enough stretch of the unfolded line; the new polygon (vertex point j, then the point of edge
+// j when its interval is not 0), its intervals split at the new knots, ratios inherited.
+Polyline refine_line(const Polyline& L, int d) {
+  const int m = (d - 1) / 2;
+  const long n = L.edges(), W = 2 * d + 2;
+  const long count = n + 2 * W + 1;  // points -W .. n + W
+  const long kmin = -W - m - 1, kmax = n + W + m + 1;
+  std::vector<Q> T(std::size_t(kmax - kmin + 1));
+  auto Tk = [&](long k) -> Q& { return T[std::size_t(k - kmin)]; };
+  // T(0) = 0.
+  Tk(0) = 0;
+  for (long k = 0; k < kmax; ++k) Tk(k + 1) = Q(Tk(k) + edge_at(L, k).first);
+  for (long k = -1; k >= kmin; --k) Tk(k) = Q(Tk(k + 1) - edge_at(L, k).first);
+  oracle::Curve<Q> c;
+  c.degree = d;
+  for (long j = -W; j <= n + W; ++j) c.points.push_back(point_at(L, j));
+  for (long a = 0; a <= count + d; ++a) c.knots.push_back(Tk(a - W - m - 1));
+  // Spans inside the domain [u_d, u_count]: T(kmin + d) .. T(n + W - m).
+  std::vector<Q> extra;
+  std::vector<long> inserted_before(std::size_t(n + 2), 0);  // per j in 0 .. n
+  long before_zero = 0;
+  for (long j = kmin + d; j + 1 <= n + W - m; ++j) {
+    const auto [hj, rj] = edge_at(L, j);
+    if (hj == 0) continue;
+    extra.push_back(Q(Tk(j) + rj * hj));
+    if (j < 0) ++before_zero;
+  }
+  const oracle::Curve<Q> rc = oracle::insert_knots(c, extra);
+  // Vertex point of j: array index W + j plus the knots inserted below T(j).
+  Polyline out;
+  out.closed = L.closed;
+  long idx = W + before_zero;
+  for (long j = 0; j <= n; ++j) {
+    if (L.closed && j == n) break;
+    out.p.push_back(rc.points[std::size_t(idx)]);
+    if (j == n) break;
+    const auto [hj, rj] = edge_at(L, j);
+    if (hj == 0) {
+      out.h.push_back(Q(0));
+      out.r.push_back(Q(1, 2));
+      ++idx;
+      continue;
+    }
+    out.p.push_back(rc.points[std::size_t(idx + 1)]);
+    out.h.push_back(Q(rj * hj));
+    out.h.push_back(Q(hj - rj * hj));
+    out.r.push_back(rj);
+    out.r.push_back(rj);
+    idx += 2;
+  }
+  return out;
+}
+
+Polyline refine_line(Polyline L, int d, int levels) {
+  for (int l = 0; l < levels; ++l) L = refine_line(L, d);
+  return L;
+}
+
+QP qpoint(const Mesh::Point& p) { return {oracle::to_mpq(p[0]), oracle::to_mpq(p[1]), oracle::to_mpq(p[2])}; }
+P3 dpoint(const QP& p) { return {p[0].get_d(), p[1].get_d(), p[2].get_d()}; }
+P3 dpoint(const Mesh::Point& p) { return {p[0], p[1], p[2]}; }
+
+// The oracle checked on itself: a uniform closed cubic is the Lane-Riesenfeld rule
+// (1/8, 6/8, 1/8) and midpoints; a reflected open end keeps its corner; a closed line and the
+// same line unrolled far agree.
+TEST(WallsOracle, OneDimensionalOracle_KnownMasks) {
+  Polyline L;
+  for (int k = 0; k < 6; ++k) L.p.push_back({Q(k * k), Q(k % 3), Q(1)});
+  L.h.assign(6, Q(1));
+  L.r.assign(6, Q(1, 2));
+  const Polyline R = refine_line(L, 3);
+  ASSERT_EQ(R.p.size(), 12u);
+  for (int j = 0; j < 6; ++j) {
+    const QP &a = L.p[std::size_t((j + 5) % 6)], &b = L.p[std::size_t(j)], &c = L.p[std::size_t((j + 1) % 6)];
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(R.p[std::size_t(2 * j)][std::size_t(k)], Q((a[std::size_t(k)] + 6 * b[std::size_t(k)] + c[std::size_t(k)]) / 8));
+      EXPECT_EQ(R.p[std::size_t(2 * j + 1)][std::size_t(k)], Q((b[std::size_t(k)] + c[std::size_t(k)]) / 2));
+    }
+  }
+  Polyline O = L;
+  O.closed = false;
+  O.p.push_back({Q(3), Q(-2), Q(7)});
+  O.h = {Q(1), Q(2), Q(1, 2), Q(3), Q(1), Q(5, 4)};
+  O.r = {Q(1, 2), Q(1, 3), Q(1, 2), Q(2, 3), Q(1, 2), Q(1, 4)};
+  for (int d : {3, 5, 7}) {
+    const Polyline RO = refine_line(O, d, 2);
+    ASSERT_EQ(RO.p.size(), 4 * 6 + 1u);
+    EXPECT_EQ(RO.p.front(), O.p.front());
+    EXPECT_EQ(RO.p.back(), O.p.back());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Meshes.
+// ---------------------------------------------------------------------------------------------
+
+// An open grid nu x nv (vertex i * nv + j), a little bent and jittered.
+Poly open_grid(int nu, int nv, std::uint64_t seed) {
+  Poly m;
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) m.points.push_back({0.5 * i, 0.5 * j, 0.05 * (i - 2) * (j - 1)});
+  for (int i = 0; i + 1 < nu; ++i)
+    for (int j = 0; j + 1 < nv; ++j) m.faces.push_back({i * nv + j, (i + 1) * nv + j, (i + 1) * nv + j + 1, i * nv + j + 1});
+  test::jitter(m, seed, 0.15);
+  return m;
+}
+
+// Drops the vertices no face uses, renumbering the rest in order.
+Poly compact(const Poly& in) {
+  std::vector<int> used(in.points.size(), -1);
+  Poly out;
+  for (const auto& f : in.faces)
+    for (int v : f)
+      if (used[std::size_t(v)] < 0) used[std::size_t(v)] = 0;
+  for (std::size_t v = 0; v < in.points.size(); ++v)
+    if (used[v] == 0) {
+      used[v] = int(out.points.size());
+      out.points.push_back(in.points[v]);
+    }
+  for (auto f : in.faces) {
+    for (int& v : f) v = used[std::size_t(v)];
+    out.faces.push_back(f);
+  }
+  return out;
+}
+
+// A square annulus: an n x n grid of faces without the faces [a, b) x [a, b): two boundary
+// loops, the outer one with four valence-2 corners, the inner one with four valence-4
+// (concave) boundary vertices.
+Poly square_annulus(int n, int a, int b, std::uint64_t seed) {
+  Poly g = open_grid(n + 1, n + 1, seed);
+  Poly m;
+  m.points = g.points;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (!(i >= a && i < b && j >= a && j < b)) m.faces.push_back(g.faces[std::size_t(i * n + j)]);
+  return compact(m);
+}
+
+// A disc: a centre of valence n with n quads (centre, r_2i, r_2i+1, r_2i+2) and `rings` - 1
+// more rings of 2 n quads; interior extraordinary vertices of valence n (the centre) and 3.
+Poly disc(int n, int rings, std::uint64_t seed) {
+  Poly m;
+  const int k = 2 * n;
+  m.points.push_back({0, 0, 0.1});
+  for (int r = 1; r <= rings; ++r)
+    for (int i = 0; i < k; ++i) {
+      const double a = 2 * test::kPi * i / k;
+      m.points.push_back({r * std::cos(a), r * std::sin(a), 0.05 * r * std::cos(3 * a)});
+    }
+  auto id = [&](int r, int i) { return 1 + (r - 1) * k + (i % k + k) % k; };
+  for (int i = 0; i < n; ++i) m.faces.push_back({0, id(1, 2 * i), id(1, 2 * i + 1), id(1, 2 * i + 2)});
+  for (int r = 1; r < rings; ++r)
+    for (int i = 0; i < k; ++i) m.faces.push_back({id(r, i), id(r + 1, i), id(r + 1, i + 1), id(r, i + 1)});
+  test::jitter(m, seed, 0.15);
+  return m;
+}
+
+// A half disc around a boundary vertex c with k quads (c, r_2i, r_2i+1, r_2i+2) and `rings` - 1
+// more rings of 2 k quads: c is a boundary vertex of valence k + 1 (k = 3: 4, k = 4: 5), the
+// outer ring's two ends valence-2 corners, r_2i+1 interior vertices of valence 3.
+Poly half_disc(int k, int rings, std::uint64_t seed) {
+  Poly m;
+  const int nr = 2 * k + 1;
+  m.points.push_back({0, 0, 0});
+  for (int r = 1; r <= rings; ++r)
+    for (int i = 0; i < nr; ++i) {
+      const double a = test::kPi * i / (nr - 1);
+      m.points.push_back({r * std::cos(a), r * std::sin(a), 0.05 * r * std::sin(2 * a)});
+    }
+  auto id = [&](int r, int i) { return 1 + (r - 1) * nr + i; };
+  for (int i = 0; i < k; ++i) m.faces.push_back({0, id(1, 2 * i), id(1, 2 * i + 1), id(1, 2 * i + 2)});
+  for (int r = 1; r < rings; ++r)
+    for (int i = 0; i + 1 < nr; ++i) m.faces.push_back({id(r, i), id(r + 1, i), id(r + 1, i + 1), id(r, i + 1)});
+  test::jitter(m, seed, 0.15);
+  return m;
+}
+
+// Random per-strip intervals in [0.5, 2) (every edge of a strip the same).
+void set_random_strip_intervals(Mesh& mesh, std::uint64_t seed) {
+  const PolyTopology t = topology_from_mesh(mesh);
+  const Strips s = find_strips(t);
+  std::mt19937_64 rng(seed);
+  std::vector<double> per_strip(std::size_t(s.count));
+  for (double& h : per_strip) h = 0.5 + 1.5 * test::unit(rng);
+  std::vector<double> iv(mesh.n_edges());
+  for (std::size_t e = 0; e < iv.size(); ++e) iv[e] = per_strip[std::size_t(s.of_edge[e])];
+  set_edge_intervals(mesh, iv);
+}
+
+// Ratio r on every strip (from the first edge's halfedge 0, along the strip's orientation).
+void set_all_strip_ratios(Mesh& mesh, double r) {
+  const PolyTopology t = topology_from_mesh(mesh);
+  const Strips s = find_strips(t);
+  for (Index k = 0; k < s.count; ++k) {
+    ASSERT_TRUE(s.orientable[std::size_t(k)]) << "strip " << k;
+    set_strip_ratio(mesh, mesh.halfedge_handle(Mesh::EdgeHandle(int(s.first_edge[std::size_t(k)])), 0), r);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Property 1: every boundary loop is the degree-d refinement of the input's loop polygon.
+// ---------------------------------------------------------------------------------------------
+
+std::vector<std::vector<Mesh::HalfedgeHandle>> boundary_loops(const Mesh& m) {
+  std::vector<std::vector<Mesh::HalfedgeHandle>> loops;
+  std::vector<char> seen(m.n_halfedges(), 0);
+  for (auto h : m.halfedges()) {
+    if (!m.is_boundary(h) || seen[std::size_t(h.idx())]) continue;
+    std::vector<Mesh::HalfedgeHandle> loop;
+    auto g = h;
+    do {
+      seen[std::size_t(g.idx())] = 1;
+      loop.push_back(g);
+      g = m.next_halfedge_handle(g);
+    } while (g != h && loop.size() <= m.n_halfedges());
+    loops.push_back(loop);
+  }
+  return loops;
+}
+
+Mesh::HalfedgeHandle boundary_out(const Mesh& m, int v) {
+  for (auto h : m.voh_range(Mesh::VertexHandle(v)))
+    if (m.is_boundary(h)) return h;
+  return Mesh::HalfedgeHandle();
+}
+
+struct LoopReport {
+  double max_diff = 0;
+  std::string worst;  // where the largest difference is
+  bool corners_kept = true;
+  std::string topology_problem;
+};
+
+// Compares every boundary loop of subdivide_quad_mesh(input, opt) with the oracle: closed
+// loops refined as periodic curves; under edge-and-corner, a loop with corners (valence-2
+// boundary vertices) is cut there into open lines with reflected ends, each corner kept.
+LoopReport compare_boundary_loops(const Mesh& input, const QuadOptions& opt) {
+  LoopReport rep;
+  const Mesh out = subdivide_quad_mesh(input, opt);
+  const int d = opt.degree;
+  const std::vector<double> iv = edge_intervals(input);
+  const std::vector<double> ratios = halfedge_ratios(input);
+  const bool corners = opt.boundary == BoundaryRule::edge_and_corner;
+  const double scale = test::rounding_scale(test::points_of(input));
+  int loop_no = 0;
+  for (auto loop : boundary_loops(input)) {
+    auto valence = [&](Mesh::HalfedgeHandle h) { return input.valence(input.from_vertex_handle(h)); };
+    std::size_t start = 0;
+    bool has_corner = false;
+    if (corners)
+      for (std::size_t k = 0; k < loop.size(); ++k)
+        if (valence(loop[k]) == 2) {
+          start = k;
+          has_corner = true;
+          break;
+        }
+    std::rotate(loop.begin(), loop.begin() + long(start), loop.end());
+    // Oracle: the refined polygon, from loop[0]'s vertex on.
+    std::vector<QP> expect;
+    auto edge_of = [&](Mesh::HalfedgeHandle h, Polyline& L) {
+      L.h.push_back(oracle::to_mpq(iv[std::size_t(input.edge_handle(h).idx())]));
+      const double r = ratios.empty() || std::isnan(ratios[std::size_t(h.idx())]) ? opt.ratio
+                                                                                   : ratios[std::size_t(h.idx())];
+      L.r.push_back(oracle::to_mpq(r));
+    };
+    if (!has_corner) {
+      Polyline L;
+      for (auto h : loop) {
+        L.p.push_back(qpoint(input.point(input.from_vertex_handle(h))));
+        edge_of(h, L);
+      }
+      expect = refine_line(L, d, opt.levels).p;
+    } else {
+      std::size_t k = 0;
+      while (k < loop.size()) {
+        Polyline L;
+        L.closed = false;
+        do {
+          L.p.push_back(qpoint(input.point(input.from_vertex_handle(loop[k]))));
+          edge_of(loop[k], L);
+          ++k;
+        } while (k < loop.size() && valence(loop[k]) != 2);
+        L.p.push_back(qpoint(input.point(input.to_vertex_handle(loop[k - 1]))));
+        Polyline R = refine_line(L, d, opt.levels);
+        R.p.pop_back();  // the next line's first corner
+        expect.insert(expect.end(), R.p.begin(), R.p.end());
+      }
+    }
+    // The output's loop from the same vertex (input vertices keep their indices).
+    const int v0 = input.from_vertex_handle(loop[0]).idx();
+    auto h = boundary_out(out, v0);
+    if (!h.is_valid()) {
+      rep.topology_problem = "vertex " + std::to_string(v0) + " is not on the output's boundary";
+      return rep;
+    }
+    std::vector<int> got;
+    auto g = h;
+    do {
+      got.push_back(out.from_vertex_handle(g).idx());
+      g = out.next_halfedge_handle(g);
+    } while (g != h && got.size() <= out.n_halfedges());
+    if (got.size() != expect.size()) {
+      rep.topology_problem = "loop " + std::to_string(loop_no) + ": " + std::to_string(got.size()) +
+                             " output vertices, the oracle has " + std::to_string(expect.size());
+      return rep;
+    }
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      const double diff = test::dist(dpoint(out.point(Mesh::VertexHandle(got[k]))), dpoint(expect[k])) / scale;
+      if (diff > rep.max_diff) {
+        rep.max_diff = diff;
+        std::ostringstream s;
+        s << "loop " << loop_no << " position " << k << " (output vertex " << got[k] << ")";
+        rep.worst = s.str();
+      }
+    }
+    if (corners)
+      for (auto hh : loop) {
+        const auto v = input.from_vertex_handle(hh);
+        if (input.valence(v) == 2 && !(out.point(v) == input.point(v))) rep.corners_kept = false;
+      }
+    ++loop_no;
+  }
+  return rep;
+}
+
+struct NamedMesh {
+  std::string name;
+  Poly poly;
+};
+
+std::vector<NamedMesh> boundary_meshes() {
+  return {{"open grid 6x5", open_grid(6, 5, 11)},
+          {"square annulus", square_annulus(6, 2, 4, 12)},
+          {"disc, interior EV of valence 5", disc(5, 3, 13)},
+          {"half disc, boundary EV of valence 4", half_disc(3, 3, 14)},
+          {"half disc, boundary EV of valence 5", half_disc(4, 3, 15)}};
+}
+
+// Relative to the input's size; a level's rows are short sums.
+constexpr double kTol = 1e-13;
+
+void check_loops(BoundaryRule rule, bool nonuniform, double ratio) {
+  for (const auto& nm : boundary_meshes())
+    for (int d : {3, 5, 7, 9})
+      for (int levels : {1, 2}) {
+        Mesh mesh = test::to_mesh(nm.poly);
+        if (nonuniform) set_random_strip_intervals(mesh, 100 + std::uint64_t(d));
+        if (ratio != 0.5) set_all_strip_ratios(mesh, ratio);
+        QuadOptions opt;
+        opt.degree = d;
+        opt.levels = levels;
+        opt.boundary = rule;
+        opt.ratio = ratio;
+        opt.ev_rule = unmodified_rule();
+        LoopReport rep;
+        const std::string err = test::error_of([&] { rep = compare_boundary_loops(mesh, opt); });
+        SCOPED_TRACE(nm.name + ", degree " + std::to_string(d) + ", " + std::to_string(levels) + " level(s)");
+        ASSERT_EQ(err, "(no error)");
+        ASSERT_EQ(rep.topology_problem, "");
+        EXPECT_LT(rep.max_diff, kTol) << rep.worst;
+        EXPECT_TRUE(rep.corners_kept);
+      }
+}
+
+TEST(WallsBoundaryLoops, EdgeOnly_Uniform_IsThePeriodicCurveRefinement) {
+  check_loops(BoundaryRule::edge_only, false, 0.5);
+}
+TEST(WallsBoundaryLoops, EdgeOnly_NonUniformStrips_IsThePeriodicCurveRefinement) {
+  check_loops(BoundaryRule::edge_only, true, 0.5);
+}
+TEST(WallsBoundaryLoops, EdgeOnly_NonUniformStripsAndRatio_IsThePeriodicCurveRefinement) {
+  check_loops(BoundaryRule::edge_only, true, 0.3);
+}
+TEST(WallsBoundaryLoops, EdgeAndCorner_Uniform_CornersKeptOpenCurvesBetween) {
+  check_loops(BoundaryRule::edge_and_corner, false, 0.5);
+}
+TEST(WallsBoundaryLoops, EdgeAndCorner_NonUniformStrips_CornersKeptOpenCurvesBetween) {
+  check_loops(BoundaryRule::edge_and_corner, true, 0.5);
+}
+
+// The default for a mesh without knot data is edge-only: the same loops without options.
+TEST(WallsBoundaryLoops, DefaultRuleWithoutKnotData_IsEdgeOnly) {
+  const Mesh mesh = test::to_mesh(half_disc(4, 3, 21));
+  QuadOptions opt;
+  opt.degree = 5;
+  opt.levels = 2;
+  opt.ev_rule = unmodified_rule();
+  QuadOptions explicit_opt = opt;
+  explicit_opt.boundary = BoundaryRule::edge_only;
+  const Mesh a = subdivide_quad_mesh(mesh, opt), b = subdivide_quad_mesh(mesh, explicit_opt);
+  ASSERT_EQ(a.n_vertices(), b.n_vertices());
+  for (auto v : a.vertices()) EXPECT_EQ(a.point(v), b.point(v)) << v.idx();
+  LoopReport rep = compare_boundary_loops(mesh, explicit_opt);
+  EXPECT_LT(rep.max_diff, kTol) << rep.worst;
+}
+
+}  // namespace
+}  // namespace nurbsub
