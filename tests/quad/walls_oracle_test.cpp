@@ -260,7 +260,7 @@ void set_random_strip_intervals(Mesh& mesh, std::uint64_t seed) {
   const Strips s = find_strips(t);
   std::mt19937_64 rng(seed);
   std::vector<double> per_strip(std::size_t(s.count));
-  for (double& h : per_strip) h = 0.5 + 1.5 * test::unit(rng);
+  for (double& h : per_strip) h = std::round(64 * (0.5 + 1.5 * test::unit(rng))) / 64;  // short rationals
   std::vector<double> iv(mesh.n_edges());
   for (std::size_t e = 0; e < iv.size(); ++e) iv[e] = per_strip[std::size_t(s.of_edge[e])];
   set_edge_intervals(mesh, iv);
@@ -471,6 +471,253 @@ TEST(WallsBoundaryLoops, DefaultRuleWithoutKnotData_IsEdgeOnly) {
   for (auto v : a.vertices()) EXPECT_EQ(a.point(v), b.point(v)) << v.idx();
   LoopReport rep = compare_boundary_loops(mesh, explicit_opt);
   EXPECT_LT(rep.max_diff, kTol) << rep.worst;
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// Grids against the tensor product of the 1D oracle.
+// ---------------------------------------------------------------------------------------------
+
+using QGrid = std::vector<std::vector<QP>>;  // [i][j]
+
+// A direction of a grid: its intervals (one per edge of a line) and whether its lines are
+// closed; an open line has point-reflected ends (both are corners of the line).
+struct Dir {
+  std::vector<Q> h;
+  bool closed = false;
+};
+
+// `levels` levels of the tensor product: every line along v, then every line along u.
+QGrid refine_grid(QGrid G, Dir u, Dir v, int d, int levels) {
+  for (int l = 0; l < levels; ++l) {
+    Dir nv;
+    for (auto& row : G) {
+      Polyline L;
+      L.p = row;
+      L.h = v.h;
+      L.r.assign(v.h.size(), Q(1, 2));
+      L.closed = v.closed;
+      Polyline R = refine_line(L, d);
+      row = R.p;
+      nv.h = R.h;
+    }
+    nv.closed = v.closed;
+    v = nv;
+    const std::size_t cols = G[0].size();
+    QGrid out;
+    Dir nu;
+    for (std::size_t j = 0; j < cols; ++j) {
+      Polyline L;
+      for (const auto& row : G) L.p.push_back(row[j]);
+      L.h = u.h;
+      L.r.assign(u.h.size(), Q(1, 2));
+      L.closed = u.closed;
+      Polyline R = refine_line(L, d);
+      if (out.empty()) out.resize(R.p.size());
+      for (std::size_t i = 0; i < R.p.size(); ++i) out[i].push_back(R.p[i]);
+      nu.h = R.h;
+    }
+    nu.closed = u.closed;
+    u = nu;
+    G = std::move(out);
+  }
+  return G;
+}
+
+// Grid coordinates of every vertex of the output of `levels` levels on `t` (refine_topology's
+// numbering), from those of t's vertices, in units of the finest grid: a vertex keeps its
+// place, an edge point sits halfway along its edge, a face point at its quad's centre;
+// `period` (0: none) per direction for a closed grid.
+std::vector<std::array<long, 2>> refined_labels(PolyTopology t, std::vector<std::array<long, 2>> lab,
+                                                int levels, std::array<long, 2> period) {
+  auto half_way = [&](const std::array<long, 2>& a, const std::array<long, 2>& b) {
+    std::array<long, 2> c{};
+    for (std::size_t k = 0; k < 2; ++k) {
+      long diff = b[k] - a[k];
+      if (period[k] > 0) {
+        diff = mod(diff, period[k]);
+        if (2 * diff > period[k]) diff -= period[k];
+      }
+      c[k] = a[k] + diff / 2;
+      if (period[k] > 0) c[k] = mod(c[k], period[k]);
+    }
+    return c;
+  };
+  for (int l = 0; l < levels; ++l) {
+    std::vector<std::array<long, 2>> next(lab.begin(), lab.end());
+    for (Index e = 0; e < t.edge_count; ++e) {
+      const Index c = t.edge_halfedge[e];
+      next.push_back(half_way(lab[std::size_t(t.from[c])], lab[std::size_t(t.to(c))]));
+    }
+    for (Index f = 0; f < t.face_count(); ++f) {
+      const Index h = t.first_halfedge(f);
+      next.push_back(half_way(lab[std::size_t(t.from[h])], lab[std::size_t(t.from[t.next(t.next(h))])]));
+    }
+    lab = std::move(next);
+    t = refine_topology(t);
+  }
+  return lab;
+}
+
+struct GridReport {
+  double max_diff = 0;
+  std::array<long, 2> worst{-1, -1};
+  double max_diff_away = 0;  // farther than `reach` fine units from every corner of the grid
+  std::array<long, 2> worst_away{-1, -1};
+  std::string problem;
+};
+
+// The output of subdivide_quad_mesh on a grid mesh (vertex i * nv + j) against the oracle grid
+// `expect` (indexed by fine grid coordinates, closed directions modulo their period).
+GridReport compare_grid(const Mesh& out, const Mesh& input, int nu, int nv, int levels, const QGrid& expect,
+                        std::array<long, 2> period, long reach = 0) {
+  GridReport rep;
+  const long s = 1L << levels;
+  std::vector<std::array<long, 2>> lab0;
+  for (int v = 0; v < nu * nv; ++v) lab0.push_back({(v / nv) * s, (v % nv) * s});
+  const auto lab = refined_labels(topology_from_mesh(input), lab0, levels, period);
+  if (lab.size() != out.n_vertices()) {
+    std::ostringstream msg;
+    msg << out.n_vertices() << " output vertices, " << lab.size() << " labels";
+    rep.problem = msg.str();
+    return rep;
+  }
+  const double scale = test::rounding_scale(test::points_of(input));
+  const long I = long(expect.size()) - 1, J = long(expect[0].size()) - 1;
+  for (std::size_t k = 0; k < lab.size(); ++k) {
+    const auto [i, j] = lab[k];
+    const double diff = test::dist(dpoint(out.point(Mesh::VertexHandle(int(k)))),
+                                   dpoint(expect[std::size_t(i)][std::size_t(j)])) / scale;
+    if (diff > rep.max_diff) {
+      rep.max_diff = diff;
+      rep.worst = {i, j};
+    }
+    // Chebyshev distance to the nearest corner of the grid.
+    const long to_corner = std::max(std::min(i, I - i), std::min(j, J - j));
+    if (period[0] == 0 && period[1] == 0 && to_corner <= reach) continue;
+    if (diff > rep.max_diff_away) {
+      rep.max_diff_away = diff;
+      rep.worst_away = {i, j};
+    }
+  }
+  return rep;
+}
+
+std::string where(const std::array<long, 2>& ij) {
+  std::ostringstream s;
+  s << "(" << ij[0] << ", " << ij[1] << ")";
+  return s.str();
+}
+
+// An open grid nu x nv with tensor-product intervals (eu per u strip, ev per v strip).
+Mesh grid_mesh(const Poly& p, int nv, const std::vector<double>& eu, const std::vector<double>& ev) {
+  Mesh m = test::to_mesh(p);
+  std::vector<double> iv(m.n_edges());
+  for (auto e : m.edges()) {
+    const auto h = m.halfedge_handle(e, 0);
+    const int a = m.from_vertex_handle(h).idx(), b = m.to_vertex_handle(h).idx();
+    iv[std::size_t(e.idx())] = a % nv == b % nv ? eu[std::size_t(std::min(a, b) / nv)] : ev[std::size_t(std::min(a, b) % nv)];
+  }
+  set_edge_intervals(m, iv);
+  return m;
+}
+
+std::vector<Q> qvec(const std::vector<double>& v) {
+  std::vector<Q> q;
+  for (double x : v) q.push_back(oracle::to_mpq(x));
+  return q;
+}
+
+QGrid qgrid(const Poly& p, int nu, int nv, bool repeat_first_column) {
+  QGrid G;
+  G.resize(std::size_t(nu));
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) {
+      const P3& x = p.points[std::size_t(i * nv + j)];
+      G[std::size_t(i)].push_back({oracle::to_mpq(x[0]), oracle::to_mpq(x[1]), oracle::to_mpq(x[2])});
+    }
+    if (repeat_first_column) G[std::size_t(i)].push_back(G[std::size_t(i)][0]);
+  }
+  return G;
+}
+
+std::vector<double> random_intervals(int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<double> v;
+  v.resize(std::size_t(n));
+  for (double& h : v) h = std::round(64 * (0.5 + 1.5 * test::unit(rng))) / 64;  // short rationals
+  return v;
+}
+
+// Property 2: an open regular grid is the tensor product of the 1D rule with reflected ghost
+// ends, G_k = 2 P_0 - P_k, intervals mirrored (each end of every row and column a corner of
+// its line).
+GridReport open_grid_vs_tensor(BoundaryRule rule, int d, int levels, bool nonuniform, long reach = 0,
+                               int nu = 7, int nv = 6) {
+  const Poly p = open_grid(nu, nv, 31);
+  const std::vector<double> eu = nonuniform ? random_intervals(nu - 1, 32) : std::vector<double>(nu - 1, 1.0);
+  const std::vector<double> ev = nonuniform ? random_intervals(nv - 1, 33) : std::vector<double>(nv - 1, 1.0);
+  const Mesh mesh = grid_mesh(p, nv, eu, ev);
+  QuadOptions opt;
+  opt.degree = d;
+  opt.levels = levels;
+  opt.boundary = rule;
+  opt.ev_rule = unmodified_rule();
+  const Mesh out = subdivide_quad_mesh(mesh, opt);
+  const QGrid expect = refine_grid(qgrid(p, nu, nv, false), Dir{qvec(eu), false}, Dir{qvec(ev), false}, d, levels);
+  return compare_grid(out, mesh, nu, nv, levels, expect, {0, 0}, reach);
+}
+
+// Edge-and-corner: the grid's four corners are corners, every boundary row an open line with
+// reflected ends: the whole level is the tensor product.
+TEST(WallsOpenGrid, EdgeAndCorner_IsTheReflectedTensorProduct) {
+  for (int d : {3, 5, 7})
+    for (int levels : {1, 2})
+      for (bool nonuniform : {false, true}) {
+        SCOPED_TRACE("degree " + std::to_string(d) + ", " + std::to_string(levels) + " level(s), " +
+                     (nonuniform ? "non-uniform" : "uniform"));
+        const GridReport r = open_grid_vs_tensor(BoundaryRule::edge_and_corner, d, levels, nonuniform);
+        ASSERT_EQ(r.problem, "");
+        EXPECT_LT(r.max_diff, kTol) << "at " << where(r.worst);
+      }
+}
+
+// Edge-only, as claimed: the same tensor product. Edge-only rounds the grid's four corners
+// (a valence-2 boundary vertex is a crease vertex of its closed boundary loop, which
+// WallsBoundaryLoops checks against the periodic curve), so this can hold only away from
+// them; this test asserts it everywhere, as the claim states.
+TEST(WallsOpenGrid, EdgeOnly_IsTheReflectedTensorProduct_Everywhere) {
+  for (int d : {3, 5, 7})
+    for (int levels : {1, 2})
+      for (bool nonuniform : {false, true}) {
+        SCOPED_TRACE("degree " + std::to_string(d) + ", " + std::to_string(levels) + " level(s), " +
+                     (nonuniform ? "non-uniform" : "uniform"));
+        const GridReport r = open_grid_vs_tensor(BoundaryRule::edge_only, d, levels, nonuniform);
+        ASSERT_EQ(r.problem, "");
+        EXPECT_LT(r.max_diff, kTol) << "at " << where(r.worst);
+      }
+}
+// What does hold under edge-only: the tensor product away from the corners. A corner's
+// influence (the rounded corner of the closed boundary loop, carried in by the smoothing
+// stages) reaches, in the finest grid's units and Chebyshev distance from the corner, at most
+// the measured radii below (13 x 12 grid, non-uniform): beyond them the points equal the
+// tensor product to rounding.
+TEST(WallsOpenGrid, EdgeOnly_IsTheReflectedTensorProduct_AwayFromTheCorners) {
+  const std::map<std::pair<int, int>, long> reach{{{3, 1}, 1}, {{3, 2}, 5}, {{5, 1}, 4},
+                                                  {{5, 2}, 12}, {{7, 1}, 7}, {{7, 2}, 19}};
+  for (int d : {3, 5, 7})
+    for (int levels : {1, 2})
+      for (bool nonuniform : {false, true}) {
+        SCOPED_TRACE("degree " + std::to_string(d) + ", " + std::to_string(levels) + " level(s), " +
+                     (nonuniform ? "non-uniform" : "uniform"));
+        const long r0 = reach.at({d, levels});
+        const GridReport r = open_grid_vs_tensor(BoundaryRule::edge_only, d, levels, nonuniform, r0, 13, 12);
+        ASSERT_EQ(r.problem, "");
+        EXPECT_LT(r.max_diff_away, kTol) << "at " << where(r.worst_away);
+        // And the corner's neighbourhood does differ (the rounded corner).
+        const GridReport closer = open_grid_vs_tensor(BoundaryRule::edge_only, d, levels, nonuniform, r0 - 1, 13, 12);
+        EXPECT_GT(closer.max_diff_away, 1e-9) << "the corner reaches less far than measured";
+      }
 }
 
 }  // namespace
