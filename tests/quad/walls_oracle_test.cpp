@@ -565,6 +565,14 @@ struct GridReport {
   double max_diff_away = 0;  // farther than `reach` fine units from every corner of the grid
   std::array<long, 2> worst_away{-1, -1};
   std::string problem;
+  std::map<long, double> by_corner_distance;  // open grids: largest difference per distance
+  // The largest difference farther than r from every corner.
+  double beyond(long r) const {
+    double m = 0;
+    for (const auto& [dist, diff] : by_corner_distance)
+      if (dist > r) m = std::max(m, diff);
+    return m;
+  }
 };
 
 // The output of subdivide_quad_mesh on a grid mesh (vertex i * nv + j) against the oracle grid
@@ -594,6 +602,8 @@ GridReport compare_grid(const Mesh& out, const Mesh& input, int nu, int nv, int 
     }
     // Chebyshev distance to the nearest corner of the grid.
     const long to_corner = std::max(std::min(i, I - i), std::min(j, J - j));
+    double& at = rep.by_corner_distance[to_corner];
+    at = std::max(at, diff);
     if (period[0] == 0 && period[1] == 0 && to_corner <= reach) continue;
     if (diff > rep.max_diff_away) {
       rep.max_diff_away = diff;
@@ -699,12 +709,12 @@ TEST(WallsOpenGrid, EdgeOnly_IsTheReflectedTensorProduct_Everywhere) {
 }
 // What does hold under edge-only: the tensor product away from the corners. A corner's
 // influence (the rounded corner of the closed boundary loop, carried in by the smoothing
-// stages) reaches, in the finest grid's units and Chebyshev distance from the corner, at most
-// the measured radii below (13 x 12 grid, non-uniform): beyond them the points equal the
-// tensor product to rounding.
+// stages) reaches, in the finest grid's units and Chebyshev distance from the corner, the
+// measured radii below (13 x 12 grid, non-uniform; the points at the radius itself still
+// differ): beyond them the points equal the tensor product to rounding.
 TEST(WallsOpenGrid, EdgeOnly_IsTheReflectedTensorProduct_AwayFromTheCorners) {
-  const std::map<std::pair<int, int>, long> reach{{{3, 1}, 1}, {{3, 2}, 5}, {{5, 1}, 4},
-                                                  {{5, 2}, 12}, {{7, 1}, 7}, {{7, 2}, 19}};
+  const std::map<std::pair<int, int>, long> reach{{{3, 1}, 2}, {{3, 2}, 6}, {{5, 1}, 5},
+                                                  {{5, 2}, 13}, {{7, 1}, 8}, {{7, 2}, 20}};
   for (int d : {3, 5, 7})
     for (int levels : {1, 2})
       for (bool nonuniform : {false, true}) {
@@ -714,9 +724,12 @@ TEST(WallsOpenGrid, EdgeOnly_IsTheReflectedTensorProduct_AwayFromTheCorners) {
         const GridReport r = open_grid_vs_tensor(BoundaryRule::edge_only, d, levels, nonuniform, r0, 13, 12);
         ASSERT_EQ(r.problem, "");
         EXPECT_LT(r.max_diff_away, kTol) << "at " << where(r.worst_away);
-        // And the corner's neighbourhood does differ (the rounded corner).
-        const GridReport closer = open_grid_vs_tensor(BoundaryRule::edge_only, d, levels, nonuniform, r0 - 1, 13, 12);
-        EXPECT_GT(closer.max_diff_away, 1e-9) << "the corner reaches less far than measured";
+        // And the corner's neighbourhood does differ (the rounded corner), as far as measured
+        // with non-uniform knots (uniform ones reach less far).
+        EXPECT_GT(r.max_diff, 1e-3);
+        if (nonuniform) {
+          EXPECT_GT(r.beyond(r0 - 1), 1e-9) << "the corner reaches less far than measured";
+        }
       }
 }
 
