@@ -733,5 +733,140 @@ TEST(WallsOpenGrid, EdgeOnly_IsTheReflectedTensorProduct_AwayFromTheCorners) {
       }
 }
 
+
+// ---------------------------------------------------------------------------------------------
+// Property 3: an infinitely sharp crease along a closed grid line of a torus.
+// ---------------------------------------------------------------------------------------------
+
+// The torus grid (test::torus: vertex i * nv + j) with tensor-product intervals, eu[i] on the
+// strip between columns i and i + 1, ev[j] between rows j and j + 1 (mod nu, nv).
+Mesh torus_mesh(const Poly& p, int nu, int nv, const std::vector<double>& eu, const std::vector<double>& ev) {
+  Mesh m = test::to_mesh(p);
+  std::vector<double> iv(m.n_edges());
+  for (auto e : m.edges()) {
+    const auto h = m.halfedge_handle(e, 0);
+    const int a = m.from_vertex_handle(h).idx(), b = m.to_vertex_handle(h).idx();
+    const int ia = a / nv, ja = a % nv, ib = b / nv, jb = b % nv;
+    iv[std::size_t(e.idx())] = ja == jb ? eu[std::size_t(ib == (ia + 1) % nu ? ia : ib)]
+                                        : ev[std::size_t(jb == (ja + 1) % nv ? ja : jb)];
+  }
+  set_edge_intervals(m, iv);
+  return m;
+}
+
+// Sharpness 10 on the edges of row 0 (between (i, 0) and (i + 1, 0)).
+void crease_row_zero(Mesh& m, int nv) {
+  SharpFeatures f;
+  f.edge.assign(m.n_edges(), 0.0f);
+  for (auto e : m.edges()) {
+    const auto h = m.halfedge_handle(e, 0);
+    if (m.from_vertex_handle(h).idx() % nv == 0 && m.to_vertex_handle(h).idx() % nv == 0)
+      f.edge[std::size_t(e.idx())] = kInfiniteSharpness;
+  }
+  write_sharp_features(m, f);
+}
+
+struct CreaseCase {
+  int nu = 8, nv = 7;
+  Poly p = test::torus(8, 7, 41);
+  std::vector<double> eu, ev;
+  explicit CreaseCase(bool nonuniform)
+      : eu(nonuniform ? random_intervals(8, 42) : std::vector<double>(8, 1.0)),
+        ev(nonuniform ? random_intervals(7, 43) : std::vector<double>(7, 1.0)) {}
+};
+
+// The creased torus against the tensor product: u closed, v the open line from row 0 round to
+// row 0 again with reflected ends (each side of the crease a wall); and its crease row against
+// the closed curve of the crease polygon alone.
+TEST(WallsCrease, TorusFullCrease_IsTheReflectedTensorProduct_AndTheCreaseTheClosedCurve) {
+  for (int d : {3, 5, 7})
+    for (int levels : {1, 2})
+      for (bool nonuniform : {false, true}) {
+        SCOPED_TRACE("degree " + std::to_string(d) + ", " + std::to_string(levels) + " level(s), " +
+                     (nonuniform ? "non-uniform" : "uniform"));
+        const CreaseCase c(nonuniform);
+        Mesh mesh = torus_mesh(c.p, c.nu, c.nv, c.eu, c.ev);
+        crease_row_zero(mesh, c.nv);
+        QuadOptions opt;
+        opt.degree = d;
+        opt.levels = levels;
+        opt.ev_rule = unmodified_rule();
+        const Mesh out = subdivide_quad_mesh(mesh, opt);
+        const QGrid expect = refine_grid(qgrid(c.p, c.nu, c.nv, true), Dir{qvec(c.eu), true},
+                                         Dir{qvec(c.ev), false}, d, levels);
+        const long s = 1L << levels;
+        const GridReport r = compare_grid(out, mesh, c.nu, c.nv, levels, expect, {c.nu * s, c.nv * s});
+        ASSERT_EQ(r.problem, "");
+        EXPECT_LT(r.max_diff, kTol) << "at " << where(r.worst);
+        // The crease row alone: the closed degree-d curve of the crease polygon.
+        Polyline L;
+        for (int i = 0; i < c.nu; ++i) L.p.push_back(qgrid(c.p, c.nu, c.nv, false)[std::size_t(i)][0]);
+        L.h = qvec(c.eu);
+        L.r.assign(L.h.size(), Q(1, 2));
+        const Polyline R = refine_line(L, d, levels);
+        std::vector<std::array<long, 2>> lab0;
+        for (int v = 0; v < c.nu * c.nv; ++v) lab0.push_back({(v / c.nv) * s, (v % c.nv) * s});
+        const auto lab = refined_labels(topology_from_mesh(mesh), lab0, levels, {c.nu * s, c.nv * s});
+        const double scale = test::rounding_scale(test::points_of(mesh));
+        double worst = 0;
+        int on_crease = 0;
+        for (std::size_t k = 0; k < lab.size(); ++k) {
+          if (lab[k][1] != 0) continue;
+          ++on_crease;
+          worst = std::max(worst, test::dist(dpoint(out.point(Mesh::VertexHandle(int(k)))),
+                                             dpoint(R.p[std::size_t(lab[k][0])])) / scale);
+        }
+        EXPECT_EQ(on_crease, int(R.p.size()));
+        EXPECT_LT(worst, kTol);
+      }
+}
+
+// Full-multiplicity knots instead of the crease (degree 3: the two strips beside row 0 of
+// interval 0, a triple knot there). What holds: the crease row is the same curve (the row of
+// a triple knot is the closed curve of its polygon too), and the triple-knot torus is the
+// tensor product with that knot (clamped on each side). What does not: the rest. Reflection
+// is the "natural" end (second derivative 0 across the crease), the triple knot a clamped
+// end; e.g. the vertex points of row 1 differ by the amount this test measures and prints.
+TEST(WallsCrease, TorusCreaseVsTripleKnot_SameCreaseCurve_DifferentNeighbours) {
+  const int d = 3;
+  const CreaseCase c(false);
+  Mesh sharp = torus_mesh(c.p, c.nu, c.nv, c.eu, c.ev);
+  crease_row_zero(sharp, c.nv);
+  std::vector<double> ev0 = c.ev;
+  ev0[0] = ev0[std::size_t(c.nv - 1)] = 0.0;
+  const Mesh triple = torus_mesh(c.p, c.nu, c.nv, c.eu, ev0);
+  QuadOptions opt;
+  opt.degree = d;
+  opt.ev_rule = unmodified_rule();
+  const Mesh out_sharp = subdivide_quad_mesh(sharp, opt), out_triple = subdivide_quad_mesh(triple, opt);
+  const double scale = test::rounding_scale(test::points_of(sharp));
+  // The triple-knot torus is the tensor product with the zero intervals (zero strips not split).
+  const QGrid t_expect = refine_grid(qgrid(c.p, c.nu, c.nv, false), Dir{qvec(c.eu), true}, Dir{qvec(ev0), true}, d, 1);
+  std::vector<P3> t_pts;
+  for (const auto& row : t_expect)
+    for (const auto& q : row) t_pts.push_back(dpoint(q));
+  const test::MatchResult mt = test::match_points(t_pts, test::points_of(out_triple), kTol * scale);
+  ASSERT_TRUE(mt.ok) << mt.why;
+  // Crease rows: the sharp output's row 0 (vertices (i, 0) and the points of the crease edges)
+  // against the triple-knot oracle's row 0.
+  const QGrid s_expect = refine_grid(qgrid(c.p, c.nu, c.nv, true), Dir{qvec(c.eu), true}, Dir{qvec(c.ev), false}, d, 1);
+  double crease_diff = 0, row1_diff = 0;
+  for (std::size_t i = 0; i < t_expect.size(); ++i)
+    crease_diff = std::max(crease_diff, test::dist(dpoint(s_expect[i][0]), dpoint(t_expect[i][0])) / scale);
+  EXPECT_LT(crease_diff, kTol);
+  // Row 1's vertex points: (2 i, 2) in the reflected grid, (2 i, 1) in the triple-knot one
+  // (its zero strip is not split); both outputs carry them (checked above and in the test
+  // before), so the oracles' difference is the outputs' difference.
+  for (int i = 0; i < c.nu; ++i) {
+    const P3 a = dpoint(out_sharp.point(Mesh::VertexHandle(i * c.nv + 1)));
+    EXPECT_LT(test::dist(a, dpoint(s_expect[std::size_t(2 * i)][2])) / scale, kTol);
+    row1_diff = std::max(row1_diff, test::dist(a, dpoint(t_expect[std::size_t(2 * i)][1])) / scale);
+  }
+  std::printf("crease vs triple knot, degree 3, 1 level: crease rows differ by %.3g, row 1's vertex "
+              "points by up to %.3g (of the bounding box diagonal)\n", crease_diff, row1_diff);
+  EXPECT_GT(row1_diff, 1e-3);
+  EXPECT_EQ(out_sharp.n_vertices(), std::size_t(4 * c.nu * c.nv));
+  EXPECT_EQ(out_triple.n_vertices(), std::size_t(2 * c.nu * (2 * c.nv - 2)));
+}
 }  // namespace
 }  // namespace nurbsub
