@@ -26,6 +26,7 @@
 #include "quad/point_rules.hpp"
 #include "quad/walls.hpp"
 #include "quad_support.hpp"
+#include <Eigen/Dense>
 
 namespace nurbsub {
 namespace {
@@ -868,5 +869,157 @@ TEST(WallsCrease, TorusCreaseVsTripleKnot_SameCreaseCurve_DifferentNeighbours) {
   EXPECT_EQ(out_sharp.n_vertices(), std::size_t(4 * c.nu * c.nv));
   EXPECT_EQ(out_triple.n_vertices(), std::size_t(2 * c.nu * (2 * c.nv - 2)));
 }
+
+// ---------------------------------------------------------------------------------------------
+// Property 4: the rows of a walled level are convex with the unmodified rule.
+// ---------------------------------------------------------------------------------------------
+
+struct RowCheck {
+  double most_negative = 0, worst_sum = 0;  // the smallest weight, the largest |sum - 1|
+  std::string where_negative, where_sum;
+  long rows = 0;
+  void check(const Row& row, const std::string& what) {
+    double sum = 0;
+    ++rows;
+    for (const auto& [src, w] : row) {
+      sum += w;
+      if (w < most_negative) {
+        most_negative = w;
+        where_negative = what + ", source " + std::to_string(src);
+      }
+    }
+    if (std::abs(sum - 1) > worst_sum) {
+      worst_sum = std::abs(sum - 1);
+      where_sum = what;
+    }
+  }
+};
+
+// Every stage row of one walled level on `mesh`, as the planner builds them (walls.hpp's rows
+// for points on walls, the per-face rows with windows mirrored at walls for the others).
+RowCheck stage_rows(const Mesh& mesh, int d, BoundaryRule boundary) {
+  const PolyTopology t = topology_from_mesh(mesh);
+  const EdgeKnots knots = read_edge_knots(mesh, t, 0.5);
+  const SharpFeatures sf = read_sharp_features(mesh);
+  const walls::Rules rules{boundary, sf.crease_method, sf.triangles};
+  const walls::LevelWalls w = walls::classify(t, sf.edge, sf.vertex, rules);
+  per_face::RefinedIntervals<double> ri(t, d, knots.left, knots.right);
+  ri.wall = &w.edge_wall;
+  ri.has_boundary = true;
+  const auto rule = unmodified_rule();
+  per_face::Neighbourhood nb;
+  per_face::PointScratch<double> sc;
+  std::vector<Row> rows;
+  RowCheck rc;
+  const Index N = t.vertex_count + t.edge_count + t.face_count();
+  for (Index p = 0; p < N; ++p) {
+    const bool on_wall = walls::takes_wall_rows(t, w, p);
+    if (on_wall) {
+      walls::wall_rows(t, ri, knots, w, *rule, p, nb, sc, rows);
+    } else {
+      per_face::neighbourhood(t, p, nb);
+      per_face::point_rows<double>(t, ri, *rule, p, nb, sc, rows, &w.on_wall);
+    }
+    for (std::size_t s = 0; s < rows.size(); ++s)
+      rc.check(rows[s], "refined point " + std::to_string(p) + (on_wall ? " (wall)" : "") + ", stage " + std::to_string(s));
+  }
+  return rc;
+}
+
+// The whole level as a matrix, measured from outside: subdivide_quad_mesh on unit points
+// (input vertex 3 b + k at 1 in coordinate k, all others 0) gives column 3 b + k.
+Eigen::MatrixXd level_matrix_by_probing(const Mesh& mesh, const QuadOptions& opt) {
+  const int n = int(mesh.n_vertices());
+  Eigen::MatrixXd M;
+  for (int b = 0; 3 * b < n; ++b) {
+    Mesh probe = mesh;
+    for (auto v : probe.vertices()) {
+      Mesh::Point q(0, 0, 0);
+      const int k = v.idx() - 3 * b;
+      if (k >= 0 && k < 3) q[k] = 1;
+      probe.set_point(v, q);
+    }
+    const Mesh out = subdivide_quad_mesh(probe, opt);
+    if (M.size() == 0) M = Eigen::MatrixXd::Zero(Eigen::Index(out.n_vertices()), n);
+    for (auto v : out.vertices())
+      for (int k = 0; k < 3 && 3 * b + k < n; ++k) M(v.idx(), 3 * b + k) = out.point(v)[k];
+  }
+  return M;
+}
+
+std::vector<NamedMesh> row_meshes() {
+  std::vector<NamedMesh> m = boundary_meshes();
+  m.push_back({"square annulus 8 (wider)", square_annulus(8, 3, 5, 51)});
+  return m;
+}
+
+TEST(WallsRows, StageRows_NonNegativeAndSumToOne_UnmodifiedRule) {
+  for (const auto& nm : row_meshes())
+    for (BoundaryRule b : {BoundaryRule::edge_only, BoundaryRule::edge_and_corner})
+      for (int d : {3, 5, 7, 9})
+        for (bool nonuniform : {false, true}) {
+          SCOPED_TRACE(nm.name + ", degree " + std::to_string(d) + ", " + to_string(b) +
+                       (nonuniform ? ", non-uniform" : ", uniform"));
+          Mesh mesh = test::to_mesh(nm.poly);
+          if (nonuniform) set_random_strip_intervals(mesh, 60 + std::uint64_t(d));
+          const RowCheck rc = stage_rows(mesh, d, b);
+          EXPECT_GT(rc.rows, 0);
+          EXPECT_GE(rc.most_negative, 0.0) << rc.where_negative;
+          EXPECT_LT(rc.worst_sum, 1e-14) << rc.where_sum;
+        }
+  // And a creased torus (walls inside, no boundary).
+  for (int d : {3, 5, 7}) {
+    const CreaseCase c(true);
+    Mesh mesh = torus_mesh(c.p, c.nu, c.nv, c.eu, c.ev);
+    crease_row_zero(mesh, c.nv);
+    const RowCheck rc = stage_rows(mesh, d, BoundaryRule::edge_only);
+    EXPECT_GE(rc.most_negative, 0.0) << rc.where_negative;
+    EXPECT_LT(rc.worst_sum, 1e-14) << rc.where_sum;
+  }
+}
+
+TEST(WallsRows, WholeLevelMeasuredFromOutside_NonNegativeAndSumToOne) {
+  for (const auto& nm : row_meshes())
+    for (BoundaryRule b : {BoundaryRule::edge_only, BoundaryRule::edge_and_corner})
+      for (int d : {5, 7}) {
+        SCOPED_TRACE(nm.name + ", degree " + std::to_string(d) + ", " + to_string(b));
+        Mesh mesh = test::to_mesh(nm.poly);
+        set_random_strip_intervals(mesh, 70 + std::uint64_t(d));
+        QuadOptions opt;
+        opt.degree = d;
+        opt.boundary = b;
+        opt.ev_rule = unmodified_rule();
+        const Eigen::MatrixXd M = level_matrix_by_probing(mesh, opt);
+        EXPECT_GE(M.minCoeff(), -1e-15);
+        EXPECT_LT((M.rowwise().sum().array() - 1.0).abs().maxCoeff(), 1e-14);
+      }
+}
+
+// plan_quad_level and quad_level_matrix (the public planning API item 4 of the brief names)
+// against the level subdivide_quad_mesh runs, on a mesh with boundary under edge-only.
+TEST(WallsRows, PlanQuadLevel_OnAMeshWithBoundary_IsTheWalledLevel) {
+  for (const auto& nm : {NamedMesh{"open grid 6x5", open_grid(6, 5, 82)},
+                         NamedMesh{"half disc, boundary EV of valence 5", half_disc(4, 3, 81)}})
+    for (int d : {3, 5}) {
+      SCOPED_TRACE(nm.name + ", degree " + std::to_string(d));
+      const Mesh mesh = test::to_mesh(nm.poly);
+      QuadOptions opt;
+      opt.degree = d;
+      opt.boundary = BoundaryRule::edge_only;
+      opt.ev_rule = unmodified_rule();
+      const Eigen::MatrixXd probed = level_matrix_by_probing(mesh, opt);
+      QuadLevel level;
+      const std::string err = test::error_of([&] { level = plan_quad_level(mesh, opt); });
+      ASSERT_EQ(err, "(no error)") << "subdivide_quad_mesh takes this mesh";
+      const Eigen::MatrixXd planned = Eigen::MatrixXd(quad_level_matrix(level));
+      ASSERT_EQ(planned.rows(), probed.rows());
+      ASSERT_EQ(planned.cols(), probed.cols());
+      Eigen::Index r = 0, col = 0;
+      const double diff = (planned - probed).cwiseAbs().maxCoeff(&r, &col);
+      EXPECT_LT(diff, 1e-14) << "output vertex " << r << ", input vertex " << col << ": planned "
+                             << planned(r, col) << ", subdivide_quad_mesh " << probed(r, col);
+    }
+}
+
 }  // namespace
 }  // namespace nurbsub
