@@ -314,10 +314,11 @@ struct LoopReport {
 // Compares every boundary loop of subdivide_quad_mesh(input, opt) with the oracle: closed
 // loops refined as periodic curves; under edge-and-corner, a loop with corners (valence-2
 // boundary vertices) is cut there into open lines with reflected ends, each corner kept.
-LoopReport compare_boundary_loops(const Mesh& input, const QuadOptions& opt) {
+// `oracle_degree` (0: opt.degree) is for checking the harness itself.
+LoopReport compare_boundary_loops(const Mesh& input, const QuadOptions& opt, int oracle_degree = 0) {
   LoopReport rep;
   const Mesh out = subdivide_quad_mesh(input, opt);
-  const int d = opt.degree;
+  const int d = oracle_degree ? oracle_degree : opt.degree;
   const std::vector<double> iv = edge_intervals(input);
   const std::vector<double> ratios = halfedge_ratios(input);
   const bool corners = opt.boundary == BoundaryRule::edge_and_corner;
@@ -456,6 +457,31 @@ TEST(WallsBoundaryLoops, EdgeAndCorner_Uniform_CornersKeptOpenCurvesBetween) {
 }
 TEST(WallsBoundaryLoops, EdgeAndCorner_NonUniformStrips_CornersKeptOpenCurvesBetween) {
   check_loops(BoundaryRule::edge_and_corner, true, 0.5);
+}
+TEST(WallsBoundaryLoops, EdgeAndCorner_NonUniformStripsAndRatio_CornersKeptOpenCurvesBetween) {
+  check_loops(BoundaryRule::edge_and_corner, true, 0.3);
+}
+
+// The comparison can fail: the wrong degree, or edge-only output against the corner oracle.
+TEST(WallsBoundaryLoops, Harness_SeesTheWrongDegreeAndTheWrongRule) {
+  Mesh mesh = test::to_mesh(half_disc(4, 3, 22));
+  set_random_strip_intervals(mesh, 23);
+  QuadOptions opt;
+  opt.degree = 5;
+  opt.levels = 1;
+  opt.boundary = BoundaryRule::edge_only;
+  opt.ev_rule = unmodified_rule();
+  EXPECT_GT(compare_boundary_loops(mesh, opt, 3).max_diff, 1e-3);
+  EXPECT_GT(compare_boundary_loops(mesh, opt, 7).max_diff, 1e-3);
+  EXPECT_LT(compare_boundary_loops(mesh, opt, 5).max_diff, kTol);
+  // Edge-only output, edge-and-corner oracle: compare_boundary_loops reads the rule from opt,
+  // so run the corner oracle on edge-only output by hand.
+  QuadOptions corner = opt;
+  corner.boundary = BoundaryRule::edge_and_corner;
+  const Mesh a = subdivide_quad_mesh(mesh, opt), b = subdivide_quad_mesh(mesh, corner);
+  double diff = 0;
+  for (auto v : a.vertices()) diff = std::max(diff, (a.point(v) - b.point(v)).norm());
+  EXPECT_GT(diff, 1e-3);
 }
 
 // The default for a mesh without knot data is edge-only: the same loops without options.
