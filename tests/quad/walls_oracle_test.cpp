@@ -722,7 +722,10 @@ TEST(WallsOpenGrid, EdgeAndCorner_IsTheReflectedTensorProduct) {
 // Edge-only, as claimed: the same tensor product. Edge-only rounds the grid's four corners
 // (a valence-2 boundary vertex is a crease vertex of its closed boundary loop, which
 // WallsBoundaryLoops checks against the periodic curve), so this can hold only away from
-// them; this test asserts it everywhere, as the claim states.
+// them; this test asserts it everywhere, as the claim states. FAILS as of 5a6ee28 (7 x 6
+// grid): the corners and their neighbourhood differ, by up to 0.0225 (degree 3, 1 level,
+// uniform, at fine grid point (12, 0), a corner) .. 0.062 (degree 7, 2 levels, non-uniform) of
+// the bounding box diagonal; see the next test for where it does hold.
 TEST(WallsOpenGrid, EdgeOnly_IsTheReflectedTensorProduct_Everywhere) {
   for (int d : {3, 5, 7})
     for (int levels : {1, 2})
@@ -1021,8 +1024,13 @@ TEST(WallsRows, WholeLevelMeasuredFromOutside_NonNegativeAndSumToOne) {
       }
 }
 
-// plan_quad_level and quad_level_matrix (the public planning API item 4 of the brief names)
-// against the level subdivide_quad_mesh runs, on a mesh with boundary under edge-only.
+// plan_quad_level and quad_level_matrix (the public planning API) against the level
+// subdivide_quad_mesh runs, on meshes with boundary under edge-only. FAILS as of 5a6ee28:
+// plan_quad_level(mesh, opt) ignores opt.boundary and the walls (it plans the charted, clamped
+// level): on the open grid without knot data it throws "edge 0 (vertices 0 - 5) has interval 1
+// but is one of the 1 strips along the boundary, which the quad-mesh path clamps at degree 3",
+// on the half disc "vertex 0 is on the boundary with 5 edges (extraordinary): ... not covered
+// by the published rules", while subdivide_quad_mesh subdivides both with walls.
 TEST(WallsRows, PlanQuadLevel_OnAMeshWithBoundary_IsTheWalledLevel) {
   for (const auto& nm : {NamedMesh{"open grid 6x5", open_grid(6, 5, 82)},
                          NamedMesh{"half disc, boundary EV of valence 5", half_disc(4, 3, 81)}})
