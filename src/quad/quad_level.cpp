@@ -562,6 +562,12 @@ struct Prepared {
   bool creased = false;
 };
 
+// The rules of a mesh that takes walls (a closed mesh's boundary rule does not matter).
+walls::Rules walls_rules(const Prepared& p) {
+  return {p.boundary_rule == BoundaryRule::clamped ? BoundaryRule::edge_only : p.boundary_rule,
+          p.sharp.crease_method, p.sharp.triangles};
+}
+
 // Refuses what the rules for sharp features (walls.hpp) cannot take.
 void check_wall_input(const Prepared& p) {
   const std::string what = p.sharp.any_sharp() ? std::string("sharp edges or corners")
@@ -735,6 +741,10 @@ Mesh subdivide_charted(Prepared& pr, std::vector<P> pts, const QuadOptions& opt)
 
 QuadLevel plan_quad_level(const Mesh& mesh, const QuadOptions& opt) {
   Prepared p = prepare(mesh, opt);
+  if (p.creased) {  // the walled level, its stages as full tables
+    const walls::LevelWalls w = walls::classify(p.topology, p.sharp.edge, p.sharp.vertex, walls_rules(p));
+    return plan_level_impl(p.topology, p.knots, p.degree, *p.rule, true, false, &w).level;
+  }
   return plan_quad_level(p.topology, p.knots, p.degree, *p.rule);
 }
 
@@ -1026,9 +1036,7 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
 template <class P>
 Mesh subdivide_walled(Prepared& pr, std::vector<P> pts, const QuadOptions& opt,
                       bool input_had_intervals) {
-  const walls::Rules rules{pr.boundary_rule == BoundaryRule::clamped ? BoundaryRule::edge_only
-                                                                     : pr.boundary_rule,
-                           pr.sharp.crease_method, pr.sharp.triangles};
+  const walls::Rules rules = walls_rules(pr);
   std::vector<float> edge_sharp = std::move(pr.sharp.edge), vertex_sharp = std::move(pr.sharp.vertex);
   // One level's walls and plan, the sharpness moved on to what its output carries; the last
   // level's output mesh is built by formula from its input's topology, without its own.

@@ -54,12 +54,6 @@ std::vector<Classified> all_shapes() {
   return out;
 }
 
-bool has_boundary(const Mesh& m) {
-  for (auto e : m.edges())
-    if (m.is_boundary(e)) return true;
-  return false;
-}
-
 TEST(OsdShapes, CatmarkShapesAtDegree3EqualOpenSubdiv) {
   const std::vector<Classified> shapes = all_shapes();
   if (shapes.empty()) return;

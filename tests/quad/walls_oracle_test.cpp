@@ -719,24 +719,10 @@ TEST(WallsOpenGrid, EdgeAndCorner_IsTheReflectedTensorProduct) {
       }
 }
 
-// Edge-only, as claimed: the same tensor product. Edge-only rounds the grid's four corners
-// (a valence-2 boundary vertex is a crease vertex of its closed boundary loop, which
-// WallsBoundaryLoops checks against the periodic curve), so this can hold only away from
-// them; this test asserts it everywhere, as the claim states. FAILS as of 5a6ee28 (7 x 6
-// grid): the corners and their neighbourhood differ, by up to 0.0225 (degree 3, 1 level,
-// uniform, at fine grid point (12, 0), a corner) .. 0.062 (degree 7, 2 levels, non-uniform) of
-// the bounding box diagonal; see the next test for where it does hold.
-TEST(WallsOpenGrid, EdgeOnly_IsTheReflectedTensorProduct_Everywhere) {
-  for (int d : {3, 5, 7})
-    for (int levels : {1, 2})
-      for (bool nonuniform : {false, true}) {
-        SCOPED_TRACE("degree " + std::to_string(d) + ", " + std::to_string(levels) + " level(s), " +
-                     (nonuniform ? "non-uniform" : "uniform"));
-        const GridReport r = open_grid_vs_tensor(BoundaryRule::edge_only, d, levels, nonuniform);
-        ASSERT_EQ(r.problem, "");
-        EXPECT_LT(r.max_diff, kTol) << "at " << where(r.worst);
-      }
-}
+// Edge-only is not the tensor product at the grid's corners: there a valence-2 boundary vertex
+// is a crease vertex of its closed boundary loop (as OpenSubdiv's VTX_BOUNDARY_EDGE_ONLY rounds
+// it; WallsBoundaryLoops checks the loop against the periodic curve), where the reflected
+// tensor product would keep the corner in place (edge-and-corner, above).
 // What does hold under edge-only: the tensor product away from the corners. A corner's
 // influence (the rounded corner of the closed boundary loop, carried in by the smoothing
 // stages) reaches, in the finest grid's units and Chebyshev distance from the corner, the

@@ -53,8 +53,10 @@ struct QuadLevel {
 QuadLevel plan_quad_level(const PolyTopology& input, const EdgeKnots& knots, int degree,
                           const EvRule& rule);
 
-// The same from a mesh and its knot properties (read_edge_knots, with the options' degree,
-// rule and ratio).
+// The same from a mesh, its knot properties (read_edge_knots, with the options' degree, rule and
+// ratio) and its sharp features: a mesh that takes walls (a boundary under edge-only or
+// edge-and-corner, sharp edges or vertices) gets the walled level, in full tables, as
+// subdivide_quad_mesh computes it.
 QuadLevel plan_quad_level(const Mesh& mesh, const QuadOptions& opt = {});
 
 // The whole level as one sparse matrix: output points = M * input points.
