@@ -52,6 +52,22 @@ int run_analyze(const AnalyzeArgs& a) {
   so.valence = a.valence;
   so.rings = a.rings;
   so.rule = a.ev_rule ? ev_rule_from_string(*a.ev_rule) : default_ev_rule(a.degree);
+  if (a.boundary) {
+    // A boundary vertex: its matrix and eigenvalues (no rotation symmetry, so no blocks, limit
+    // stencil or characteristic map; docs/analysis.md).
+    if (a.characteristic_map)
+      throw UsageError("--characteristic-map is for interior EVs: a boundary vertex's matrix has no rotation "
+                       "symmetry (docs/analysis.md)");
+    so.valence = a.faces;
+    so.boundary = boundary_rule_from_string(*a.boundary);
+    const SubdivisionMatrix m = subdivision_matrix(so);
+    const BoundarySpectrum bs = boundary_spectrum(m);
+    if (a.matrix) write_output(*a.matrix, matrix_market(m));
+    write_output("-", a.json ? boundary_analysis_json(m, bs) : boundary_analysis_text(m, bs));
+    return 0;
+  }
+  if (a.valence == 0)
+    throw UsageError("analyze: --valence N (an interior EV) or --boundary RULE --faces K (a boundary vertex) is required");
   const SubdivisionMatrix m = subdivision_matrix(so);
   const EvSpectrum sp = ev_spectrum(m);
   const LimitStencil ls = limit_stencil(m);

@@ -62,7 +62,9 @@ struct KnotsArgs {
 
 // `analyze`: the subdivision matrix around an EV and its eigen-structure (docs/analysis.md).
 struct AnalyzeArgs {
-  int degree = 3, valence = 5, rings = 0;
+  int degree = 3, valence = 0, rings = 0;  // valence 0: not given
+  std::optional<std::string> boundary;     // a boundary vertex under this rule, with `faces`
+  int faces = 0;
   std::optional<std::string> ev_rule;
   bool json = false;
   std::optional<std::string> matrix, characteristic_map;  // .mtx; .svg or .obj

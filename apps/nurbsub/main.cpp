@@ -245,13 +245,23 @@ Command add_analyze(CLI::App& app) {
   auto a = std::make_shared<AnalyzeArgs>();
   AnalyzeArgs* p = a.get();
   auto* an = app.add_subcommand("analyze", "Subdivision matrix around an extraordinary vertex of valence N: "
-                                           "eigenvalues, lambda, mu0, mu2, limit stencil, characteristic map");
+                                           "eigenvalues, lambda, mu0, mu2, limit stencil, characteristic map; "
+                                           "or (--boundary, --faces) around a boundary vertex: its eigenvalues");
   an->add_option("--degree", p->degree, "Degree (odd: the per-face rules; even: the uniform dual scheme)")
       ->required()
       ->check(whole_number(2, kMaxDegree));
-  an->add_option("--valence", p->valence, "Valence of the extraordinary vertex (3 .. 64)")
-      ->required()
-      ->check(whole_number(3, 64));
+  auto* valence = an->add_option("--valence", p->valence,
+                                 "Valence of the extraordinary vertex (3 .. 64; required unless --boundary)")
+                       ->check(whole_number(3, 64));
+  auto* boundary = an->add_option_function<std::string>(
+                         "--boundary", [p](const std::string& x) { p->boundary = x; },
+                         "A boundary vertex (with --faces) under this rule: edge-only, edge-and-corner")
+                       ->check(CLI::IsMember({"edge-only", "edge-and-corner"}));
+  auto* faces = an->add_option("--faces", p->faces, "--boundary: faces at the boundary vertex (1 .. 64; 2 is regular)")
+                    ->check(whole_number(1, 64));
+  boundary->needs(faces);
+  faces->needs(boundary);
+  valence->excludes(boundary);
   an->add_option_function<std::string>("--ev-rule", [p](const std::string& x) { p->ev_rule = x; },
                                        "Rule at the EV: unmodified, catmull-clark, bounded-curvature "
                                        "(default: catmull-clark at degree 3, unmodified otherwise)");

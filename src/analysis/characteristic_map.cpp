@@ -149,6 +149,9 @@ void basis(int d, double t, std::vector<double>& N, std::vector<double>& dN) {
 
 PatchCheck characteristic_map_patches(const SchemeOptions& opt) {
   const int d = opt.degree;
+  if (opt.boundary)
+    throw InputError("the patch check of the characteristic map is for interior EVs (a boundary vertex's "
+                     "matrix has no rotation symmetry)");
   if (d % 2 == 0)
     throw InputError("the patch check of the characteristic map is for odd degrees (the per-face rules)");
   const int m = (d - 1) / 2, a = m + 1, Rb = 3 * m + 2, n = opt.valence;

@@ -179,6 +179,172 @@ std::vector<Index> face_neighbourhood(const PolyTopology& t, Index first, int r)
   return out;
 }
 
+SectorMesh boundary_sector_mesh(int k, int M) {
+  if (k < 1 || k > 64) throw InputError("faces " + std::to_string(k) + " at a boundary vertex: 1 .. 64");
+  if (M < 1 || M > 64) throw InputError("rings must be in 1 .. 64");
+  // Vertex 0 is the boundary vertex; edge e (0 .. k) holds vertices at distance 1 .. M; sector s
+  // holds its inner grid vertices (i, j), i, j = 1 .. M.
+  auto on_edge = [&](int e, int r) { return 1 + e * M + (r - 1); };
+  const int inner0 = 1 + (k + 1) * M;
+  auto vid = [&](int s, int i, int j) {
+    if (i == 0 && j == 0) return 0;
+    if (j == 0) return on_edge(s, i);
+    if (i == 0) return on_edge(s + 1, j);
+    return inner0 + s * M * M + (i - 1) * M + (j - 1);
+  };
+  const double span = k == 1 ? kPi / 2 : kPi / k;
+  std::vector<std::array<double, 3>> pts(std::size_t(inner0 + k * M * M));
+  std::vector<std::vector<int>> faces;
+  for (int s = 0; s < k; ++s) {
+    const double a0 = s * span, a1 = (s + 1) * span;
+    for (int i = 0; i <= M; ++i)
+      for (int j = 0; j <= M; ++j)
+        pts[std::size_t(vid(s, i, j))] = {i * std::cos(a0) + j * std::cos(a1), i * std::sin(a0) + j * std::sin(a1), 0};
+    for (int i = 0; i < M; ++i)
+      for (int j = 0; j < M; ++j)
+        faces.push_back({vid(s, i, j), vid(s, i + 1, j), vid(s, i + 1, j + 1), vid(s, i, j + 1)});
+  }
+  SectorMesh m;
+  m.topology = topology_from_mesh(mesh_from_polygons(pts, faces));
+  m.points = std::move(pts);
+  m.ev = 0;
+  m.valence = k;
+  m.boundary = true;
+  m.knots = uniform_knots(m.topology.edge_count, 1.0);
+  return m;
+}
+
+namespace {
+
+// cell() on a mesh with boundary: -1 when a step would leave the mesh.
+Index cell_or_none(const PolyTopology& t, Index b, int i, int j) {
+  for (int a = 0; a < i && b >= 0; ++a) {
+    const Index w = t.twin[std::size_t(t.next(b))];
+    b = w < 0 ? -1 : t.next(w);
+  }
+  for (int a = 0; a < j && b >= 0; ++a) b = t.twin[std::size_t(t.next(t.next(b)))];
+  return b;
+}
+
+}  // namespace
+
+std::vector<Index> boundary_neighbourhood(const PolyTopology& t, Index first, int R) {
+  if (first < 0 || t.twin[std::size_t(first)] != -1)
+    throw InputError("boundary_neighbourhood: the first halfedge must be a boundary halfedge");
+  const Index x = t.from[first];
+  std::vector<Index> out{x};
+  Index xk = first, last = first;
+  auto at = [&](Index b, int i, int j) {
+    const Index c = cell_or_none(t, b, i, j);
+    if (c < 0)
+      throw InputError("the boundary vertex's " + std::to_string(R) +
+                       "-ring neighbourhood reaches the mesh's boundary elsewhere: the mesh is too small for these rings");
+    return t.from[c];
+  };
+  for (;;) {
+    for (int i = 1; i <= R; ++i)
+      for (int j = 0; j <= R; ++j) out.push_back(at(xk, i, j));
+    last = xk;
+    xk = t.rotate(xk);
+    if (xk < 0) break;
+    if (Index(out.size()) > t.vertex_count)
+      throw InputError("the boundary vertex's neighbourhood meets itself: the mesh is too small for these rings");
+  }
+  for (int j = 1; j <= R; ++j) out.push_back(at(last, 0, j));
+  std::vector<Index> sorted(out);
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+    throw InputError("the boundary vertex's neighbourhood meets itself: the mesh is too small for these rings");
+  // Regular: interior vertices of valence 4, those on the two boundary edges of valence 3.
+  const std::size_t per = std::size_t(R) * std::size_t(R + 1), sectors = (out.size() - 1 - std::size_t(R)) / per;
+  for (std::size_t a = 1; a < out.size(); ++a) {
+    const std::size_t q = a - 1;
+    const bool on_boundary = q >= sectors * per || (q < per && q % std::size_t(R + 1) == 0);
+    const int want = on_boundary ? 3 : 4;
+    if (t.valence[std::size_t(out[a])] != want)
+      throw InputError("the boundary vertex's neighbourhood is not regular (vertex " + std::to_string(out[a]) +
+                       " has valence " + std::to_string(t.valence[std::size_t(out[a])]) + ", not " +
+                       std::to_string(want) + ")");
+  }
+  return out;
+}
+
+namespace {
+
+// The outgoing boundary halfedge of v (the one with no twin).
+Index boundary_halfedge(const PolyTopology& t, Index v) {
+  for (Index h = 0; h < t.halfedge_count(); ++h)
+    if (t.from[h] == v && t.twin[h] == -1) return h;
+  throw InputError("vertex " + std::to_string(v) + " is not on the boundary");
+}
+
+// The boundary vertex's matrix: the quad path's level with the boundary rule (subdivide_quad_mesh,
+// whose walls give the boundary its curve rule) applied to unit vectors, three columns at a time
+// (the level is linear in the points), so that every fine row is read over every coarse vertex.
+SubdivisionMatrix boundary_matrix(const SectorMesh& sm, const SchemeOptions& opt,
+                                  const std::shared_ptr<const EvRule>& rule) {
+  const int d = opt.degree, k = sm.valence;
+  const BoundaryRule br = opt.boundary.value_or(BoundaryRule::edge_only);
+  if (d % 2 == 0)
+    throw InputError("a boundary vertex at even degree " + std::to_string(d) +
+                     ": the rules for boundaries are those of odd degrees (docs/quad-meshes.md)");
+  if (br == BoundaryRule::clamped)
+    throw InputError("the clamped boundary rule has no subdivision matrix at a boundary vertex (its end "
+                     "knots are multiple, not a stationary rule): use edge-only or edge-and-corner");
+  SubdivisionMatrix out;
+  out.degree = d;
+  out.valence = k;
+  out.rule = rule->name();
+  out.boundary = br;
+  out.rings = opt.rings > 0 ? opt.rings : (d - 1) / 2;
+  const int R = out.rings;
+  out.centre = 1;
+  out.per_sector = R * (R + 1);
+  for (int i = 1; i <= R; ++i)
+    for (int j = 0; j <= R; ++j) out.positions.push_back({i, j});
+  const PolyTopology& t = sm.topology;
+  const Index h0 = boundary_halfedge(t, sm.ev);
+  const std::vector<Index> coarse = boundary_neighbourhood(t, h0, R);
+  // refine_topology: refined halfedge 4 h runs from from[h] along h (and has no twin when h has
+  // none), and the output of the level is refine_topology's, vertex for vertex.
+  const std::vector<Index> fine = boundary_neighbourhood(refine_topology(t), 4 * h0, R);
+  const Index V = t.vertex_count;
+  const std::vector<std::array<double, 3>> zero(std::size_t(V), {0, 0, 0});
+  Mesh mesh = mesh_from_topology(t, zero);
+  const QuadOptions q{.levels = 1, .degree = d, .ev_rule = rule, .ratio = 0.5, .threads = 1, .boundary = br};
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(Index(fine.size()), V);
+  for (Index c0 = 0; c0 < V; c0 += 3) {
+    for (Index v = 0; v < V; ++v) {
+      Mesh::Point p(0, 0, 0);
+      if (v >= c0 && v < c0 + 3) p[int(v - c0)] = 1;
+      mesh.set_point(Mesh::VertexHandle(int(v)), p);
+    }
+    const Mesh res = subdivide_quad_mesh(mesh, q);
+    for (std::size_t a = 0; a < fine.size(); ++a) {
+      const auto& p = res.point(Mesh::VertexHandle(int(fine[a])));
+      for (Index c = c0; c < std::min(V, c0 + 3); ++c) W(Index(a), c) = p[int(c - c0)];
+    }
+  }
+  std::vector<char> inside(std::size_t(V), 0);
+  for (Index v : coarse) inside[std::size_t(v)] = 1;
+  out.S.resize(Index(fine.size()), Index(coarse.size()));
+  for (std::size_t b = 0; b < coarse.size(); ++b) out.S.col(Index(b)) = W.col(coarse[b]);
+  for (Index a = 0; a < W.rows(); ++a) {
+    for (Index v = 0; v < V; ++v)
+      if (!inside[std::size_t(v)]) out.outside_weight = std::max(out.outside_weight, std::abs(W(a, v)));
+    out.row_sum_error = std::max(out.row_sum_error, std::abs(out.S.row(a).sum() - 1));
+  }
+  return out;
+}
+
+void refuse_boundary(const SubdivisionMatrix& m, const char* what) {
+  if (m.boundary)
+    throw InputError(std::string(what) + ": the matrix of a boundary vertex has no rotation symmetry "
+                     "(use boundary_spectrum)");
+}
+
+}  // namespace
+
 SubdivisionMatrix subdivision_matrix(const SectorMesh& sm, const SchemeOptions& opt, bool sector_rows_only) {
   const int d = opt.degree, n = sm.valence;
   if (d < 1 || d > kMaxDegree)
@@ -186,6 +352,8 @@ SubdivisionMatrix subdivision_matrix(const SectorMesh& sm, const SchemeOptions& 
                      std::to_string(kMaxDegree) + ")");
   if (d < 2) throw InputError("degree 1 has no subdivision matrix worth analysing (use 2 or more)");
   const auto rule = opt.rule ? opt.rule : default_ev_rule(d);
+  if (sm.boundary) return boundary_matrix(sm, opt, rule);
+  if (opt.boundary) throw InputError("a boundary rule needs a boundary sector mesh (boundary_sector_mesh)");
   SubdivisionMatrix out;
   out.degree = d;
   out.valence = n;
@@ -248,6 +416,34 @@ SubdivisionMatrix subdivision_matrix(const SectorMesh& sm, const SchemeOptions& 
 }
 
 SubdivisionMatrix subdivision_matrix(const SchemeOptions& opt, bool sector_rows_only) {
+  if (opt.boundary) {
+    if (opt.valence < 1 || opt.valence > 64)
+      throw InputError("faces " + std::to_string(opt.valence) + " at a boundary vertex are out of range (1 .. 64)");
+    if (opt.rings < 0) throw InputError("rings must be positive");
+    if (opt.degree < 1 || opt.degree > kMaxDegree || opt.degree % 2 == 0)
+      throw InputError("a boundary vertex at degree " + std::to_string(opt.degree) +
+                       ": odd degrees 3 .. " + std::to_string(kMaxDegree) + " only (the rules for boundaries "
+                       "are those of odd degrees)");
+    const int R = opt.rings > 0 ? opt.rings : (opt.degree - 1) / 2;
+    const double rows = 1.0 + double(opt.valence) * R * (R + 1) + R;
+    if (rows > kMaxMatrixRows)
+      throw ResourceError("the subdivision matrix of degree " + std::to_string(opt.degree) + " at a boundary vertex of " +
+                          std::to_string(opt.valence) + " faces with " + std::to_string(R) + " rings would have " +
+                          std::to_string(std::llround(rows)) + " rows; the dense analysis takes at most " +
+                          std::to_string(kMaxMatrixRows));
+    // The grid must reach past the support of the neighbourhood's rows (about R + d/2 + 1
+    // quads); the invariance check decides, as for an interior EV.
+    std::string why;
+    const int M0 = R + opt.degree / 2 + 2;
+    for (int M = M0; M <= M0 + 2; ++M) {
+      SubdivisionMatrix m = subdivision_matrix(boundary_sector_mesh(opt.valence, M), opt, sector_rows_only);
+      m.spread_levels = M;
+      if (m.outside_weight <= 1e-14) return m;
+      why = "its rows put weight " + std::to_string(m.outside_weight) + " on points outside it (more rings are needed)";
+    }
+    throw InputError("the " + std::to_string(R) + "-ring neighbourhood of degree " + std::to_string(opt.degree) +
+                     " at a boundary vertex of " + std::to_string(opt.valence) + " faces is not invariant: " + why);
+  }
   if (opt.valence < 3 || opt.valence > 64)
     throw InputError("valence " + std::to_string(opt.valence) + " is out of range (3 .. 64)");
   if (opt.rings < 0) throw InputError("rings must be positive");
@@ -280,6 +476,7 @@ SubdivisionMatrix subdivision_matrix(const SchemeOptions& opt, bool sector_rows_
 }
 
 Eigen::MatrixXd rotation_matrix(const SubdivisionMatrix& m) {
+  refuse_boundary(m, "rotation_matrix");
   const Index s = m.size(), P = m.per_sector, c = m.centre, n = m.valence;
   Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(s, s);
   if (c) Q(0, 0) = 1;
@@ -289,6 +486,7 @@ Eigen::MatrixXd rotation_matrix(const SubdivisionMatrix& m) {
 }
 
 Eigen::MatrixXcd fourier_block(const SubdivisionMatrix& m, int k) {
+  refuse_boundary(m, "fourier_block");
   const Index P = m.per_sector, c = m.centre, n = m.valence;
   const Index off = k == 0 ? c : 0;
   Eigen::MatrixXcd B = Eigen::MatrixXcd::Zero(off + P, off + P);
@@ -339,6 +537,7 @@ BlockSpectrum block_spectrum(const Eigen::MatrixXcd& B, int k) {
 }  // namespace
 
 EvSpectrum ev_spectrum(const SubdivisionMatrix& m) {
+  refuse_boundary(m, "ev_spectrum");
   const int n = m.valence;
   EvSpectrum sp;
   for (int k = 0; 2 * k <= n; ++k) {
@@ -370,7 +569,55 @@ EvSpectrum ev_spectrum(const SubdivisionMatrix& m) {
   return sp;
 }
 
+namespace {
+
+std::vector<std::complex<double>> eigenvalues_by_modulus(const Eigen::MatrixXd& A) {
+  std::vector<std::complex<double>> v;
+  if (A.rows() == 0) return v;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
+  if (es.info() != Eigen::Success) throw std::runtime_error("eigen-solver did not converge");
+  for (Index i = 0; i < A.rows(); ++i) v.push_back(es.eigenvalues()[i]);
+  std::stable_sort(v.begin(), v.end(), by_modulus);
+  return v;
+}
+
+}  // namespace
+
+BoundarySpectrum boundary_spectrum(const SubdivisionMatrix& m) {
+  if (!m.boundary) throw InputError("boundary_spectrum: the matrix is not a boundary vertex's");
+  const Index P = m.per_sector, R = m.rings, n = m.size();
+  BoundarySpectrum bs;
+  // x, the points (i, 0) of sector 0 (edge 0), the trailing points (edge k).
+  std::vector<char> curve(std::size_t(n), 0);
+  curve[0] = 1;
+  for (Index i = 0; i < R; ++i) curve[std::size_t(1 + i * (R + 1))] = 1;
+  for (Index j = 0; j < R; ++j) curve[std::size_t(n - R + j)] = 1;
+  (void)P;
+  std::vector<Index> inner;
+  for (Index a = 0; a < n; ++a) (curve[std::size_t(a)] ? bs.curve_rows : inner).push_back(a);
+  for (Index a : bs.curve_rows)
+    for (Index b : inner) bs.curve_coupling = std::max(bs.curve_coupling, std::abs(m.S(a, b)));
+  auto block = [&](const std::vector<Index>& rows) {
+    Eigen::MatrixXd B(Index(rows.size()), Index(rows.size()));
+    for (std::size_t a = 0; a < rows.size(); ++a)
+      for (std::size_t b = 0; b < rows.size(); ++b) B(Index(a), Index(b)) = m.S(rows[a], rows[b]);
+    return B;
+  };
+  bs.curve = eigenvalues_by_modulus(block(bs.curve_rows));
+  bs.interior = eigenvalues_by_modulus(block(inner));
+  // S is block lower triangular: its spectrum is the blocks'. Solved block by block, because
+  // the blocks share eigenvalues (1/2 at k = 4, 1/4, ...) where S has Jordan blocks, which a
+  // solve of S would split by about the square root of the rounding.
+  bs.values = bs.curve;
+  bs.values.insert(bs.values.end(), bs.interior.begin(), bs.interior.end());
+  std::stable_sort(bs.values.begin(), bs.values.end(), by_modulus);
+  bs.lambda_interior = bs.interior.empty() ? std::numeric_limits<double>::quiet_NaN() : bs.interior[0].real();
+  for (const auto& z : bs.values) bs.max_imag = std::max(bs.max_imag, std::abs(z.imag()));
+  return bs;
+}
+
 LimitStencil limit_stencil(const SubdivisionMatrix& m) {
+  refuse_boundary(m, "limit_stencil");
   const Index P = m.per_sector, c = m.centre, n = m.valence;
   LimitStencil ls;
   {
@@ -442,7 +689,7 @@ std::vector<std::array<double, 3>> limit_positions(const Mesh& input, const Limi
   Mesh mesh = input;
   for (int level = 0; level <= 8; ++level) {
     if (level > 0) {
-      mesh = subdivide_quad_mesh(mesh, {.levels = 1, .degree = d, .ev_rule = rule});
+      mesh = subdivide_quad_mesh(mesh, {.levels = 1, .degree = d, .ev_rule = rule, .boundary = std::nullopt});
       t = topology_from_mesh(mesh);
     }
     // Every input vertex keeps its index; its neighbourhood must be regular out to the support

@@ -58,9 +58,15 @@ std::string matrix_market(const SubdivisionMatrix& m) {
   for (Index r = 0; r < m.S.rows(); ++r)
     for (Index c = 0; c < m.S.cols(); ++c) nnz += m.S(r, c) != 0;
   o << "%%MatrixMarket matrix coordinate real general\n";
-  o << "% nurbsub subdivision matrix: degree " << m.degree << ", valence " << m.valence << ", rule "
-    << m.rule << ", " << m.rings << " rings" << (m.face_centred ? " around an extraordinary face" : "")
-    << "; row/column 1 is the centre (odd degree), then sector by sector (docs/analysis.md)\n";
+  if (m.boundary)
+    o << "% nurbsub subdivision matrix: degree " << m.degree << ", boundary vertex of " << m.valence
+      << " faces, " << to_string(*m.boundary) << ", rule " << m.rule << ", " << m.rings
+      << " rings; row/column 1 is the vertex, then sector by sector, then the points on the last "
+         "boundary edge (docs/analysis.md)\n";
+  else
+    o << "% nurbsub subdivision matrix: degree " << m.degree << ", valence " << m.valence << ", rule "
+      << m.rule << ", " << m.rings << " rings" << (m.face_centred ? " around an extraordinary face" : "")
+      << "; row/column 1 is the centre (odd degree), then sector by sector (docs/analysis.md)\n";
   o << m.S.rows() << " " << m.S.cols() << " " << nnz << "\n";
   for (Index r = 0; r < m.S.rows(); ++r)
     for (Index c = 0; c < m.S.cols(); ++c)
@@ -134,6 +140,62 @@ std::string analysis_text(const SubdivisionMatrix& m, const EvSpectrum& sp, cons
   neighbour_weights(m, ls, edge, face);
   o << "limit stencil: centre " << ls.centre << ", edge " << (edge.empty() ? 0.0 : edge[0]) << " x "
     << edge.size() << ", face " << (face.empty() ? 0.0 : face[0]) << " x " << face.size() << "\n";
+  return o.str();
+}
+
+namespace {
+
+std::string complex_list_json(const std::vector<std::complex<double>>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + complex_json(v[i]);
+  return s + "]";
+}
+
+void complex_list_text(std::ostream& o, const std::vector<std::complex<double>>& v, std::size_t most) {
+  const std::size_t shown = std::min(v.size(), most);
+  for (std::size_t i = 0; i < shown; ++i) {
+    const auto z = v[i];
+    if (std::abs(z.imag()) <= 1e-12)
+      o << " " << z.real();
+    else
+      o << " (" << z.real() << (z.imag() < 0 ? "" : "+") << z.imag() << "i)";
+  }
+  if (shown < v.size()) o << " ... (" << v.size() << " in all)";
+}
+
+}  // namespace
+
+std::string boundary_analysis_json(const SubdivisionMatrix& m, const BoundarySpectrum& bs) {
+  std::ostringstream o;
+  o << "{\"degree\": " << m.degree << ", \"faces\": " << m.valence << ", \"edges\": " << m.valence + 1
+    << ", \"boundary\": \"" << (m.boundary ? to_string(*m.boundary) : std::string()) << "\", \"rule\": \""
+    << m.rule << "\", \"rings\": " << m.rings << ", \"size\": " << m.size()
+    << ", \"eigenvalues\": " << complex_list_json(bs.values)
+    << ", \"curve_eigenvalues\": " << complex_list_json(bs.curve)
+    << ", \"interior_eigenvalues\": " << complex_list_json(bs.interior)
+    << ", \"lambda_interior\": " << num(bs.lambda_interior) << ", \"max_imag\": " << num(bs.max_imag)
+    << ", \"checks\": {\"row_sum_error\": " << num(m.row_sum_error) << ", \"outside_weight\": "
+    << num(m.outside_weight) << ", \"curve_coupling\": " << num(bs.curve_coupling) << "}}\n";
+  return o.str();
+}
+
+std::string boundary_analysis_text(const SubdivisionMatrix& m, const BoundarySpectrum& bs) {
+  std::ostringstream o;
+  o.precision(10);
+  o << "degree " << m.degree << ", boundary vertex of " << m.valence << (m.valence == 1 ? " face (" : " faces (")
+    << m.valence + 1 << " edges), " << (m.boundary ? to_string(*m.boundary) : std::string()) << ", rule "
+    << m.rule << ", " << m.rings << " rings: " << m.size() << " x " << m.size()
+    << " (invariant: largest weight outside " << m.outside_weight << ", row sums within " << m.row_sum_error
+    << "; curve rows on interior points " << bs.curve_coupling << ")\n";
+  o << "boundary curve:";
+  complex_list_text(o, bs.curve, 12);
+  o << "\ninterior:";
+  complex_list_text(o, bs.interior, 12);
+  o << "\nlambda interior " << bs.lambda_interior << " ("
+    << (std::abs(bs.lambda_interior - 0.5) <= 1e-12 ? "= 1/2" : bs.lambda_interior > 0.5 ? "> 1/2" : "< 1/2")
+    << ", the curve's subdominant eigenvalue)\neigenvalues:";
+  complex_list_text(o, bs.values, 12);
+  o << "\n";
   return o.str();
 }
 

@@ -223,7 +223,7 @@ TEST(AnalysisMatrix, EqualsTheQuadPathLevel) {
       nb = ev_neighbourhood(sm.topology, sm.topology.vertex_halfedge[std::size_t(sm.ev)], m.rings);
     } else {
       // Even degree: the matrix reads the neighbourhood of the n-gon after one level.
-      coarse = subdivide_quad_mesh(coarse, {.levels = 1, .degree = c.d, .ev_rule = c.rule});
+      coarse = subdivide_quad_mesh(coarse, {.levels = 1, .degree = c.d, .ev_rule = c.rule, .boundary = std::nullopt});
       const PolyTopology t1 = topology_from_mesh(coarse);
       Index first = -1;
       for (Index f = 0; f < t1.face_count(); ++f)
@@ -231,7 +231,7 @@ TEST(AnalysisMatrix, EqualsTheQuadPathLevel) {
       ASSERT_GE(first, 0);
       nb = face_neighbourhood(t1, first, m.rings);
     }
-    const Mesh fine = subdivide_quad_mesh(coarse, {.levels = 1, .degree = c.d, .ev_rule = c.rule});
+    const Mesh fine = subdivide_quad_mesh(coarse, {.levels = 1, .degree = c.d, .ev_rule = c.rule, .boundary = std::nullopt});
     Eigen::MatrixXd P(m.size(), 3);
     for (Index a = 0; a < m.size(); ++a)
       for (int k = 0; k < 3; ++k) P(a, k) = coarse.point(Mesh::VertexHandle(int(nb[std::size_t(a)])))[k];
@@ -280,7 +280,7 @@ Decay decay(int d, int n, const std::shared_ptr<const EvRule>& rule, const Eigen
     double far = 0;
     for (Index v : ev_neighbourhood(t, t.vertex_halfedge[std::size_t(sm.ev)], 1)) far = std::max(far, at(v));
     out.ring.push_back(far);
-    if (L < levels) mesh = subdivide_quad_mesh(mesh, {.levels = 1, .degree = d, .ev_rule = rule});
+    if (L < levels) mesh = subdivide_quad_mesh(mesh, {.levels = 1, .degree = d, .ev_rule = rule, .boundary = std::nullopt});
   }
   return out;
 }
@@ -410,7 +410,7 @@ TEST(AnalysisLimit, QuadPathConvergesToTheLimitPositions) {
       far = std::max(far, std::hypot(q[0] - lp[v][0], q[1] - lp[v][1], q[2] - lp[v][2]));
     }
     worst.push_back(far);
-    if (L < 4) mesh = subdivide_quad_mesh(mesh, {.levels = 1, .degree = 5, .ev_rule = bounded_curvature_rule()});
+    if (L < 4) mesh = subdivide_quad_mesh(mesh, {.levels = 1, .degree = 5, .ev_rule = bounded_curvature_rule(), .boundary = std::nullopt});
   }
   for (int L = 1; L <= 4; ++L) EXPECT_LT(worst[std::size_t(L)], 0.75 * worst[std::size_t(L - 1)]) << "level " << L;
   EXPECT_LT(worst[4], 0.05 * worst[0]);

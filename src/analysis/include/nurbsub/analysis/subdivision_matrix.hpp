@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "nurbsub/mesh/sharp_features.hpp"
 #include "nurbsub/quad/ev_rule.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 #include "nurbsub/quad/topology.hpp"
@@ -27,10 +28,20 @@ struct SectorMesh {
   PolyTopology topology;
   EdgeKnots knots;
   Index ev = 0;
-  int valence = 0;
+  int valence = 0;  // boundary: the number of faces (sectors) at ev
+  bool boundary = false;
   std::vector<std::array<double, 3>> points;  // a geometric embedding (unit cylinder), for tests
 };
 SectorMesh sector_mesh(int valence, int spread_levels);
+
+// A half-disc of `faces` (k >= 1) sectors around a boundary vertex `ev` with k + 1 edges: sector
+// s lies between edge s and edge s + 1 out of ev, edges 0 and k are boundary edges, and each
+// sector is a `rings` x `rings` grid of quads (uniform knots), so that every vertex within
+// rings - 1 edges of ev other than ev itself is regular (interior valence 4, boundary 3). The
+// embedding is planar: edge e at angle e pi / k (k = 1: the sector spans pi / 2). k = 2 is a
+// regular boundary vertex, k = 1 a boundary vertex of two edges (a corner under
+// edge-and-corner). rings >= 1.
+SectorMesh boundary_sector_mesh(int faces, int rings);
 
 struct SchemeOptions {
   int degree = 3;
@@ -39,6 +50,10 @@ struct SchemeOptions {
   // Rings of the neighbourhood; 0: the smallest invariant one, R = (d - 1)/2 for odd d
   // (2 at valence 3 when the rule has a final stage), d/2 - 1 for even d.
   int rings = 0;
+  // Set: a boundary vertex with `valence` faces (1 .. 64; k + 1 edges) under this boundary rule
+  // (edge-only or edge-and-corner; odd degree), read off the quad path's walls on
+  // boundary_sector_mesh; R = (d - 1)/2 by default. Unset: an interior EV of `valence` edges.
+  std::optional<BoundaryRule> boundary = std::nullopt;
 };
 
 // The vertices around an EV x by position: x itself, then sector by sector (sector k between
@@ -51,6 +66,12 @@ std::vector<Index> ev_neighbourhood(const PolyTopology& t, Index first_halfedge,
 // along the corner's first outward edge (whose face is diagonal to the face), j along the
 // second (beside the face's k-th edge).
 std::vector<Index> face_neighbourhood(const PolyTopology& t, Index first_halfedge, int rings);
+// The vertices around a boundary vertex x with k faces by position: x, sectors 0 .. k - 1 as
+// ev_neighbourhood lists them (sector 0 starts at `first_halfedge`, x's outgoing boundary
+// halfedge, the one with no twin), then the R points (0, j), j = 1..R, of sector k - 1, which
+// lie on edge k. Size 1 + k R (R + 1) + R. Throws InputError when the R-ring is not regular
+// (every vertex but x of valence 4, or 3 on the boundary).
+std::vector<Index> boundary_neighbourhood(const PolyTopology& t, Index first_halfedge, int rings);
 
 struct SubdivisionMatrix {
   int degree = 3, valence = 5, rings = 1;
@@ -68,6 +89,11 @@ struct SubdivisionMatrix {
   // Only the rows of the centre and of sector 0 were read (S is (1 + per_sector) x size()):
   // enough for fourier_block and ev_spectrum, by the rotation symmetry; odd degree only.
   bool sector_rows_only = false;
+  // Set: the matrix of a boundary vertex with `valence` faces under this rule: no rotation
+  // symmetry, and after the sectors come the `rings` points on edge k (boundary_neighbourhood);
+  // boundary_spectrum reads it (the Fourier blocks, ev_spectrum, the limit stencil and the
+  // characteristic map refuse it).
+  std::optional<BoundaryRule> boundary = std::nullopt;
   Index size() const { return S.cols(); }
 };
 
@@ -110,6 +136,31 @@ struct EvSpectrum {
   double residual2() const { return lambda * lambda - mu2; }
 };
 EvSpectrum ev_spectrum(const SubdivisionMatrix& m);
+
+// The eigenvalues of a boundary vertex's matrix. Its rows split into the boundary curve's (x
+// and the points on edges 0 and k: 2R + 1 rows, which under edge-only and edge-and-corner read
+// only each other: the degree-d B-spline curve rule of the boundary polygon, whose eigenvalues are
+// 1, 1/2, .., 1/2^(2R) (k = 1 under edge-and-corner: x is a corner and keeps its place)) and the
+// interior points' (the rest); the matrix is block lower triangular in that order, so its
+// spectrum is the union of the two diagonal blocks'.
+struct BoundarySpectrum {
+  // Of S, by decreasing modulus: the union of the blocks' (each solved by Eigen's dense solver;
+  // where the blocks share an eigenvalue S may have a Jordan block, which a solve of the whole
+  // S would split by about 1e-8).
+  std::vector<std::complex<double>> values;
+  std::vector<std::complex<double>> curve;     // of the boundary curve's block
+  std::vector<std::complex<double>> interior;  // of the interior block
+  std::vector<Index> curve_rows;               // rows (and columns) of the curve's block, in order
+  // Largest weight a curve row puts on an interior point (0: block triangular, as it must be).
+  double curve_coupling = 0;
+  // The leading (largest-modulus) eigenvalue of the interior block (real part); NaN if empty.
+  // It belongs to the eigenvector across the boundary: C1 needs it and the curve's 1/2 to be the
+  // subdominant pair.
+  double lambda_interior = 0;
+  // The largest |imaginary part| among the values.
+  double max_imag = 0;
+};
+BoundarySpectrum boundary_spectrum(const SubdivisionMatrix& m);
 
 // The limit stencil at the centre from the left eigenvector of the eigenvalue 1 (weights sum to
 // 1): `centre` (odd degree; 0 for even), `sector[p]` the weight of position p in each sector.

@@ -21,6 +21,11 @@ std::string analysis_json(const SubdivisionMatrix& m, const EvSpectrum& sp, cons
                           const CharacteristicMap& cm, const PatchCheck* patches = nullptr);
 std::string analysis_text(const SubdivisionMatrix& m, const EvSpectrum& sp, const LimitStencil& ls,
                           const CharacteristicMap& cm, const PatchCheck* patches = nullptr);
+// A boundary vertex's matrix: {"degree","faces","edges","boundary","rule","rings","size",
+// "eigenvalues","curve_eigenvalues","interior_eigenvalues","lambda_interior","max_imag",
+// "checks":{"row_sum_error","outside_weight","curve_coupling"}}, and the same as text.
+std::string boundary_analysis_json(const SubdivisionMatrix& m, const BoundarySpectrum& bs);
+std::string boundary_analysis_text(const SubdivisionMatrix& m, const BoundarySpectrum& bs);
 std::string tune_json(const TuneOptions& opt, const TuneResult& r);
 std::string tune_text(const TuneOptions& opt, const TuneResult& r);
 std::string characteristic_map_svg(const CharacteristicMap& cm);
