@@ -191,9 +191,12 @@ std::string boundary_analysis_text(const SubdivisionMatrix& m, const BoundarySpe
   complex_list_text(o, bs.curve, 12);
   o << "\ninterior:";
   complex_list_text(o, bs.interior, 12);
+  int above = 0;  // eigenvalues strictly between the curve's 1/2 and 1
+  for (const auto& z : bs.values) above += std::abs(z) > 0.5 + 1e-9 && std::abs(z - 1.0) > 1e-9;
   o << "\nlambda interior " << bs.lambda_interior << " ("
-    << (std::abs(bs.lambda_interior - 0.5) <= 1e-12 ? "= 1/2" : bs.lambda_interior > 0.5 ? "> 1/2" : "< 1/2")
-    << ", the curve's subdominant eigenvalue)\neigenvalues:";
+    << (std::abs(bs.lambda_interior - 0.5) <= 1e-12 ? "equal to" : bs.lambda_interior > 0.5 ? "above" : "below")
+    << " the boundary curve's 1/2; " << above << (above == 1 ? " eigenvalue" : " eigenvalues")
+    << " between 1/2 and 1)\neigenvalues:";
   complex_list_text(o, bs.values, 12);
   o << "\n";
   return o.str();

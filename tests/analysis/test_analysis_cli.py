@@ -135,3 +135,29 @@ def test_refusals_leave_no_files(run, tmp_path):
     assert "odd degrees" in p.stderr
     run("tune", "--degree", 3, check=2)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_analyze_boundary_vertex(run, tmp_path):
+    # Catmull-Clark with edge-only at a boundary vertex of 3 faces: the curve's 1, 1/2, 1/4 and
+    # the interior block's lambda of valence 6 (the mirrored interior EV, docs/analysis.md).
+    mtx = tmp_path / "b.mtx"
+    out = json.loads(run("analyze", "--degree", 3, "--boundary", "edge-only", "--faces", 3, "--json",
+                         "--matrix", mtx, check=0).stdout)
+    assert out["faces"] == 3 and out["edges"] == 4 and out["boundary"] == "edge-only" and out["size"] == 8
+    assert out["curve_eigenvalues"] == pytest.approx([1, 0.5, 0.25], abs=1e-13)
+    assert out["lambda_interior"] == pytest.approx(cc_lambda(6), abs=1e-12)
+    assert out["checks"]["outside_weight"] == 0 and out["checks"]["curve_coupling"] == 0
+    m = read_mtx(mtx)
+    assert len(m) == 8 and all(abs(sum(r) - 1) < 1e-14 for r in m)
+    text = run("analyze", "--degree", 5, "--boundary", "edge-and-corner", "--faces", 1, check=0).stdout
+    assert "boundary vertex of 1 face (2 edges), edge-and-corner" in text
+    # Refusals: both kinds of vertex, --faces alone, a characteristic map, an even degree.
+    run("analyze", "--degree", 3, "--valence", 5, "--boundary", "edge-only", "--faces", 2, check=2)
+    run("analyze", "--degree", 3, "--faces", 2, check=2)
+    run("analyze", "--degree", 3, check=2)
+    p = run("analyze", "--degree", 3, "--boundary", "edge-only", "--faces", 2, "--characteristic-map",
+            tmp_path / "c.svg", check=2)
+    assert "interior" in p.stderr
+    p = run("analyze", "--degree", 4, "--boundary", "edge-only", "--faces", 2, check=3)
+    assert "odd degrees" in p.stderr
+    assert list(tmp_path.iterdir()) == [mtx]
