@@ -585,14 +585,13 @@ std::vector<std::complex<double>> eigenvalues_by_modulus(const Eigen::MatrixXd& 
 
 BoundarySpectrum boundary_spectrum(const SubdivisionMatrix& m) {
   if (!m.boundary) throw InputError("boundary_spectrum: the matrix is not a boundary vertex's");
-  const Index P = m.per_sector, R = m.rings, n = m.size();
+  const Index R = m.rings, n = m.size();
   BoundarySpectrum bs;
   // x, the points (i, 0) of sector 0 (edge 0), the trailing points (edge k).
   std::vector<char> curve(std::size_t(n), 0);
   curve[0] = 1;
   for (Index i = 0; i < R; ++i) curve[std::size_t(1 + i * (R + 1))] = 1;
   for (Index j = 0; j < R; ++j) curve[std::size_t(n - R + j)] = 1;
-  (void)P;
   std::vector<Index> inner;
   for (Index a = 0; a < n; ++a) (curve[std::size_t(a)] ? bs.curve_rows : inner).push_back(a);
   for (Index a : bs.curve_rows)
