@@ -61,8 +61,8 @@ def png_size(path):
 
 def test_the_script_makes_every_picture(figures):
     out, _ = figures
-    assert sorted(p.name for p in out.iterdir()) == ["convergence.png", "curve-levels.svg", "grid-crease-levels.png",
-                                                     "quad-meshes-levels.png"]
+    assert sorted(p.name for p in out.iterdir()) == ["boundary-rules.png", "convergence.png", "curve-levels.svg",
+                                                     "grid-crease-levels.png", "quad-meshes-levels.png"]
 
 
 def test_curve_levels_svg(figures):
@@ -87,6 +87,11 @@ def test_quad_meshes_levels_png(figures):
     assert w > 200 and h > 100
 
 
+def test_boundary_rules_png(figures):
+    w, h = png_size(figures[0] / "boundary-rules.png")
+    assert w > 200 and h > 200
+
+
 def test_the_commands_are_printed(figures):
     _, text = figures
     assert "nurbsub subdivide data/grid-crease.obj -o " in text
@@ -97,3 +102,12 @@ def test_the_commands_are_printed(figures):
         if line.strip().startswith("degree "):
             d = [float(x) for x in line.split(":")[1].split()]
             assert all(b < a for a, b in zip(d, d[1:])), line
+    # The boundary rules' runs (each rule by --boundary, or by its OBJ line while the CLI has no
+    # --boundary; the script refuses rules that give the same points), then the crease's levels.
+    assert "boundary-rules.png: 6 runs, drawn with matplotlib:" in text
+    for rule, line in [("clamped", "# nurbsub-boundary clamped"), ("edge-only", "t interpolateboundary 1/0/0 2"),
+                       ("edge-and-corner", "t interpolateboundary 1/0/0 1")]:
+        assert (f"nurbsub subdivide data/disc-5.obj -o disc-5-{rule}-2.obj --levels 2 --boundary {rule}\n" in text
+                or f"nurbsub subdivide disc-5-{rule}.obj -o disc-5-{rule}-2.obj --levels 2 (disc-5-{rule}.obj: "
+                   f"data/disc-5.obj and the line `{line}`)\n" in text), rule
+    assert "nurbsub subdivide data/cube-crease.obj -o cube-crease-2.obj --levels 2 for K = 0..2" in text
