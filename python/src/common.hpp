@@ -49,6 +49,11 @@ void set_interval_rows(Mesh& mesh, const py::object& intervals);
 py::object face_arrays(const Mesh& mesh);
 // One row (i, j, h) per strip: its edge of lowest index and the strip's interval.
 py::object strip_rows(const Mesh& mesh);
+// The keywords creases=[(i, j, s), ...], corners=[(v, s), ...] and crease_method= as the
+// mesh's sharp features (ValueError / TypeError naming the row; nothing written when all are
+// None).
+void set_sharp_keywords(Mesh& mesh, const py::object& creases, const py::object& corners,
+                        const py::object& crease_method);
 // The extraordinary-vertex rule by name (None: null, the degree's default); TypeError for
 // anything but None or a str, ValueError for an unknown name.
 std::shared_ptr<const EvRule> ev_rule_arg(const py::object& ev_rule);

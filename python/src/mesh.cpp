@@ -236,6 +236,8 @@ int vertex_value(const py::handle& x, const std::string& row, std::size_t n_vert
   return int(v);
 }
 
+}  // namespace
+
 // The keywords creases=[(i, j, s), ...], corners=[(v, s), ...] and crease_method= as the
 // mesh's sharp features (sharp_features.hpp; nothing written when all are None).
 void set_sharp_keywords(Mesh& mesh, const py::object& creases, const py::object& corners,
@@ -276,6 +278,8 @@ void set_sharp_keywords(Mesh& mesh, const py::object& creases, const py::object&
   }
   write_sharp_features(mesh, f);
 }
+
+namespace {
 
 // The quad-mesh path: any polygon mesh, strip intervals by edge, the EV rule by name.
 py::tuple subdivide_quad_py(Document& doc, const py::object& intervals, const MeshDefaults& defaults,

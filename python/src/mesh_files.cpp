@@ -10,6 +10,7 @@
 
 #include "common.hpp"
 #include "nurbsub/formats/knot_codec.hpp"
+#include "nurbsub/mesh/sharp_features.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
 
 namespace nurbsub::python {
@@ -26,6 +27,9 @@ void check_carried(const Document& doc) {
   if (knot_kind(m) == KnotKind::grid)
     throw py::value_error(doc.source + ": the mesh carries a grid surface's knot data; read it with "
                           "nurbsub.read, which gives the Surface");
+  if (read_sharp_features(m).triangles != TriangleRule::catmark)
+    throw py::value_error(doc.source + ": the mesh asks for the smooth triangle rule, which read_mesh "
+                          "does not carry");
   if (!vertex_weights(m).empty())
     throw py::value_error(doc.source + ": the mesh has rational weights, which read_mesh does not "
                           "carry");
@@ -57,6 +61,23 @@ py::dict read_mesh_py(const py::object& path_obj) {
   out["intervals"] = stored ? strip_rows(m) : py::none();
   const std::optional<int> d = stored_degree(m);
   out["degree"] = d ? py::object(py::int_(*d)) : py::none();
+  // Sharp features as subdivide_mesh's keywords take them (None where the file has none).
+  const SharpFeatures f = read_sharp_features(m);
+  out["boundary"] = f.boundary ? py::object(py::str(to_string(*f.boundary))) : py::none();
+  py::list creases, corners;
+  for (auto e : m.edges())
+    if (!f.edge.empty() && f.edge[std::size_t(e.idx())] > 0) {
+      const auto h = m.halfedge_handle(e, 0);
+      creases.append(py::make_tuple(m.from_vertex_handle(h).idx(), m.to_vertex_handle(h).idx(),
+                                    double(f.edge[std::size_t(e.idx())])));
+    }
+  for (auto v : m.vertices())
+    if (!f.vertex.empty() && f.vertex[std::size_t(v.idx())] > 0)
+      corners.append(py::make_tuple(v.idx(), double(f.vertex[std::size_t(v.idx())])));
+  out["creases"] = creases.empty() ? py::object(py::none()) : py::object(creases);
+  out["corners"] = corners.empty() ? py::object(py::none()) : py::object(corners);
+  out["crease_method"] = f.crease_method == CreaseMethod::uniform ? py::object(py::none())
+                                                                   : py::object(py::str(to_string(f.crease_method)));
   return out;
 }
 
@@ -76,12 +97,27 @@ void write_mesh_py(const py::object& path_obj, const py::object& mesh) {
   (void)member(mesh, "points", true);
   for (auto item : mesh.cast<py::dict>()) {
     const std::string k = py::str(item.first);
-    if (k != "points" && k != "faces" && k != "intervals" && k != "degree")
+    if (k != "points" && k != "faces" && k != "intervals" && k != "degree" && k != "boundary" &&
+        k != "creases" && k != "corners" && k != "crease_method")
       throw py::value_error("write_mesh: unknown key '" + k +
-                            "' (known: 'points', 'faces', 'intervals', 'degree')");
+                            "' (known: 'points', 'faces', 'intervals', 'degree', 'boundary', "
+                            "'creases', 'corners', 'crease_method')");
   }
   MeshPtr m = mesh_from_arrays(member(mesh, "points", true), member(mesh, "faces", true));
   set_interval_rows(*m, member(mesh, "intervals", false));
+  set_sharp_keywords(*m, member(mesh, "creases", false), member(mesh, "corners", false),
+                     member(mesh, "crease_method", false));
+  const py::object boundary = member(mesh, "boundary", false);
+  if (!boundary.is_none()) {
+    const std::optional<BoundaryRule> rule =
+        py::isinstance<py::str>(boundary) ? boundary_rule_from_string(boundary.cast<std::string>()) : std::nullopt;
+    if (!rule)
+      throw py::value_error("write_mesh: 'boundary' must be None or one of 'clamped', 'edge-only', "
+                            "'edge-and-corner', got " + std::string(py::repr(boundary)));
+    SharpFeatures f = read_sharp_features(*m);
+    f.boundary = rule;
+    write_sharp_features(*m, std::move(f));
+  }
   const py::object degree = member(mesh, "degree", false);
   if (!degree.is_none()) {
     if (!py::isinstance<py::int_>(degree))
@@ -107,16 +143,20 @@ void bind_mesh_files(py::module_& m) {
 comment), .off, .ply, .om or a JSON mesh model. Returns a dict: "points" ((n, 3) float64),
 "faces" ((m, k) int64 when every face has k corners, else a list of index arrays), "intervals"
 (one row (i, j, h) per strip of edges: its edge of lowest index and the strip's interval, as
-subdivide_mesh takes and returns them; None when the file stores none) and "degree" (an int, or
-None when the file stores none). Raises OSError if the file cannot be read, ValueError if it is
+subdivide_mesh takes and returns them; None when the file stores none), "degree" (an int, or
+None when the file stores none), and the sharp features as subdivide_mesh's keywords take them:
+"boundary" (its rule, or None), "creases" (rows (i, j, sharpness), or None), "corners" (rows
+(vertex, sharpness), or None), "crease_method" ("chaikin", or None for uniform). Raises OSError if the file cannot be read, ValueError if it is
 malformed, holds a curve or surface model, or carries data the dict cannot hold (a grid
-surface's knot data: use nurbsub.read; rational weights; stored knot ratios).)");
+surface's knot data: use nurbsub.read; rational weights; stored knot ratios; the smooth triangle
+rule).)");
   m.def("write_mesh", &write_mesh_py, py::arg("path"), py::arg("mesh"),
         R"(Writes a polygon mesh with its knot data, the format chosen by the extension as the CLI
 chooses it: .obj, .off, .ply, .om or .json (the JSON mesh model). `mesh` is a dict as read_mesh
 returns: "points" and "faces" (required; checked as the CLI checks a face list), "intervals"
 (rows (i, j, h): the strip through edge (i, j) gets h, other strips 1; None or absent: no
-intervals stored) and "degree" (None or absent: none stored), written as quad-mesh knot data:
+intervals stored), "degree" (None or absent: none stored) and "boundary", "creases", "corners",
+"crease_method" (as read_mesh gives them; None or absent: none), written as quad-mesh knot data:
 the CLI subdivides the file as subdivide_mesh subdivides the same arrays, except for a structured
 grid written with intervals or a degree, which the CLI then takes through the quad-mesh path
 (write a grid's knots as a Surface with write()). Written atomically: a temporary file renamed

@@ -379,7 +379,7 @@ class Charter {
             << m_ << " strips along the boundary, which the quad-mesh path clamps at degree " << d_
             << ": their intervals must be 0 (the grid path's clamped ends; see docs/quad-meshes.md), "
                "or the boundary edge-only (--boundary edge-only)";
-        throw MeshElementError(MeshElementError::Element::vertex, int(t_.from[h]), msg.str());
+        throw ClampedStripError(MeshElementError::Element::vertex, int(t_.from[h]), msg.str());
       }
   }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "nurbsub/kernel/stage.hpp"
+#include "nurbsub/mesh/grid_mesh.hpp"
 #include "nurbsub/mesh/mesh_types.hpp"
 #include "nurbsub/quad/ev_rule.hpp"
 #include "nurbsub/quad/quad_mesh.hpp"
@@ -21,6 +22,12 @@
 namespace nurbsub::charted {
 
 bool has_boundary(const PolyTopology& t);
+
+// A strip along a clamped boundary whose interval is not 0 (the level's refusal, named by its
+// first vertex): a mesh without knot data gets it when its default ends do not fit it.
+struct ClampedStripError : MeshElementError {
+  using MeshElementError::MeshElementError;
+};
 
 // Asks the rule to check() every valence other than 4 among the vertices (those marked in
 // `skip` left out: boundary vertices are regular with 3 or 2 edges) and every face size.

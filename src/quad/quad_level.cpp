@@ -695,12 +695,16 @@ Mesh subdivide_charted(Prepared& pr, std::vector<P> pts, const QuadOptions& opt)
     charted::Level cl;
     try {
       cl = charted::plan(pr.topology, pr.knots, pr.degree, *pr.rule, apply, opt.threads);
-    } catch (const MeshElementError& e) {
+    } catch (const charted::ClampedStripError& e) {
       if (l == 0 && pr.default_knots)  // said about the mesh, not about intervals it did not give
         throw MeshElementError(e.element, e.index,
                                std::string("the mesh has no knot data, and the clamped ends that "
                                            "--boundary clamped gives it do not fit: ") +
                                    e.what() + "; the default boundary rule, edge-only, takes the mesh");
+      if (l == 0) throw;
+      throw InputError("level " + std::to_string(l + 1) + ", on the input refined " + std::to_string(l) +
+                       (l == 1 ? " time: " : " times: ") + e.what());
+    } catch (const MeshElementError& e) {
       if (l == 0) throw;
       // Elements of a refined mesh: no line of the input names them.
       throw InputError("level " + std::to_string(l + 1) + ", on the input refined " + std::to_string(l) +

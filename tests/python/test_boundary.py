@@ -87,3 +87,44 @@ def test_creases_on_a_closed_mesh_run():
     new, new_faces, _ = nurbsub.subdivide_mesh(pts, faces, creases=[(0, 1, 10.0), (1, 3, 2.5)],
                                                corners=[(7, 10.0)], crease_method="chaikin")
     assert new.shape == (26, 3) and len(new_faces) == 24
+
+
+@pytest.mark.parametrize("suffix", [".obj", ".ply", ".om", ".json"])
+def test_read_mesh_and_write_mesh_carry_sharp_features(tmp_path, suffix):
+    # A file written by the CLI's writers from the dict read_mesh gives, read back: the same
+    # rule and sharpness (single precision, as stored), and subdivide_mesh given the same
+    # keywords gives the CLI's points for that file.
+    pts, faces = grid_mesh(5, 5)
+    src = tmp_path / ("grid" + suffix)
+    mesh = {"points": pts, "faces": faces, "boundary": "edge-and-corner",
+            "creases": [(6, 7, 2.5), (7, 8, 10.0)], "corners": [(12, 1.5)], "crease_method": "chaikin"}
+    nurbsub.write_mesh(src, mesh)
+    back = nurbsub.read_mesh(src)
+    assert back["boundary"] == "edge-and-corner"
+    assert back["crease_method"] == "chaikin"
+    assert sorted((min(i, j), max(i, j), s) for i, j, s in back["creases"]) == [(6, 7, 2.5), (7, 8, 10.0)]
+    assert back["corners"] == [(12, 1.5)]
+    out = tmp_path / "out.obj"
+    run_cli("subdivide", src, "-o", out, "--levels", "2")
+    ours, _, _ = nurbsub.subdivide_mesh(back["points"], back["faces"], levels=2, boundary=back["boundary"],
+                                        creases=back["creases"], corners=back["corners"],
+                                        crease_method=back["crease_method"])
+    theirs = read_obj_points(out)
+    assert ours.shape == theirs.shape
+    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-12)
+
+
+def test_read_mesh_gives_none_without_sharp_features(tmp_path):
+    pts, faces = grid_mesh(3, 3)
+    src = tmp_path / "plain.obj"
+    write_obj(src, pts, faces.tolist())
+    back = nurbsub.read_mesh(src)
+    assert back["boundary"] is None and back["creases"] is None and back["corners"] is None
+    assert back["crease_method"] is None
+
+
+def test_write_mesh_refuses_a_bad_boundary(tmp_path):
+    pts, faces = grid_mesh(3, 3)
+    with pytest.raises(ValueError, match="'boundary' must be None or one of"):
+        nurbsub.write_mesh(tmp_path / "x.obj", {"points": pts, "faces": faces, "boundary": "edges"})
+    assert not (tmp_path / "x.obj").exists()

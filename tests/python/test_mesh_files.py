@@ -26,7 +26,8 @@ def cube_with_intervals():
 
 def test_read_cube_obj():
     m = nurbsub.read_mesh(DATA / "cube.obj")
-    assert set(m) == {"points", "faces", "intervals", "degree"}
+    assert set(m) == {"points", "faces", "intervals", "degree", "boundary", "creases", "corners", "crease_method"}
+    assert m["boundary"] is None and m["creases"] is None and m["corners"] is None and m["crease_method"] is None
     # The file's own lines (data/cube.obj), 1-based there.
     assert m["points"].tolist() == [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0],
                                     [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]

@@ -17,6 +17,15 @@
 namespace nurbsub {
 namespace {
 
+// These tests are about clamped boundaries (the charted level): every level asks for them, as
+// the default is now edge-only for a mesh without knot data.
+QuadOptions clamped_options() {
+  QuadOptions o;
+  o.boundary = BoundaryRule::clamped;
+  return o;
+}
+
+
 using test::bbox_diagonal;
 using test::error_of;
 using test::grid_points;
@@ -135,7 +144,7 @@ TEST(QuadBoundary, OpenGridsAndTubes_EqualTheGridPath) {
       SubdivideOptions so;
       so.levels = levels;
       const Surface want = subdivide(surface_of(p, nu, nv, du, dv), so);
-      QuadOptions qo;
+      QuadOptions qo = clamped_options();
       qo.levels = levels;
       const Mesh got = subdivide_quad_mesh(quad_mesh_of(p, nu, nv, eu, ev, d), qo);
       EXPECT_EQ(Index(got.n_vertices()), want.points.nu * want.points.nv);
@@ -191,7 +200,7 @@ TEST(QuadBoundary, RectangleWithStripRatios_EqualsTheGridPath) {
     want.u = pu.output;
     want.v = pv.output;
     want.points = apply_tensor(compile_stencil(pu), compile_stencil(pv), s.points);
-    const Mesh got = subdivide_quad_mesh(mesh);
+    const Mesh got = subdivide_quad_mesh(mesh, clamped_options());
     const double size = bbox_diagonal(p.points);
     const MatchResult r = match_points(points_of(got), grid_points(want), 1e-15 * size);
     EXPECT_TRUE(r.ok) << r.why << " (largest distance " << r.max_dist / size << " of the size)";
@@ -215,7 +224,7 @@ TEST(QuadBoundary, TorusWithZeroStrips_EqualsTheGridPath) {
     const Surface want = subdivide(surface_of(p, nu, nv, Direction::periodic_from_intervals(d, eu),
                                               Direction::periodic_from_intervals(d, ev)),
                                    so);
-    QuadOptions qo;
+    QuadOptions qo = clamped_options();
     qo.levels = 2;
     const Mesh got = subdivide_quad_mesh(quad_mesh_of(p, nu, nv, eu, ev, d), qo);
     EXPECT_EQ(Index(got.n_vertices()), want.points.nu * want.points.nv);
@@ -236,7 +245,7 @@ TEST(QuadBoundary, DefaultKnotsAreTheGridPathDefaults) {
     Mesh m = to_mesh(p);
     SubdivideOptions so;
     const Mesh want = subdivide_mesh(m, so, MeshDefaults{d, d});
-    QuadOptions qo;
+    QuadOptions qo = clamped_options();
     qo.degree = d;
     const Mesh got = subdivide_quad_mesh(m, qo);
     EXPECT_EQ(got.n_vertices(), want.n_vertices());
@@ -339,7 +348,7 @@ TEST(QuadBoundary, CupRowsAreConvexAndLocal) {
       if (rule->name() == "catmull-clark" && d != 3) continue;
       SCOPED_TRACE("degree " + std::to_string(d) + ", " + rule->name());
       const int n = 5, k = 2 * n, rings = 8 + 3 * d;
-      QuadOptions qopt;
+      QuadOptions qopt = clamped_options();
       qopt.degree = d;
       qopt.ev_rule = rule;
       // Closed vertex -> open vertex (the bottom pole has none), and the ring of each vertex.
@@ -391,7 +400,7 @@ TEST(QuadBoundary, NonQuadFaceWithBoundary_LinearSplitAndClosedRows) {
     const int rings = 12;
     const Poly open = capped_tube(k, rings, false, 20 + std::uint64_t(k));
     {
-      QuadOptions o;
+      QuadOptions o = clamped_options();
       o.degree = 1;
       o.ev_rule = unmodified_rule();
       const Mesh got = subdivide_quad_mesh(to_mesh(open), o);
@@ -420,7 +429,7 @@ TEST(QuadBoundary, NonQuadFaceWithBoundary_LinearSplitAndClosedRows) {
     }
     for (const auto& rule : {unmodified_rule(), catmull_clark_rule()}) {
       SCOPED_TRACE(rule->name());
-      QuadOptions qopt;
+      QuadOptions qopt = clamped_options();
       qopt.degree = 3;
       qopt.ev_rule = rule;
       auto same = [](Index v) { return v; };
@@ -448,7 +457,7 @@ TEST(QuadBoundary, ReversedAndRotatedFaces_GiveTheSamePoints) {
                           {"rectangle, degree 5", grid(14, 13, false, 8), 5}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    QuadOptions o;
+    QuadOptions o = clamped_options();
     o.degree = c.degree;
     const Mesh want = subdivide_quad_mesh(to_mesh(c.poly), o);
     for (int variant : {0, 1}) {
@@ -470,7 +479,7 @@ TEST(QuadBoundary, ReversedAndRotatedFaces_GiveTheSamePoints) {
 // Euler characteristic, and its knot data subdivides again.
 TEST(QuadBoundary, CupTwoLevels_KeepsTopology) {
   const Mesh m = to_mesh(cup(5, 14, 9));
-  QuadOptions o;
+  QuadOptions o = clamped_options();
   o.levels = 2;
   const Mesh out = subdivide_quad_mesh(m, o);
   auto euler = [](const Mesh& x) { return int(x.n_vertices()) - int(x.n_edges()) + int(x.n_faces()); };
@@ -481,7 +490,7 @@ TEST(QuadBoundary, CupTwoLevels_KeepsTopology) {
   // The boundary ring: its edges are split (uniform strips across it) each level.
   EXPECT_EQ(bnd_out, 4 * bnd_in);
   for (auto f : out.faces()) EXPECT_EQ(out.valence(f), 4u);
-  const Mesh again = subdivide_quad_mesh(out, {});
+  const Mesh again = subdivide_quad_mesh(out, clamped_options());
   EXPECT_GT(again.n_vertices(), out.n_vertices());
 }
 
@@ -494,8 +503,8 @@ TEST(QuadBoundary, RationalCup_IsSubdividedHomogeneously) {
   std::vector<double> w(m.n_vertices());
   for (auto& x : w) x = 0.5 + unit(rng);
   set_weights(m, w);
-  const Mesh out = subdivide_quad_mesh(m);
-  const auto M = quad_level_matrix(plan_quad_level(m));
+  const Mesh out = subdivide_quad_mesh(m, clamped_options());
+  const auto M = quad_level_matrix(plan_quad_level(m, clamped_options()));
   const std::vector<double> wo = vertex_weights(out);
   ASSERT_EQ(Index(wo.size()), M.rows());
   const double size = bbox_diagonal(c.points);
@@ -518,14 +527,14 @@ TEST(QuadBoundary, Refusals_NameTheElement) {
   {
     Poly c = test::cube(1);
     c.faces.erase(c.faces.begin());
-    const std::string e = error_of([&] { subdivide_quad_mesh(to_mesh(c)); });
+    const std::string e = error_of([&] { subdivide_quad_mesh(to_mesh(c), clamped_options()); });
     EXPECT_TRUE(Has(e, "extraordinary vertex "));
     EXPECT_TRUE(Has(e, "too close to the boundary"));
   }
   // A cup too shallow for its degree.
   {
     const std::string e = error_of([&] {
-      QuadOptions o;
+      QuadOptions o = clamped_options();
       o.degree = 5;
       subdivide_quad_mesh(to_mesh(cup(5, 4, 2)), o);
     });
@@ -536,12 +545,12 @@ TEST(QuadBoundary, Refusals_NameTheElement) {
   {
     const Poly l{{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0}},
                  {{0, 1, 4, 3}, {1, 2, 5, 4}, {3, 4, 7, 6}}};
-    const std::string e = error_of([&] { subdivide_quad_mesh(to_mesh(l)); });
+    const std::string e = error_of([&] { subdivide_quad_mesh(to_mesh(l), clamped_options()); });
     EXPECT_TRUE(Has(e, "vertex 4 is on the boundary with 4 edges"));
   }
   // Even degree with boundary.
   {
-    QuadOptions o;
+    QuadOptions o = clamped_options();
     o.degree = 2;
     const std::string e = error_of([&] { subdivide_quad_mesh(to_mesh(grid(6, 6, false, 1)), o); });
     EXPECT_TRUE(Has(e, "degree 2 on a mesh with boundary"));
@@ -572,7 +581,7 @@ TEST(QuadBoundary, ReachOfTheStencils_AsDocumented) {
   const std::map<int, int> reach{{1, 2}, {3, 5}, {5, 10}, {7, 14}};
   for (const auto& [d, edges] : reach) {
     SCOPED_TRACE("degree " + std::to_string(d));
-    QuadOptions o;
+    QuadOptions o = clamped_options();
     o.degree = d;
     o.ev_rule = unmodified_rule();
     // Ring 0 is the boundary, the cap ring (with the extraordinary vertices) is rings - 1.
@@ -600,7 +609,7 @@ TEST(QuadBoundary, Threads_GiveTheSameBits) {
   for (const Mesh& m : meshes) {
     // Large enough to be split among threads from the first level on (4096 refined points).
     ASSERT_GT(m.n_vertices() + m.n_edges() + m.n_faces(), 4096u);
-    QuadOptions o;
+    QuadOptions o = clamped_options();
     o.levels = 2;
     const Mesh want = subdivide_quad_mesh(m, o);
     for (int threads : {2, 3, 7}) {
@@ -621,7 +630,7 @@ TEST(QuadBoundary, Threads_GiveTheSameBits) {
     }
   }
   // A cup too shallow for degree 5, large enough to be split among threads.
-  QuadOptions o;
+  QuadOptions o = clamped_options();
   o.degree = 5;
   const Mesh shallow = to_mesh(cup(60, 10, 2));
   ASSERT_GT(shallow.n_vertices() + shallow.n_edges() + shallow.n_faces(), 4096u);
@@ -643,14 +652,14 @@ TEST(QuadBoundary, OutputTopology_IsTheMeshOfItsFaces) {
   const std::vector<Mesh> meshes{to_mesh(cup(5, 9, 1)), quad_mesh_of(grid(nu, nv, false, 42), nu, nv, eu, ev, d),
                                  to_mesh(capped_tube(5, 9, false, 43))};
   for (const Mesh& m : meshes) {
-    const QuadLevel L = plan_quad_level(m);
+    const QuadLevel L = plan_quad_level(m, clamped_options());
     const PolyTopology& t = L.output;
     ASSERT_TRUE(t.all_quads());
     std::vector<std::vector<int>> faces;
     for (Index f = 0; f < t.face_count(); ++f)
       faces.push_back({int(t.from[4 * f]), int(t.from[4 * f + 1]), int(t.from[4 * f + 2]), int(t.from[4 * f + 3])});
     const std::vector<P3> origin(std::size_t(t.vertex_count), P3{0, 0, 0});
-    const Mesh built = subdivide_quad_mesh(m);
+    const Mesh built = subdivide_quad_mesh(m, clamped_options());
     for (const PolyTopology& u : {topology_from_mesh(mesh_from_polygons(origin, faces)), topology_from_mesh(built)}) {
       EXPECT_EQ(u.vertex_count, t.vertex_count);
       EXPECT_EQ(u.edge_count, t.edge_count);
@@ -688,7 +697,7 @@ TEST(QuadBoundary, Refusals_NameInputElementsOnly) {
   Poly c = test::cube(1);
   c.faces.erase(c.faces.begin());
   try {
-    subdivide_quad_mesh(to_mesh(c));
+    subdivide_quad_mesh(to_mesh(c), clamped_options());
     ADD_FAILURE() << "accepted";
   } catch (const MeshElementError& e) {
     const std::string what = e.what();
@@ -700,7 +709,7 @@ TEST(QuadBoundary, Refusals_NameInputElementsOnly) {
   }
   // A face that is not a quad too near the boundary: the capped tube, too short for degree 3.
   try {
-    QuadOptions o;
+    QuadOptions o = clamped_options();
     o.ev_rule = unmodified_rule();
     subdivide_quad_mesh(to_mesh(capped_tube(5, 3, false, 1)), o);
     ADD_FAILURE() << "accepted";
@@ -713,7 +722,7 @@ TEST(QuadBoundary, Refusals_NameInputElementsOnly) {
   const Poly l{{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0}, {0, 2, 0}, {1, 2, 0}},
                {{0, 1, 4, 3}, {1, 2, 5, 4}, {3, 4, 7, 6}}};
   try {
-    subdivide_quad_mesh(to_mesh(l));
+    subdivide_quad_mesh(to_mesh(l), clamped_options());
     ADD_FAILURE() << "accepted";
   } catch (const MeshElementError& e) {
     EXPECT_EQ(e.element, MeshElementError::Element::vertex);

@@ -342,13 +342,27 @@ TEST(QuadRefusals, SingleQuad_TooNarrowForClampedEnds_NamesTheEdge) {
   // One quad without knot data: at degree 3 clamped ends need 3 quads from boundary to
   // boundary. The refusal is about the mesh, not about the default intervals (issue 26).
   Mesh m = mesh_from_polygons({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{0, 1, 2, 3}});
-  const std::string e = error_of([&] { subdivide_quad_mesh(m); });
+  QuadOptions clamped;
+  clamped.boundary = BoundaryRule::clamped;
+  const std::string e = error_of([&] { subdivide_quad_mesh(m, clamped); });
   EXPECT_TRUE(HasSubstr(e, "only 1 quad across from edge 0 (vertices 0 - 1)")) << e;
   EXPECT_FALSE(HasSubstr(e, "interval")) << e;
   // Degree 1 clamps nothing.
   QuadOptions o;
   o.degree = 1;
   EXPECT_NO_THROW(subdivide_quad_mesh(m, o));
+  // The default rule, edge-only, takes it at every odd degree (as OpenSubdiv takes a single quad):
+  // at degree 3 the four corners are crease vertices of the boundary loop, 3/4 V + 1/8 (A + B).
+  for (int d : {3, 5, 7}) {
+    QuadOptions eo;
+    eo.degree = d;
+    const Mesh out = subdivide_quad_mesh(m, eo);
+    EXPECT_EQ(out.n_vertices(), 9u) << "degree " << d;
+  }
+  const Mesh out3 = subdivide_quad_mesh(m);
+  const auto p0 = out3.point(Mesh::VertexHandle(0));
+  EXPECT_DOUBLE_EQ(p0[0], 0.75 * 0 + 0.125 * (1 + 0));
+  EXPECT_DOUBLE_EQ(p0[1], 0.75 * 0 + 0.125 * (0 + 1));
 }
 
 TEST(QuadRefusals, NonManifoldEdgeAndVertex_AreNamed) {

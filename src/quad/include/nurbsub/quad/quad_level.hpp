@@ -21,7 +21,7 @@ namespace nurbsub {
 struct QuadOptions {
   int levels = 1;
   int degree = 0;                         // 0: the mesh's "nurbsub:degree", else 3
-  std::shared_ptr<const EvRule> ev_rule;  // null: default_ev_rule(degree)
+  std::shared_ptr<const EvRule> ev_rule = nullptr;  // null: default_ev_rule(degree)
   double ratio = 0.5;                     // new knot of strips without a "nurbsub:ratio"
   int threads = 1;                        // the result is the same for any number
   // How the boundary is subdivided; nullopt: boundary_rule_of the mesh (quad_mesh.hpp). With
