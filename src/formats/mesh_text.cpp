@@ -54,7 +54,11 @@ bool skip_line(std::string_view line, int number, MeshText& t, const std::string
     t.knot_json = std::string(json);
     t.knot_line = number;
   } else if (sharp) {
-    parse_sharp_comment(body.substr(1), number, name, t.sharp);
+    const std::string_view text = trim(body.substr(1));
+    if (text.substr(0, 10) == "nurbsub-t ")  // OFF's sharp features: an OBJ `t` line
+      parse_obj_tag(text.substr(8), number, name, t.sharp);
+    else
+      parse_sharp_comment(text, number, name, t.sharp);
   }
   return true;
 }
@@ -204,7 +208,7 @@ MeshText parse_off(std::string_view text, const std::string& name) {
   std::string_view line, body, tok;
   auto next_content = [&]() {
     while (lines.next(line))
-      if (!skip_line(line, lines.number(), t, name, body)) return true;
+      if (!skip_line(line, lines.number(), t, name, body, true)) return true;
     return false;
   };
   if (!next_content()) fail(name, std::max(lines.number(), 1), "empty file: no OFF header");

@@ -90,6 +90,7 @@ static void faces_counted_as_text(OutBuffer& out, const Mesh& m) {
 void write_mesh_off(std::FILE* f, const Mesh& m, const GridTopology* grid) {
   require_compact(m);
   std::optional<std::string> knots = encode_knot_comment(m, grid);
+  const SharpOut sharp = sharp_out(m);  // (likewise: an error writes nothing)
   OutBuffer out(f);
   // Counts on their own line (OpenMesh misreads them on the OFF line) and no comment before
   // them (its reader then reads nothing).
@@ -101,6 +102,7 @@ void write_mesh_off(std::FILE* f, const Mesh& m, const GridTopology* grid) {
   points_as_text(out, m, "");
   faces_counted_as_text(out, m);
   knot_comment(out, knots);
+  write_obj_tags(out, sharp, "# nurbsub-");
   out.flush();
 }
 

@@ -287,9 +287,14 @@ SharpOut sharp_out(const Mesh& mesh) {
   return out;
 }
 
-void write_obj_tags(OutBuffer& out, const SharpOut& s) {
+void write_obj_tags(OutBuffer& out, const SharpOut& s, const char* prefix) {
+  // Every `t` line after `prefix` (OFF: "# nurbsub-", a comment its reader takes back).
+  auto tag = [&](const char* text) {
+    out.text(prefix);
+    out.text(text);
+  };
   for (const SharpOut::Edge& e : s.edges) {
-    out.text("t crease 2/1/0 ");
+    tag("t crease 2/1/0 ");
     out.integer(e.a);
     out.ch(' ');
     out.integer(e.b);
@@ -299,7 +304,7 @@ void write_obj_tags(OutBuffer& out, const SharpOut& s) {
   }
   for (std::size_t v = 0; v < s.f.vertex.size(); ++v) {
     if (s.f.vertex[v] == 0) continue;
-    out.text("t corner 1/1/0 ");
+    tag("t corner 1/1/0 ");
     out.integer(static_cast<long long>(v));
     out.ch(' ');
     out.text(shortest_float(s.f.vertex[v]));
@@ -308,18 +313,18 @@ void write_obj_tags(OutBuffer& out, const SharpOut& s) {
   if (s.f.boundary) {
     switch (*s.f.boundary) {
       case BoundaryRule::edge_and_corner:
-        out.text("t interpolateboundary 1/0/0 1\n");
+        tag("t interpolateboundary 1/0/0 1\n");
         break;
       case BoundaryRule::edge_only:
-        out.text("t interpolateboundary 1/0/0 2\n");
+        tag("t interpolateboundary 1/0/0 2\n");
         break;
       case BoundaryRule::clamped:  // OpenSubdiv has no such rule: a comment its reader skips
         out.text("# nurbsub-boundary clamped\n");
         break;
     }
   }
-  if (s.f.crease_method == CreaseMethod::chaikin) out.text("t creasemethod 0/0/1 chaikin\n");
-  if (s.f.triangles == TriangleRule::smooth) out.text("t smoothtriangles 0/0/1 smooth\n");
+  if (s.f.crease_method == CreaseMethod::chaikin) tag("t creasemethod 0/0/1 chaikin\n");
+  if (s.f.triangles == TriangleRule::smooth) tag("t smoothtriangles 0/0/1 smooth\n");
 }
 
 }  // namespace nurbsub

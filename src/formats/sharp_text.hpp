@@ -87,7 +87,8 @@ struct SharpOut {
 };
 SharpOut sharp_out(const Mesh& mesh);
 
-// OBJ: the `t` lines (and the clamped comment) for `s`.
-void write_obj_tags(OutBuffer& out, const SharpOut& s);
+// OBJ: the `t` lines (and the clamped comment) for `s`, each `t` line after `prefix` (OFF writes
+// them as comments, "# nurbsub-t ...", which its reader takes back).
+void write_obj_tags(OutBuffer& out, const SharpOut& s, const char* prefix = "");
 
 }  // namespace nurbsub

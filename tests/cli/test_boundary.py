@@ -1,9 +1,14 @@
 """--boundary (clamped, edge-only, edge-and-corner) end to end: the values accepted, a bad one
 naming the choices, the note and `info` naming the rule in use (boundary_rule_of's), and the
 path it decides for a grid without knot data (docs/cli.md, "Boundary rules")."""
+import numpy as np
 import pytest
 
 from conftest import DATA
+
+
+def read_obj_points(path):
+    return np.array([[float(x) for x in line.split()[1:4]] for line in open(path) if line.startswith("v ")])
 
 USAGE, INPUT = 2, 3
 RULES = ["clamped", "edge-only", "edge-and-corner"]
@@ -101,3 +106,36 @@ def test_knots_stores_the_rule_in_use_with_quad_knot_data(run, tmp_path):
     run("knots", DATA / "cup-5.obj", "-o", out, "--set-interval", "0", "1", "2", check=0)
     info = run("info", out, check=0).stdout
     assert "boundary rule: edge-only (boundary edges infinitely sharp; from the file)" in info, info
+
+
+@pytest.mark.parametrize("ext", [".obj", ".off", ".ply", ".om", ".json"])
+def test_one_level_at_a_time_through_a_file_is_two_at_once(run, tmp_path, ext):
+    # The crease of sharpness 2.5 on the cube's top face: its output carries 1.5, the rule and the
+    # degree, so level 2 from the file equals two levels at once, through every format.
+    src = DATA / "cube-crease.obj"
+    once = tmp_path / "once.obj"
+    run("subdivide", src, "-o", once, "--levels", "2", check=0)
+    step = tmp_path / ("step" + ext)
+    run("subdivide", src, "-o", step, "--levels", "1", check=0)
+    twice = tmp_path / "twice.obj"
+    run("subdivide", step, "-o", twice, "--levels", "1", check=0)
+    a, b = read_obj_points(once), read_obj_points(twice)
+    assert a.shape == b.shape
+    np.testing.assert_allclose(np.array(sorted(map(tuple, a))), np.array(sorted(map(tuple, b))), rtol=0, atol=1e-13)
+    # And the crease mattered: without it the points differ.
+    plain = tmp_path / "plain.obj"
+    run("subdivide", DATA / "cube.obj", "-o", plain, "--levels", "2", check=0)
+    assert np.abs(np.array(sorted(map(tuple, read_obj_points(plain)))) - np.array(sorted(map(tuple, a)))).max() > 1e-3
+
+
+def test_the_three_rules_give_different_points(run, tmp_path):
+    outs = {}
+    for rule in ("clamped", "edge-only", "edge-and-corner"):
+        out = tmp_path / f"{rule}.obj"
+        run("subdivide", DATA / "disc-5.obj", "-o", out, "--levels", "1", "--boundary", rule, check=0)
+        outs[rule] = read_obj_points(out)
+    # Edge-only rounds the five corners that edge-and-corner keeps; clamped has other counts or points.
+    assert outs["edge-only"].shape == outs["edge-and-corner"].shape
+    assert np.abs(outs["edge-only"] - outs["edge-and-corner"]).max() > 1e-3
+    c, e = outs["clamped"], outs["edge-and-corner"]
+    assert c.shape != e.shape or np.abs(c - e).max() > 1e-6

@@ -148,7 +148,7 @@ TEST_P(SharpFiles, WithQuadKnotData_BothComeBack) {
   EXPECT_GT(std::count(iv.begin(), iv.end(), 2.5), 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Formats, SharpFiles, ::testing::Values("obj", "ply", "ply-ascii", "om", "json"));
+INSTANTIATE_TEST_SUITE_P(Formats, SharpFiles, ::testing::Values("obj", "off", "ply", "ply-ascii", "om", "json"));
 
 TEST(SharpFiles, FloatText_ShortestAndBackThroughADouble) {
   std::mt19937_64 rng(5);
