@@ -148,6 +148,10 @@ JobResult mesh_job(Document in, const JobOptions& opt, MeshPath path) {
     throw UsageError(in.source + " carries a grid surface's knot data, whose open sides are clamped: the "
                      "boundary rule " + to_string(*opt.defaults.boundary) + " is for meshes without knot "
                      "data or with quad-mesh knot data");
+  if (read_sharp_features(in.mesh()).any_sharp())
+    throw InputError(in.source + " carries a grid surface's knot data and sharp edges or corners: the "
+                     "grid path (tensor-product B-splines) has no creases; give sharp lines as multiple "
+                     "knots (zero intervals), or remove the knot data so that the quad-mesh path takes it");
   JobResult r;
   const ValidationOptions expect = topology_expectations(in.mesh());
   MeshPtr cur = std::get<MeshPtr>(in.content);

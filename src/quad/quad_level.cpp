@@ -184,7 +184,7 @@ PlannedLevel plan_level_impl(const PolyTopology& t, const EdgeKnots& knots, int 
   const Index nH = t.halfedge_count(), nE2 = 2 * nE + nH;  // refined edges
   per_face::RefinedIntervals<double> ri(t, d, knots.left, knots.right);
   if (walls) {
-    ri.wall = &walls->edge_wall;
+    ri.wall = &walls->edge_mirror;
     ri.has_boundary = true;
   }
   const bool uniform = ri.uniform;
@@ -574,15 +574,17 @@ void check_wall_input(const Prepared& p) {
                            : p.boundary && p.boundary_rule != BoundaryRule::clamped
                                ? "the " + to_string(p.boundary_rule) + " boundary rule"
                                : std::string("the smooth rule for triangles");
+  if (p.sharp.triangles == TriangleRule::smooth && p.degree != 3)
+    throw InputError("the smooth rule for triangles (OpenSubdiv's TRI_SUB_SMOOTH) is a degree-3 rule, "
+                     "not one of degree " + std::to_string(p.degree) + "; use catmark triangles");
   if (p.degree % 2 == 0)
     throw InputError(what + " at even degree " + std::to_string(p.degree) +
                      ": the rules for boundaries, creases and corners are those of odd degrees "
                      "(docs/quad-meshes.md); use an odd degree" +
                      (p.boundary ? std::string(" (even degrees take closed meshes only)") : ""));
   if (p.boundary && p.boundary_rule == BoundaryRule::clamped)
-    throw InputError("sharp edges or corners on a mesh whose boundary is clamped: the rules for "
-                     "sharp features take edge-only or edge-and-corner boundaries (use --boundary "
-                     "edge-only)");
+    throw InputError(what + " on a mesh whose boundary is clamped: the rules for sharp features "
+                     "take edge-only or edge-and-corner boundaries (use --boundary edge-only)");
   for (std::size_t e = 0; e < p.knots.interval.size(); ++e)
     if (p.knots.interval[e] == 0)
       throw InputError(what + " on a mesh with zero intervals (multiple knots, edge " + std::to_string(e) +
@@ -961,7 +963,6 @@ Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<doub
 Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<double, 3>>& points) {
   if (Index(points.size()) != t.vertex_count + t.edge_count + t.face_count())
     throw std::logic_error("mesh_from_refinement: one point per refined vertex is needed");
-  if (charted::has_boundary(t)) throw std::logic_error("mesh_from_refinement: closed meshes only");
   Mesh m = refinement_connectivity(t, 1);
   write_points(m, points);
   return m;

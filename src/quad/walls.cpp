@@ -162,8 +162,6 @@ LevelWalls classify(const PolyTopology& t, const std::vector<float>& edge,
   for (Index e = 0; e < nE; ++e) {
     const Index c = t.edge_halfedge[e];
     if (t.twin[c] >= 0) continue;
-    if (rules.boundary == BoundaryRule::clamped)
-      throw InputError("the rules for sharp features take edge-only or edge-and-corner boundaries, not clamped ones");
     edge_on_boundary[std::size_t(e)] = 1;
     es[std::size_t(e)] = kInfiniteSharpness;
     on_boundary[std::size_t(t.from[c])] = on_boundary[std::size_t(t.to(c))] = 1;
@@ -232,15 +230,18 @@ LevelWalls classify(const PolyTopology& t, const std::vector<float>& edge,
   for (Index e = 0; e < nE; ++e) {
     const float s = es[std::size_t(e)];
     if (!crease::is_sharp(s)) continue;
-    w.any_wall = true;
     w.edge_wall[std::size_t(e)] = 1;
     w.on_wall[std::size_t(nV + e)] = 1;
     // Sharp through the level when both halves stay sharp; else blended with the smooth rule
     // by the edge's sharpness (OpenSubdiv's ComputeEdgeVertexMask).
     w.edge_weight[std::size_t(e)] = ends_here[std::size_t(e)] ? s : 1.0f;
   }
-  for (Index v = 0; v < nV && !w.any_wall; ++v) w.any_wall = w.on_wall[std::size_t(v)] != 0;
-  if (rules.triangles == TriangleRule::smooth) w.any_wall = true;  // the planner must see the rules
+  // Knot windows are mirrored across the walls that stay sharp through the level (and the
+  // boundary): one that blends into the smooth rule is not mirrored, so the surface goes on
+  // continuously as its weight goes to 0.
+  w.edge_mirror.assign(std::size_t(nE), 0);
+  for (Index e = 0; e < nE; ++e)
+    w.edge_mirror[std::size_t(e)] = w.edge_wall[std::size_t(e)] && w.edge_weight[std::size_t(e)] == 1.0f;
   return w;
 }
 
@@ -301,6 +302,10 @@ void wall_rows(const PolyTopology& t, const per_face::RefinedIntervals<double>& 
   for (int s = 0; s <= m; ++s)
     rows[std::size_t(s)] = weight == 1.0 ? std::move(sharp[std::size_t(s)])
                                          : blend(sharp[std::size_t(s)], weight, other[std::size_t(s)]);
+  // The rule's final stage: a copy on the sharp side, the smooth rows' own final row (an EV of
+  // the bounded-curvature rule) on the other.
+  if (has_final && weight != 1.0 && other.size() > std::size_t(m + 1))
+    rows.back() = blend(Row{{p, 1.0}}, weight, other[std::size_t(m + 1)]);
 }
 
 bool smooth_triangle_row(const PolyTopology& t, const LevelWalls& w, Index p, Row& row) {

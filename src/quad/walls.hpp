@@ -48,6 +48,8 @@ struct LevelWalls {
   // edge's sharpness, as OpenSubdiv blends an edge that turns smooth within the level).
   std::vector<char> edge_wall;
   std::vector<float> edge_weight;
+  // Per input edge: whether knot windows are mirrored there (a wall of weight 1; the boundary).
+  std::vector<char> edge_mirror;
   // Per input vertex: its entry in `features`, or -1 for a smooth vertex (no sharp edge, no
   // sharpness).
   std::vector<TopoIndex> feature_of;
@@ -58,11 +60,10 @@ struct LevelWalls {
   std::vector<char> on_wall;
   // The sharpness the level's output carries (refine_topology's numbering): each half of a
   // sharp edge one level less (Chaikin: mixed at its vertex first), inner edges and new
-  // vertices smooth, each old vertex's own sharpness one level less; boundary edges and the
-  // corners edge-and-corner makes keep what they were given (0 unless set), as the rules make
-  // them sharp at every level. Empty when all of it is 0.
+  // vertices smooth, each old vertex's own sharpness one level less; the halves of boundary
+  // edges 0 (the rule makes them sharp again at every level, whatever they were given), and the
+  // corners edge-and-corner makes keep the sharpness they were given. Empty when all of it is 0.
   std::vector<float> child_edge_sharpness, child_vertex_sharpness;
-  bool any_wall = false;
 
   const VertexPlan& parent(Index v) const {
     static const VertexPlan smooth;

@@ -4,7 +4,8 @@
 // PrimvarRefinerReal<double>) with the shape's creases, corners, boundary rule, crease method
 // and triangle rule: the two point sets agree to 1e-12 of the bounding-box diagonal. Shapes out
 // of scope are skipped with their reason: non-manifold (detected), holes, hierarchical edits,
-// interpolateboundary 0. Degrees 5 and 7: every shape in scope is accepted.
+// interpolateboundary 0. Degrees 5 and 7: every shape in scope is accepted but the one asking for
+// the degree-3 smooth triangle rule.
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -111,14 +112,15 @@ TEST(OsdShapes, CatmarkShapesAtDegree3EqualOpenSubdiv) {
 }
 
 // Degrees 5 and 7 have no OpenSubdiv counterpart: every shape in scope, with its boundary rule,
-// creases, corners and triangle rule, is taken (the rules for sharp features exist at every odd
+// creases and corners, is taken (a shape asking for TRI_SUB_SMOOTH, a degree-3 rule, is refused
+// saying so) (the rules for sharp features exist at every odd
 // degree, walls.hpp) and gives the refined topology's vertex count with finite points. What the
 // boundary curves are is checked against the curve kernel elsewhere (walls_oracle_test.cpp).
 TEST(OsdShapes, CatmarkShapesAtDegrees5And7AreTaken) {
   const std::vector<Classified> shapes = all_shapes();
   if (shapes.empty()) return;
   for (int degree : {5, 7}) {
-    int in_scope = 0, accepted = 0;
+    int in_scope = 0, accepted = 0, refused_smooth_triangles = 0;
     for (const Classified& s : shapes) {
       if (!s.skip.empty() || !s.shape.problems.empty()) continue;
       Mesh mesh;
@@ -129,6 +131,17 @@ TEST(OsdShapes, CatmarkShapesAtDegrees5And7AreTaken) {
       }
       ++in_scope;
       const std::string what = s.shape.name + " at degree " + std::to_string(degree);
+      if (s.shape.c.triangles == TriangleRule::smooth) {
+        // TRI_SUB_SMOOTH is a degree-3 rule: refused at other degrees, saying so.
+        ++refused_smooth_triangles;
+        try {
+          (void)subdivide_quad_mesh(mesh, osd::options(kLevels, degree));
+          ADD_FAILURE() << what << ": the smooth triangle rule was taken at degree " << degree;
+        } catch (const InputError& e) {
+          EXPECT_NE(std::string(e.what()).find("is a degree-3 rule"), std::string::npos) << e.what();
+        }
+        continue;
+      }
       try {
         const Mesh out = subdivide_quad_mesh(mesh, osd::options(kLevels, degree));
         ++accepted;
@@ -141,8 +154,10 @@ TEST(OsdShapes, CatmarkShapesAtDegrees5And7AreTaken) {
         ADD_FAILURE() << what << ": refused: " << e.what();
       }
     }
-    std::cout << "degree " << degree << ": " << in_scope << " shapes in scope, " << accepted << " accepted\n";
-    EXPECT_EQ(accepted, in_scope);
+    std::cout << "degree " << degree << ": " << in_scope << " shapes in scope, " << accepted << " accepted, "
+              << refused_smooth_triangles << " refused for the degree-3 smooth triangle rule\n";
+    EXPECT_EQ(accepted + refused_smooth_triangles, in_scope);
+    EXPECT_LE(refused_smooth_triangles, 2);
     EXPECT_GT(in_scope, 40);
   }
 }

@@ -75,8 +75,8 @@ Mesh subdivide_quad_mesh(const Mesh& mesh, const QuadOptions& opt = {});
 // corner.
 Mesh mesh_from_topology(const PolyTopology& t, const std::vector<std::array<double, 3>>& points);
 
-// The same as mesh_from_topology(refine_topology(t), points), written from `t` by formula
-// without building the refined topology.
+// The same as mesh_from_topology(refine_topology(t), points) (t closed or with boundary),
+// written from `t` by formula without building the refined topology.
 Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<double, 3>>& points);
 
 }  // namespace nurbsub
