@@ -1011,12 +1011,8 @@ TEST(WallsRows, WholeLevelMeasuredFromOutside_NonNegativeAndSumToOne) {
 }
 
 // plan_quad_level and quad_level_matrix (the public planning API) against the level
-// subdivide_quad_mesh runs, on meshes with boundary under edge-only. FAILS as of 5a6ee28:
-// plan_quad_level(mesh, opt) ignores opt.boundary and the walls (it plans the charted, clamped
-// level): on the open grid without knot data it throws "edge 0 (vertices 0 - 5) has interval 1
-// but is one of the 1 strips along the boundary, which the quad-mesh path clamps at degree 3",
-// on the half disc "vertex 0 is on the boundary with 5 edges (extraordinary): ... not covered
-// by the published rules", while subdivide_quad_mesh subdivides both with walls.
+// subdivide_quad_mesh runs, on meshes with boundary under edge-only: the walled level, in full
+// tables (it planned the charted, clamped level before, and refused both meshes).
 TEST(WallsRows, PlanQuadLevel_OnAMeshWithBoundary_IsTheWalledLevel) {
   for (const auto& nm : {NamedMesh{"open grid 6x5", open_grid(6, 5, 82)},
                          NamedMesh{"half disc, boundary EV of valence 5", half_disc(4, 3, 81)}})
