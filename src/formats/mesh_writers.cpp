@@ -226,12 +226,7 @@ void write_mesh_ply(std::FILE* f, const Mesh& m, bool binary, const GridTopology
       out.little_endian(std::int32_t(e.b));
       out.little_endian(e.s);
     } else {
-      out.integer(e.a);
-      out.ch(' ');
-      out.integer(e.b);
-      out.ch(' ');
-      out.text(shortest_float(e.s));
-      out.ch('\n');
+      write_edge_text(out, e);
     }
   }
   out.flush();

@@ -287,6 +287,15 @@ SharpOut sharp_out(const Mesh& mesh) {
   return out;
 }
 
+void write_edge_text(OutBuffer& out, const SharpOut::Edge& e) {
+  out.integer(e.a);
+  out.ch(' ');
+  out.integer(e.b);
+  out.ch(' ');
+  out.text(shortest_float(e.s));
+  out.ch('\n');
+}
+
 void write_obj_tags(OutBuffer& out, const SharpOut& s, const char* prefix) {
   // Every `t` line after `prefix` (OFF: "# nurbsub-", a comment its reader takes back).
   auto tag = [&](const char* text) {
@@ -295,12 +304,7 @@ void write_obj_tags(OutBuffer& out, const SharpOut& s, const char* prefix) {
   };
   for (const SharpOut::Edge& e : s.edges) {
     tag("t crease 2/1/0 ");
-    out.integer(e.a);
-    out.ch(' ');
-    out.integer(e.b);
-    out.ch(' ');
-    out.text(shortest_float(e.s));
-    out.ch('\n');
+    write_edge_text(out, e);
   }
   for (std::size_t v = 0; v < s.f.vertex.size(); ++v) {
     if (s.f.vertex[v] == 0) continue;

@@ -87,6 +87,10 @@ struct SharpOut {
 };
 SharpOut sharp_out(const Mesh& mesh);
 
+// One sharp edge as text, "a b s\n" (its vertices, then its sharpness as shortest_float): the
+// OBJ crease line's tail and an ASCII PLY edge entry.
+void write_edge_text(OutBuffer& out, const SharpOut::Edge& e);
+
 // OBJ: the `t` lines (and the clamped comment) for `s`, each `t` line after `prefix` (OFF writes
 // them as comments, "# nurbsub-t ...", which its reader takes back).
 void write_obj_tags(OutBuffer& out, const SharpOut& s, const char* prefix = "");

@@ -970,6 +970,28 @@ Mesh mesh_from_refinement(const PolyTopology& t, const std::vector<std::array<do
 
 namespace {
 
+// Applies a planned level to `pts` straight into the points of `res` (its output mesh, made by
+// the builders above); for homogeneous points the weights, one per output vertex (else empty).
+template <class P>
+std::vector<double> apply_into(Mesh& res, const PolyTopology& t, const PlannedLevel& planned,
+                               const std::vector<P>& pts, int threads) {
+  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
+  double* xyz = res.property(res.points_pph()).data_vector().data()->data();
+  std::vector<double> weights;
+  if constexpr (std::tuple_size_v<P> == 3) {
+    apply_level<P>(t, planned, std::span<const P>(pts), threads, [xyz](Index r, const P& v) {
+      for (std::size_t k = 0; k < 3; ++k) xyz[3 * r + Index(k)] = v[k];
+    });
+  } else {
+    weights.resize(res.n_vertices());
+    apply_level<P>(t, planned, std::span<const P>(pts), threads, [xyz, w = weights.data()](Index r, const P& v) {
+      for (std::size_t k = 0; k < 3; ++k) xyz[3 * r + Index(k)] = v[k] / v[3];
+      w[r] = v[3];
+    });
+  }
+  return weights;
+}
+
 // The last level, written straight into the output mesh: odd degree on the refinement of the
 // level's input (built by formula), even degree on the level's output topology; with its knot
 // data: intervals only where they say something (a mesh without them means uniform knots),
@@ -999,22 +1021,7 @@ Mesh last_level(Prepared& pr, const std::vector<P>& pts, const QuadOptions& opt,
   }
   Mesh res = odd ? refinement_connectivity(pr.topology, opt.threads, store ? &intervals : nullptr)
                  : topology_connectivity(planned.level.output, opt.threads);
-  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
-  double* xyz = res.property(res.points_pph()).data_vector().data()->data();
-  std::vector<double> weights;
-  if constexpr (std::tuple_size_v<P> == 3) {
-    apply_level<P>(pr.topology, planned, std::span<const P>(pts), opt.threads,
-                   [xyz](Index r, const P& v) {
-                     for (std::size_t k = 0; k < 3; ++k) xyz[3 * r + Index(k)] = v[k];
-                   });
-  } else {
-    weights.resize(res.n_vertices());
-    apply_level<P>(pr.topology, planned, std::span<const P>(pts), opt.threads,
-                   [xyz, w = weights.data()](Index r, const P& v) {
-                     for (std::size_t k = 0; k < 3; ++k) xyz[3 * r + Index(k)] = v[k] / v[3];
-                     w[r] = v[3];
-                   });
-  }
+  const std::vector<double> weights = apply_into(res, pr.topology, planned, pts, opt.threads);
   if (!odd && store) {
     if (planned.compact)
       set_edge_intervals(res, planned.uniform_part);
@@ -1072,22 +1079,7 @@ Mesh subdivide_walled(Prepared& pr, std::vector<P> pts, const QuadOptions& opt,
   if (store) intervals = output_intervals(planned, out_edges);
   if (store && opt.ratio != 0.5) kept = intervals;
   Mesh res = refinement_connectivity(pr.topology, opt.threads, store ? &intervals : nullptr);
-  static_assert(sizeof(Mesh::Point) == 3 * sizeof(double));
-  double* xyz = res.property(res.points_pph()).data_vector().data()->data();
-  std::vector<double> weights;
-  if constexpr (std::tuple_size_v<P> == 3) {
-    apply_level<P>(pr.topology, planned, std::span<const P>(pts), opt.threads,
-                   [xyz](Index r, const P& v) {
-                     for (std::size_t k = 0; k < 3; ++k) xyz[3 * r + Index(k)] = v[k];
-                   });
-  } else {
-    weights.resize(res.n_vertices());
-    apply_level<P>(pr.topology, planned, std::span<const P>(pts), opt.threads,
-                   [xyz, wt = weights.data()](Index r, const P& v) {
-                     for (std::size_t k = 0; k < 3; ++k) xyz[3 * r + Index(k)] = v[k] / v[3];
-                     wt[r] = v[3];
-                   });
-  }
+  const std::vector<double> weights = apply_into(res, pr.topology, planned, pts, opt.threads);
   if (opt.ratio != 0.5) {  // the direction of every strip, for the next level
     const PolyTopology out = refine_topology(pr.topology);
     set_strip_directions(res, out,
